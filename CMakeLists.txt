@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(hbmpc VERSION 0.1.0 LANGUAGES C CXX)
+
+# Model-predictive control for the Unitree H1 on the HumanoidBench tasks, as LCM services.
+# Everything is built from Debian 12 packages; see scripts/setup for the list.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+include(cmake/Dependencies.cmake)
+include(cmake/ProjectTarget.cmake)
+include(cmake/LcmTypes.cmake)
+
+enable_testing()
+
+# Where the project's MJCF scenes live; compiled into the binaries as the default search path.
+set(HBMPC_ASSETS_DIR ${PROJECT_SOURCE_DIR}/assets)
+
+add_subdirectory(lcmtypes)
+add_subdirectory(random)
+add_subdirectory(model)
+add_subdirectory(plan)
+add_subdirectory(bus)
+add_subdirectory(tasks)
+add_subdirectory(sim_server)
+add_subdirectory(mpc_server)
+add_subdirectory(tools)
+add_subdirectory(bench)
+add_subdirectory(tests)

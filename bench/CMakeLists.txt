@@ -1,0 +1,6 @@
+# Benchmarks: JSON reports with ratios measured side by side in one run (never timed unit tests).
+add_executable(sim_bench sim_bench.cc)
+target_link_libraries(sim_bench PRIVATE hbmpc_model hbmpc_bus hbmpc_scenario_support
+                                        nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
+add_dependencies(sim_bench sim_server scripted_planner)
+hbmpc_strict(sim_bench)

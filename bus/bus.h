@@ -1,0 +1,98 @@
+#pragma once
+// One process's connection to an LCM bus: typed subscriptions that check every message on the wire
+// before decoding it (a hostile or corrupt message is counted and dropped, never trusted), per-
+// channel sequence numbers on publish, and counters for what was received and rejected.
+//
+// LCM allows only one thread to call handle(); a Bus is used from one thread.
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "bus/counters.h"
+#include "bus/rate_limited_log.h"
+#include "lcmtypes/wire_check.h"
+
+namespace hbmpc::bus {
+
+class Bus {
+ public:
+  // Throws std::runtime_error if the bus cannot be opened, saying what to check.
+  explicit Bus(const std::string& url);
+
+  const std::string& url() const { return url_; }
+
+  // Calls handler for every message on channel that passes the wire check. Counters:
+  // "<counter>_received" for each one handed on and "<counter>_undecodable" for each dropped.
+  // queue_capacity bounds how many undelivered messages LCM keeps for this subscription (older ones
+  // beyond it are dropped by LCM).
+  template <class T>
+  void Subscribe(const std::string& channel, const std::string& counter,
+                 std::function<void(const T&)> handler, int queue_capacity = 100);
+
+  // Sets msg->seq to this channel's next sequence number and publishes.
+  template <class T>
+  void Publish(const std::string& channel, T* msg);
+
+  // Publishes msg again with its seq unchanged (a repeat, not a new message).
+  template <class T>
+  void Resend(const std::string& channel, const T& msg) {
+    if (lcm_.publish(channel, &msg) != 0) counters_.Increment("publish_failed");
+  }
+
+  // Waits up to timeout_s for a message, then handles every message already waiting. Returns the
+  // number handled (0 on timeout).
+  int HandleFor(double timeout_s);
+  // Handles every message already waiting, without blocking.
+  int HandlePending() { return HandleFor(0.0); }
+
+  Counters& counters() { return counters_; }
+  const Counters& counters() const { return counters_; }
+
+ private:
+  struct RawHandler {
+    std::function<void(const lcm::ReceiveBuffer*)> fn;
+    void OnMessage(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) { fn(rbuf); }
+  };
+  bool WaitReadable(double timeout_s);
+
+  std::string url_;
+  lcm::LCM lcm_;
+  Counters counters_;
+  RateLimitedLog log_;
+  std::vector<std::unique_ptr<RawHandler>> handlers_;
+  std::unordered_map<std::string, int64_t> next_seq_;
+};
+
+template <class T>
+void Bus::Subscribe(const std::string& channel, const std::string& counter,
+                    std::function<void(const T&)> handler, int queue_capacity) {
+  auto raw = std::make_unique<RawHandler>();
+  raw->fn = [this, channel, counter, handler = std::move(handler)](const lcm::ReceiveBuffer* rbuf) {
+    lcmtypes::WireCheck why;
+    std::optional<T> msg = lcmtypes::DecodeChecked<T>(rbuf->data, static_cast<int>(rbuf->data_size), &why);
+    if (!msg) {
+      counters_.Increment(counter + "_undecodable");
+      log_.Warn(channel, "dropped an undecodable message on " + channel + ": " + why.reason + " (" +
+                             why.detail + ")");
+      return;
+    }
+    counters_.Increment(counter + "_received");
+    handler(*msg);
+  };
+  lcm::Subscription* sub = lcm_.subscribe(channel, &RawHandler::OnMessage, raw.get());
+  sub->setQueueCapacity(queue_capacity);
+  handlers_.push_back(std::move(raw));
+}
+
+template <class T>
+void Bus::Publish(const std::string& channel, T* msg) {
+  msg->seq = next_seq_[channel]++;
+  if (lcm_.publish(channel, msg) != 0) counters_.Increment("publish_failed");
+}
+
+}  // namespace hbmpc::bus

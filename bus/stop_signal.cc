@@ -1,0 +1,24 @@
+#include "bus/stop_signal.h"
+
+#include <csignal>
+
+namespace hbmpc::bus {
+namespace {
+
+volatile std::sig_atomic_t stop_requested = 0;
+
+extern "C" void OnStopSignal(int /*signal*/) { stop_requested = 1; }
+
+}  // namespace
+
+void InstallStopSignals() {
+  struct sigaction action = {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+bool StopRequested() { return stop_requested != 0; }
+
+}  // namespace hbmpc::bus

@@ -1,0 +1,85 @@
+// sim_server: MuJoCo physics on an LCM bus. Steps the scene at its timestep, applies the latest
+// accepted plan at every physics step, publishes states and heartbeats; driven by episode commands.
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "bus/bus.h"
+#include "bus/channels.h"
+#include "bus/stop_signal.h"
+#include "model/model.h"
+#include "sim_server/server.h"
+#include "sim_server/simulation.h"
+#include "sim_server/summary_json.h"
+
+int main(int argc, char** argv) {
+  using namespace hbmpc;
+  CLI::App app{"sim_server: MuJoCo physics for hbmpc on an LCM bus"};
+  std::string scene = "stand";
+  std::string clock = "lockstep";
+  std::string lcm_url;
+  bus::Channels channels;
+  sim::ServerConfig config;
+  bool autostart = false;
+  sim::ResetRequest reset;
+  int64_t seed = 0;
+  std::string summary_path;
+  app.add_option("--scene", scene, "scene name (stand, walk, push) or path to an MJCF file")
+      ->capture_default_str();
+  app.add_option("--clock", clock, "lockstep | realtime | free")->capture_default_str();
+  app.add_option("--plan-every", config.plan_every,
+                 "lockstep: physics steps between planning boundaries")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--publish-every", config.publish_every, "physics steps between published states")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--realtime-rate", config.realtime_rate, "realtime: sim seconds per wall second")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--heartbeat-period", config.heartbeat_period_s, "seconds between heartbeats")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--plan-timeout", config.plan_timeout_s,
+                 "lockstep: seconds to wait for a plan before stepping on the fallback (0: forever)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--autostart", autostart, "reset (keyframe, --seed, --reset-noise) and start at once");
+  app.add_option("--keyframe", reset.keyframe, "autostart keyframe")->capture_default_str();
+  app.add_option("--seed", seed, "autostart reset-noise seed")->capture_default_str();
+  app.add_option("--reset-noise", reset.noise, "autostart half-width of the qpos noise")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--max-sim-seconds", config.max_sim_seconds,
+                 "exit after this much simulated time (0: run until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--summary-json", summary_path, "also write the exit summary to this file");
+  bus::AddBusFlags(&app, &lcm_url, &channels);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    config.clock = sim::ParseClock(clock);
+    if (autostart) {
+      reset.seed = static_cast<uint64_t>(seed);
+      config.autostart = reset;
+    }
+    sim::Simulation simulation(model::LoadModel(model::ResolveScene(scene)));
+    bus::Bus bus(lcm_url);
+    bus::InstallStopSignals();
+    sim::SimServer server(config, channels, &bus, &simulation);
+    spdlog::info("sim_server: scene '{}', clock {}, bus {}", scene, clock, lcm_url);
+    const int code = server.Run();
+    const std::string summary = sim::SummaryToJson(server.Summary()).dump();
+    std::cout << summary << std::endl;
+    if (!summary_path.empty()) std::ofstream(summary_path) << summary << "\n";
+    return code;
+  } catch (const std::exception& e) {
+    spdlog::error("sim_server: {}", e.what());
+    return 2;
+  }
+}

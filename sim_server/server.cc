@@ -1,0 +1,312 @@
+#include "sim_server/server.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "bus/clock.h"
+#include "bus/stop_signal.h"
+#include "hbmpc_msgs/heartbeat_t.hpp"
+#include "hbmpc_msgs/robot_state_t.hpp"
+
+namespace hbmpc::sim {
+namespace {
+
+constexpr size_t kLatencyRing = 4096;
+
+bool Finite(double x) { return std::isfinite(x); }
+
+}  // namespace
+
+Clock ParseClock(const std::string& name) {
+  if (name == "lockstep") return Clock::kLockstep;
+  if (name == "realtime") return Clock::kRealtime;
+  if (name == "free") return Clock::kFree;
+  throw std::invalid_argument("clock '" + name + "' is not one of lockstep, realtime, free");
+}
+
+const char* ClockName(Clock clock) {
+  switch (clock) {
+    case Clock::kLockstep:
+      return "lockstep";
+    case Clock::kRealtime:
+      return "realtime";
+    case Clock::kFree:
+      return "free";
+  }
+  return "?";
+}
+
+SimServer::SimServer(ServerConfig config, bus::Channels channels, bus::Bus* bus, Simulation* sim)
+    : config_(std::move(config)),
+      channels_(std::move(channels)),
+      bus_(bus),
+      sim_(sim),
+      heartbeat_(bus, channels_.heartbeat, "sim_server", config_.heartbeat_period_s,
+                 sim->fingerprint()),
+      published_at_(kLatencyRing, {-1, 0.0}) {
+  if (config_.plan_every < 1) throw std::invalid_argument("plan_every must be >= 1");
+  if (config_.publish_every < 1) throw std::invalid_argument("publish_every must be >= 1");
+  if (!(config_.realtime_rate > 0)) throw std::invalid_argument("realtime_rate must be > 0");
+  bus_->Subscribe<hbmpc_msgs::plan_t>(channels_.plan, "plan",
+                                      [this](const auto& msg) { OnPlan(msg); });
+  bus_->Subscribe<hbmpc_msgs::episode_command_t>(channels_.episode_command, "command",
+                                                 [this](const auto& msg) { OnCommand(msg); });
+}
+
+void SimServer::OnPlan(const hbmpc_msgs::plan_t& msg) {
+  PlanDecision decision;
+  // A plan claiming to answer a state not yet published would make every real plan look stale.
+  if (msg.answers_state_seq > last_state_seq_ || msg.answers_state_seq < 0) {
+    decision.reason = "unknown_state";
+    decision.detail = "plan answers state " + std::to_string(msg.answers_state_seq) +
+                      ", the newest state published is " + std::to_string(last_state_seq_);
+  } else {
+    decision = sim_->OfferPlan(msg);
+  }
+  if (!decision.accepted) {
+    bus_->counters().Increment("plan_rejected_" + decision.reason);
+    log_.Warn("plan_" + decision.reason, "rejected a plan (" + decision.reason + "): " + decision.detail);
+    return;
+  }
+  bus_->counters().Increment("plan_accepted");
+  if (msg.answers_state_seq == awaited_state_seq_) boundary_answered_ = true;
+}
+
+void SimServer::OnCommand(const hbmpc_msgs::episode_command_t& msg) {
+  auto reject = [&](const std::string& reason, const std::string& detail) {
+    bus_->counters().Increment("command_rejected_" + reason);
+    log_.Warn("command_" + reason, "rejected an episode command: " + detail);
+  };
+  switch (msg.command) {
+    case hbmpc_msgs::episode_command_t::RESET: {
+      if (!Finite(msg.reset_noise) || msg.reset_noise < 0 || msg.reset_noise > 1) {
+        return reject("bad_value", "reset_noise must be finite and in [0, 1], got " +
+                                       std::to_string(msg.reset_noise));
+      }
+      ResetRequest request{.episode_id = msg.episode_id,
+                           .keyframe = msg.keyframe.empty() ? "home" : msg.keyframe,
+                           .seed = static_cast<uint64_t>(msg.seed),
+                           .noise = msg.reset_noise};
+      if (sim_->has_target()) {
+        if (!std::all_of(msg.target, msg.target + 3, Finite)) {
+          return reject("bad_value", "target must be finite");
+        }
+        request.target = std::array<double, 3>{msg.target[0], msg.target[1], msg.target[2]};
+      }
+      try {
+        DoReset(request);
+      } catch (const std::exception& e) {
+        return reject("bad_value", e.what());
+      }
+      break;
+    }
+    case hbmpc_msgs::episode_command_t::START:
+      if (msg.episode_id != sim_->episode_id()) {
+        return reject("other_episode", "START for episode " + std::to_string(msg.episode_id) +
+                                           " but the sim was reset for " +
+                                           std::to_string(sim_->episode_id()));
+      }
+      if (!running_) run_started_s_ = bus::MonotonicSeconds();
+      running_ = true;
+      break;
+    case hbmpc_msgs::episode_command_t::STOP:
+      if (running_) summary_.wall_seconds += bus::MonotonicSeconds() - run_started_s_;
+      running_ = false;
+      break;
+    case hbmpc_msgs::episode_command_t::SET_TARGET:
+      if (!sim_->has_target()) return reject("no_target", "this scene has no target marker");
+      if (!std::all_of(msg.target, msg.target + 3, Finite)) {
+        return reject("bad_value", "target must be finite");
+      }
+      sim_->SetTarget({msg.target[0], msg.target[1], msg.target[2]});
+      break;
+    default:
+      return reject("unknown_command", "command " + std::to_string(msg.command) +
+                                           " is not RESET (1), START (2), STOP (3) or SET_TARGET (4)");
+  }
+  bus_->counters().Increment("command_accepted");
+  if (!running_) PublishState(false);
+}
+
+void SimServer::DoReset(const ResetRequest& request) {
+  if (running_) summary_.wall_seconds += bus::MonotonicSeconds() - run_started_s_;
+  sim_->Reset(request);
+  running_ = false;
+  awaited_state_seq_ = -1;
+  boundary_answered_ = false;
+  last_applied_plan_ = -1;
+  spdlog::info("reset: episode {}, keyframe '{}', seed {}, noise {}", request.episode_id,
+               request.keyframe, request.seed, request.noise);
+}
+
+const hbmpc_msgs::robot_state_t& SimServer::PublishState(bool awaiting_plan) {
+  hbmpc_msgs::robot_state_t& msg = last_state_;
+  sim_->FillState(&msg);
+  msg.awaiting_plan = awaiting_plan;
+  msg.publish_wall_utime = bus::WallMicros();
+  bus_->Publish(channels_.state, &msg);
+  last_state_seq_ = msg.seq;
+  published_at_[static_cast<size_t>(msg.seq) % kLatencyRing] = {msg.seq, bus::MonotonicSeconds()};
+  return msg;
+}
+
+void SimServer::StepOnce() {
+  if (!sim_->Step()) return;
+  ++summary_.physics_steps;
+  if (sim_->control_source() == ControlSource::kPlan) {
+    ++summary_.plan_steps;
+    if (sim_->applied_plan_seq() != last_applied_plan_) {
+      last_applied_plan_ = sim_->applied_plan_seq();
+      const auto& [seq, at] =
+          published_at_[static_cast<size_t>(sim_->plan_answers_state_seq()) % kLatencyRing];
+      if (seq == sim_->plan_answers_state_seq()) {
+        summary_.plan_latencies_ms.push_back(1e3 * (bus::MonotonicSeconds() - at));
+      }
+    }
+  } else {
+    ++summary_.fallback_steps;
+    bus_->counters().Increment("fallback_steps");
+  }
+  bus_->counters().Increment("physics_steps");
+  if (sim_->diverged()) {
+    spdlog::error("simulation diverged: {}", sim_->divergence_reason());
+    bus_->counters().Increment("diverged");
+    PublishState(false);
+  }
+}
+
+void SimServer::Beat() {
+  using hbmpc_msgs::heartbeat_t;
+  if (sim_->diverged()) return heartbeat_.Tick(heartbeat_t::FAILED, sim_->divergence_reason());
+  if (!running_) return heartbeat_.Tick(heartbeat_t::READY, "waiting for START");
+  switch (sim_->control_source()) {
+    case ControlSource::kHoldNoPlan:
+      return heartbeat_.Tick(heartbeat_t::DEGRADED, "holding the last posture: no plan yet");
+    case ControlSource::kHoldPlanExpired:
+      return heartbeat_.Tick(heartbeat_t::DEGRADED, "holding the last posture: the plan ran out");
+    default:
+      return heartbeat_.Tick(heartbeat_t::RUNNING, std::string("clock ") + ClockName(config_.clock));
+  }
+}
+
+bool SimServer::Finished() const {
+  return config_.max_sim_seconds > 0 && sim_->time() >= config_.max_sim_seconds - 1e-9;
+}
+
+void SimServer::RunLockstep() {
+  double wait_started = 0;
+  double announced = 0;
+  while (!bus::StopRequested() && !Finished()) {
+    if (!running_ || sim_->diverged()) {
+      bus_->HandleFor(0.05);
+      Beat();
+      continue;
+    }
+    if (sim_->physics_step() % config_.plan_every == 0) {
+      if (awaited_state_seq_ < 0) {
+        PublishState(true);
+        awaited_state_seq_ = last_state_seq_;
+        boundary_answered_ = false;
+        wait_started = announced = bus::MonotonicSeconds();
+      }
+      if (!boundary_answered_) {
+        bus_->HandleFor(0.05);
+        Beat();
+        const double now = bus::MonotonicSeconds();
+        // A planner that started (or restarted) after the state went out still gets to answer it.
+        if (now - announced >= config_.heartbeat_period_s) {
+          bus_->Resend(channels_.state, last_state_);
+          bus_->counters().Increment("state_resent");
+          announced = now;
+        }
+        const double waited = now - wait_started;
+        if (config_.plan_timeout_s > 0 && waited > config_.plan_timeout_s) {
+          bus_->counters().Increment("lockstep_plan_timeouts");
+          log_.Warn("plan_timeout", "no plan answered state " + std::to_string(awaited_state_seq_) +
+                                        " within the plan timeout; stepping on the fallback");
+          boundary_answered_ = true;
+        }
+        if (!boundary_answered_ || !running_) continue;
+      }
+      summary_.lockstep_wait_seconds += bus::MonotonicSeconds() - wait_started;
+    } else {
+      bus_->HandlePending();
+      if (!running_) continue;
+    }
+    StepOnce();
+    awaited_state_seq_ = -1;
+    const int64_t step = sim_->physics_step();
+    if (step % config_.plan_every != 0 && step % config_.publish_every == 0) PublishState(false);
+    Beat();
+  }
+}
+
+void SimServer::RunPaced(bool realtime) {
+  const double dt = sim_->model()->opt.timestep / config_.realtime_rate;
+  double anchor_wall = 0;
+  int64_t anchor_step = 0;
+  bool anchored = false;
+  while (!bus::StopRequested() && !Finished()) {
+    if (!running_ || sim_->diverged()) {
+      anchored = false;
+      bus_->HandleFor(0.05);
+      Beat();
+      continue;
+    }
+    if (!anchored) {
+      anchor_wall = bus::MonotonicSeconds();
+      anchor_step = sim_->physics_step();
+      anchored = true;
+    }
+    if (realtime) {
+      const double due =
+          anchor_wall + static_cast<double>(sim_->physics_step() - anchor_step + 1) * dt;
+      const double wait = due - bus::MonotonicSeconds();
+      if (wait > 0) {
+        bus_->HandleFor(wait);
+        continue;  // re-check: a message may have arrived before the step was due
+      }
+    }
+    bus_->HandlePending();
+    if (!running_) continue;
+    StepOnce();
+    if (sim_->physics_step() % config_.publish_every == 0) PublishState(false);
+    Beat();
+  }
+}
+
+int SimServer::Run() {
+  if (config_.autostart) {
+    DoReset(*config_.autostart);
+    running_ = true;
+    run_started_s_ = bus::MonotonicSeconds();
+  }
+  PublishState(false);
+  Beat();
+  if (config_.clock == Clock::kLockstep) {
+    RunLockstep();
+  } else {
+    RunPaced(config_.clock == Clock::kRealtime);
+  }
+  if (running_) summary_.wall_seconds += bus::MonotonicSeconds() - run_started_s_;
+  running_ = false;
+  heartbeat_.Publish(hbmpc_msgs::heartbeat_t::STOPPING, "exiting");
+  return 0;
+}
+
+ServerSummary SimServer::Summary() const {
+  ServerSummary s = summary_;
+  s.sim_seconds = sim_->time();
+  if (s.wall_seconds > 0) {
+    s.realtime_factor = s.sim_seconds / s.wall_seconds;
+    s.steps_per_second = static_cast<double>(s.physics_steps) / s.wall_seconds;
+  }
+  s.diverged = sim_->diverged();
+  s.divergence_reason = sim_->divergence_reason();
+  return s;
+}
+
+}  // namespace hbmpc::sim

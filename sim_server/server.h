@@ -1,0 +1,96 @@
+#pragma once
+// sim_server's loop on the bus: episode commands in, plans in, states and heartbeats out, under one
+// of three clocks.
+//   lockstep — every plan_every physics steps publish the state (awaiting_plan) and wait for the
+//              plan that answers it: deterministic, as fast as the planner allows;
+//   realtime — paced to the wall clock; plans are adopted whenever they arrive;
+//   free     — as fast as possible, adopting plans whenever they arrive (benchmarks).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bus/bus.h"
+#include "bus/channels.h"
+#include "bus/heartbeat.h"
+#include "hbmpc_msgs/episode_command_t.hpp"
+#include "hbmpc_msgs/plan_t.hpp"
+#include "hbmpc_msgs/robot_state_t.hpp"
+#include "sim_server/simulation.h"
+
+namespace hbmpc::sim {
+
+enum class Clock { kLockstep, kRealtime, kFree };
+// "lockstep" | "realtime" | "free"; throws std::invalid_argument naming the allowed values.
+Clock ParseClock(const std::string& name);
+const char* ClockName(Clock clock);
+
+struct ServerConfig {
+  Clock clock = Clock::kLockstep;
+  int plan_every = 10;        // lockstep: physics steps between planning boundaries
+  int publish_every = 1;      // physics steps between published states (boundaries always publish)
+  double realtime_rate = 1.0; // realtime: sim seconds per wall second
+  double heartbeat_period_s = 0.5;
+  double plan_timeout_s = 0;  // lockstep: step on the fallback after this long (0: wait forever)
+  std::optional<ResetRequest> autostart;  // reset and start without an episode command
+  double max_sim_seconds = 0;             // exit after this much sim time (0: run until stopped)
+};
+
+// What the run did, printed as JSON when sim_server exits.
+struct ServerSummary {
+  int64_t physics_steps = 0;
+  double sim_seconds = 0;
+  double wall_seconds = 0;  // while running (between START and the end)
+  double realtime_factor = 0;
+  double steps_per_second = 0;
+  double lockstep_wait_seconds = 0;
+  int64_t plan_steps = 0;
+  int64_t fallback_steps = 0;
+  std::vector<double> plan_latencies_ms;  // state published → first step under the answering plan
+  bool diverged = false;
+  std::string divergence_reason;
+};
+
+class SimServer {
+ public:
+  SimServer(ServerConfig config, bus::Channels channels, bus::Bus* bus, Simulation* sim);
+
+  // Runs until SIGINT/SIGTERM or max_sim_seconds. Returns the process exit code.
+  int Run();
+  ServerSummary Summary() const;
+
+ private:
+  void OnPlan(const hbmpc_msgs::plan_t& msg);
+  void OnCommand(const hbmpc_msgs::episode_command_t& msg);
+  void DoReset(const ResetRequest& request);
+  void StepOnce();
+  void RunLockstep();
+  void RunPaced(bool realtime);
+  // Publishes the current state; returns the message sent.
+  const hbmpc_msgs::robot_state_t& PublishState(bool awaiting_plan);
+  void Beat();
+  bool Finished() const;
+
+  ServerConfig config_;
+  bus::Channels channels_;
+  bus::Bus* bus_;
+  Simulation* sim_;
+  bus::Heartbeat heartbeat_;
+  bus::RateLimitedLog log_;
+
+  bool running_ = false;
+  // Lockstep boundary bookkeeping.
+  int64_t awaited_state_seq_ = -1;
+  hbmpc_msgs::robot_state_t last_state_{};
+  bool boundary_answered_ = false;
+  // Latency: wall time each state was published, by state seq (ring of recent ones).
+  std::vector<std::pair<int64_t, double>> published_at_;
+  int64_t last_applied_plan_ = -1;
+
+  int64_t last_state_seq_ = -1;
+  double run_started_s_ = 0;
+  ServerSummary summary_;
+};
+
+}  // namespace hbmpc::sim

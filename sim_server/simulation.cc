@@ -1,0 +1,169 @@
+#include "sim_server/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "model/fingerprint.h"
+#include "model/reset.h"
+
+namespace hbmpc::sim {
+namespace {
+
+bool AllFinite(const double* x, int n) {
+  return std::all_of(x, x + n, [](double v) { return std::isfinite(v); });
+}
+
+}  // namespace
+
+Simulation::Simulation(model::ModelPtr model)
+    : model_(std::move(model)),
+      data_(model::MakeData(model_.get())),
+      fingerprint_(model::InterfaceFingerprint(model_.get())),
+      evaluator_(model_.get()) {
+  mj_forward(model_.get(), data_.get());
+  HoldCurrentPosture();
+}
+
+void Simulation::Reset(const ResetRequest& request) {
+  if (request.target && !has_target()) {
+    throw std::runtime_error("this scene has no target marker (mocap body); drop the target");
+  }
+  model::ResetToKeyframe(model_.get(), data_.get(), request.keyframe, request.seed, request.noise);
+  if (request.target) SetTarget(*request.target);
+  episode_id_ = request.episode_id;
+  physics_step_ = 0;
+  has_plan_ = false;
+  applied_plan_seq_ = plan_seq_ = plan_answers_seq_ = -1;
+  control_source_ = ControlSource::kIdle;
+  diverged_ = false;
+  divergence_reason_.clear();
+  HoldCurrentPosture();
+}
+
+void Simulation::SetTarget(const std::array<double, 3>& position) {
+  if (!has_target()) throw std::runtime_error("this scene has no target marker (mocap body)");
+  std::copy(position.begin(), position.end(), data_->mocap_pos);
+  // The marker's pose enters the sensors (e.g. a target-relative residual) only through mj_forward.
+  mj_forward(model_.get(), data_.get());
+}
+
+// Position servos hold a posture when their targets equal the joint angles; after a reset that is
+// the reset posture, afterwards the fallback simply keeps the last controls.
+void Simulation::HoldCurrentPosture() {
+  const mjModel* m = model_.get();
+  for (int i = 0; i < m->nu; ++i) {
+    double target = 0;
+    if (m->actuator_trntype[i] == mjTRN_JOINT) {
+      const int joint = m->actuator_trnid[2 * i];
+      target = data_->qpos[m->jnt_qposadr[joint]];
+    }
+    if (m->actuator_ctrllimited[i]) {
+      target = std::clamp(target, m->actuator_ctrlrange[2 * i], m->actuator_ctrlrange[2 * i + 1]);
+    }
+    data_->ctrl[i] = target;
+  }
+}
+
+PlanDecision Simulation::OfferPlan(const hbmpc_msgs::plan_t& msg) {
+  PlanDecision decision;
+  if (msg.episode_id != episode_id_) {
+    decision.reason = "other_episode";
+    decision.detail = "plan is for episode " + std::to_string(msg.episode_id) + ", the sim runs " +
+                      std::to_string(episode_id_);
+    return decision;
+  }
+  plan::Plan candidate;
+  const plan::PlanCheck check = plan::FromMessage(msg, model_.get(), fingerprint_, &candidate);
+  if (!check.ok()) {
+    decision.reason = plan::RejectionName(check.rejection);
+    decision.detail = check.detail;
+    return decision;
+  }
+  const bool older = msg.answers_state_seq < plan_answers_seq_;
+  const bool not_newer = msg.answers_state_seq == plan_answers_seq_ && msg.seq <= plan_seq_;
+  if (has_plan_ && (older || not_newer)) {
+    decision.reason = older ? "stale" : "duplicate";
+    decision.detail = "plan " + std::to_string(msg.seq) + " answers state " +
+                      std::to_string(msg.answers_state_seq) + "; plan " +
+                      std::to_string(plan_seq_) + " answering state " +
+                      std::to_string(plan_answers_seq_) + " is applied";
+    return decision;
+  }
+  plan_ = std::move(candidate);
+  has_plan_ = true;
+  plan_seq_ = msg.seq;
+  plan_answers_seq_ = msg.answers_state_seq;
+  decision.accepted = true;
+  return decision;
+}
+
+bool Simulation::Step() {
+  if (diverged_) return false;
+  mjData* d = data_.get();
+  if (!has_plan_) {
+    control_source_ = ControlSource::kHoldNoPlan;
+  } else if (evaluator_.Evaluate(plan_, d->time, d->qpos, d->qvel, d->act, d->ctrl)) {
+    control_source_ = ControlSource::kPlan;
+    applied_plan_seq_ = plan_seq_;
+  } else {
+    control_source_ = ControlSource::kHoldPlanExpired;
+  }
+  mj_step(model_.get(), d);
+  ++physics_step_;
+  CheckDivergence();
+  return true;
+}
+
+// MuJoCo resets the state itself on a bad acceleration (mjWARN_BADQACC) and carries on; a warning
+// or a non-finite state means the episode can no longer be trusted, so it is reported, not hidden.
+void Simulation::CheckDivergence() {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  for (int w = 0; w < mjNWARNING; ++w) {
+    if (w == mjWARN_CONTACTFULL || w == mjWARN_CNSTRFULL) continue;  // capacity, not physics
+    if (d->warning[w].number > 0) {
+      diverged_ = true;
+      divergence_reason_ = "MuJoCo warning " + std::to_string(w) + " at physics step " +
+                           std::to_string(physics_step_) + " (index " +
+                           std::to_string(d->warning[w].lastinfo) + ")";
+      return;
+    }
+  }
+  if (!AllFinite(d->qpos, m->nq) || !AllFinite(d->qvel, m->nv) || !AllFinite(d->act, m->na)) {
+    diverged_ = true;
+    divergence_reason_ = "non-finite state at physics step " + std::to_string(physics_step_);
+  }
+}
+
+void Simulation::FillState(hbmpc_msgs::robot_state_t* msg) const {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  msg->utime = std::llround(d->time * 1e6);
+  msg->model_fingerprint = fingerprint_;
+  msg->episode_id = episode_id_;
+  msg->physics_step = physics_step_;
+  msg->time = d->time;
+  msg->control_source = static_cast<int8_t>(control_source_);
+  msg->applied_plan_seq = control_source_ == ControlSource::kPlan ? applied_plan_seq_ : -1;
+  msg->diverged = diverged_;
+  msg->nq = m->nq;
+  msg->qpos.assign(d->qpos, d->qpos + m->nq);
+  msg->nv = m->nv;
+  msg->qvel.assign(d->qvel, d->qvel + m->nv);
+  msg->na = m->na;
+  msg->act.assign(d->act, d->act + m->na);
+  msg->nu = m->nu;
+  msg->ctrl.assign(d->ctrl, d->ctrl + m->nu);
+  msg->nmocap = m->nmocap;
+  msg->mocap_pos.resize(m->nmocap);
+  msg->mocap_quat.resize(m->nmocap);
+  for (int i = 0; i < m->nmocap; ++i) {
+    msg->mocap_pos[i].assign(d->mocap_pos + 3 * i, d->mocap_pos + 3 * i + 3);
+    msg->mocap_quat[i].assign(d->mocap_quat + 4 * i, d->mocap_quat + 4 * i + 4);
+  }
+  msg->nsensordata = m->nsensordata;
+  msg->sensordata.assign(d->sensordata, d->sensordata + m->nsensordata);
+}
+
+}  // namespace hbmpc::sim

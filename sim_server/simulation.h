@@ -1,0 +1,94 @@
+#pragma once
+// The physics of sim_server without any transport: MuJoCo stepping under the latest accepted plan,
+// episode resets, the target marker, and divergence detection. sim_server's LCM loop drives it; unit
+// tests drive it directly.
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "hbmpc_msgs/plan_t.hpp"
+#include "hbmpc_msgs/robot_state_t.hpp"
+#include "model/model.h"
+#include "plan/evaluator.h"
+#include "plan/plan.h"
+#include "plan/plan_message.h"
+
+namespace hbmpc::sim {
+
+// Matches robot_state_t's CONTROL_* constants.
+enum class ControlSource : int8_t { kIdle = 0, kPlan = 1, kHoldNoPlan = 2, kHoldPlanExpired = 3 };
+
+struct ResetRequest {
+  int64_t episode_id = 0;
+  std::string keyframe = "home";
+  uint64_t seed = 0;
+  double noise = 0.01;  // half-width of the uniform qpos noise
+  std::optional<std::array<double, 3>> target;  // mocap marker position, if the scene has one
+};
+
+// Why an offered plan was not adopted: a PlanRejection from validation, or one of these.
+struct PlanDecision {
+  bool accepted = false;
+  std::string reason;  // stable counter suffix, e.g. "wrong_model", "stale", "other_episode"
+  std::string detail;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(model::ModelPtr model);
+
+  const mjModel* model() const { return model_.get(); }
+  const mjData* data() const { return data_.get(); }
+  int64_t fingerprint() const { return fingerprint_; }
+
+  // Resets to the keyframe with seeded noise. Holds the reset posture until a plan arrives.
+  // Throws std::runtime_error for an unknown keyframe or a target on a scene without a marker.
+  void Reset(const ResetRequest& request);
+  void SetTarget(const std::array<double, 3>& position);
+  bool has_target() const { return model_->nmocap > 0; }
+
+  // Validates a received plan and adopts it unless it belongs to another episode, or answers an
+  // older state than the current plan, or is a duplicate of it.
+  PlanDecision OfferPlan(const hbmpc_msgs::plan_t& msg);
+
+  // One physics step: controls from the plan (or the fallback hold), then mj_step. Returns false,
+  // without stepping, once the simulation has diverged.
+  bool Step();
+
+  void FillState(hbmpc_msgs::robot_state_t* msg) const;
+
+  int64_t episode_id() const { return episode_id_; }
+  int64_t physics_step() const { return physics_step_; }
+  double time() const { return data_->time; }
+  ControlSource control_source() const { return control_source_; }
+  int64_t applied_plan_seq() const { return applied_plan_seq_; }
+  int64_t plan_answers_state_seq() const { return plan_answers_seq_; }
+  bool has_plan() const { return has_plan_; }
+  bool diverged() const { return diverged_; }
+  const std::string& divergence_reason() const { return divergence_reason_; }
+
+ private:
+  void HoldCurrentPosture();
+  void CheckDivergence();
+
+  model::ModelPtr model_;
+  model::DataPtr data_;
+  int64_t fingerprint_;
+  plan::PlanEvaluator evaluator_;
+  plan::Plan plan_;
+  bool has_plan_ = false;
+  int64_t applied_plan_seq_ = -1;
+  int64_t plan_seq_ = -1;
+  int64_t plan_answers_seq_ = -1;
+  int64_t episode_id_ = 0;
+  int64_t physics_step_ = 0;
+  ControlSource control_source_ = ControlSource::kIdle;
+  bool diverged_ = false;
+  std::string divergence_reason_;
+};
+
+}  // namespace hbmpc::sim

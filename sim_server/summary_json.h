@@ -1,0 +1,12 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "sim_server/server.h"
+
+namespace hbmpc::sim {
+
+// The summary sim_server prints at exit. Latencies are reduced to median / p95 / max (ms).
+nlohmann::json SummaryToJson(const ServerSummary& summary);
+
+}  // namespace hbmpc::sim

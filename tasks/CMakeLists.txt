@@ -1,0 +1,5 @@
+# hbmpc_tasks: shared domain code (rewards, norms, costs).
+add_library(hbmpc_tasks norms.cc tolerance.cc)
+target_include_directories(hbmpc_tasks PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hbmpc_tasks PUBLIC Eigen3::Eigen)
+hbmpc_strict(hbmpc_tasks)

@@ -1,0 +1,71 @@
+#include "tests/scenario_support/process.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace hbmpc::scenario {
+
+std::string BinPath(const std::string& name) { return std::string(HBMPC_BIN_DIR) + "/" + name; }
+
+Process::Process(std::vector<std::string> argv, const std::string& log_path) {
+  std::vector<char*> args;
+  for (auto& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (!log_path.empty()) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  }
+  const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start " + argv[0]);
+}
+
+Process::~Process() {
+  if (pid_ > 0 && !status_) {
+    kill(pid_, SIGKILL);
+    Wait(5.0);
+  }
+}
+
+bool Process::Running() { return !status_ && !Wait(0.0); }
+
+void Process::Signal(int signal) {
+  if (!status_) kill(pid_, signal);
+}
+
+std::optional<int> Process::Wait(double timeout_s) {
+  if (status_) return status_;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (true) {
+    int status = 0;
+    const pid_t r = waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      return status_;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+int Process::Stop(double timeout_s) {
+  Signal(SIGTERM);
+  if (auto s = Wait(timeout_s)) return *s;
+  Signal(SIGKILL);
+  return Wait(5.0).value_or(-1);
+}
+
+}  // namespace hbmpc::scenario
