@@ -1,1 +1,3 @@
 add_subdirectory(ilqg)
+add_subdirectory(rollout)
+add_subdirectory(sampling)

@@ -3,3 +3,6 @@ add_library(hbmpc_tasks norms.cc tolerance.cc)
 target_include_directories(hbmpc_tasks PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hbmpc_tasks PUBLIC Eigen3::Eigen)
 hbmpc_strict(hbmpc_tasks)
+
+add_subdirectory(humanoidbench)
+add_subdirectory(costs)

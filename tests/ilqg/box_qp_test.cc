@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "random/rng.h"
-#include "tests/tasks/allocation_counter.h"
+#include "tests/support/allocation_counter.h"
 
 namespace hbmpc::ilqg {
 namespace {

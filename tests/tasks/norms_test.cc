@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "random/rng.h"
-#include "tests/tasks/allocation_counter.h"
+#include "tests/support/allocation_counter.h"
 
 namespace hbmpc::tasks {
 namespace {

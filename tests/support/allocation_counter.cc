@@ -1,4 +1,4 @@
-#include "tests/tasks/allocation_counter.h"
+#include "tests/support/allocation_counter.h"
 
 #include <atomic>
 #include <cstddef>
