@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "bus/clock.h"
+#include "bus/logging.h"
 #include "model/model.h"
 #include "model/reset.h"
 #include "tests/scenario_support/process.h"
@@ -88,6 +89,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "write the JSON report here too");
   app.add_option("--tmp", tmp, "folder for logs")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  bus::LogToStderr("sim_bench");
 
   try {
     model::ModelPtr m = model::LoadModel(model::ResolveScene(scene));

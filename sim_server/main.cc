@@ -10,8 +10,10 @@
 
 #include "bus/bus.h"
 #include "bus/channels.h"
+#include "bus/logging.h"
 #include "bus/stop_signal.h"
 #include "model/model.h"
+#include "model/mujoco_log.h"
 #include "sim_server/server.h"
 #include "sim_server/simulation.h"
 #include "sim_server/summary_json.h"
@@ -61,6 +63,8 @@ int main(int argc, char** argv) {
   app.add_option("--summary-json", summary_path, "also write the exit summary to this file");
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
+  bus::LogToStderr("sim_server");
+  model::RouteMuJoCoMessagesToLog();
 
   try {
     config.clock = sim::ParseClock(clock);

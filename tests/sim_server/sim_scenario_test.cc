@@ -87,8 +87,11 @@ class System {
 
   int64_t LastEpisode() const { return states_.empty() ? -1 : states_.back().state.episode_id; }
 
-  int64_t SimCounter(const std::string& name) {
-    const auto& h = heartbeats_.at("sim_server");
+  int64_t SimCounter(const std::string& name) { return Counter("sim_server", name); }
+  int64_t PlannerCounter(const std::string& name) { return Counter("scripted_planner", name); }
+
+  int64_t Counter(const std::string& process, const std::string& name) {
+    const auto& h = heartbeats_.at(process);
     for (int i = 0; i < h.num_counters; ++i) {
       if (h.counter_names[i] == name) return h.counter_values[i];
     }
@@ -112,6 +115,7 @@ class System {
   bus::Bus& bus() { return bus_; }
   std::vector<Received>& states() { return states_; }
   Process& sim() { return *sim_; }
+  Process& planner() { return *planner_; }
 
  private:
   std::string url_;
@@ -264,6 +268,12 @@ TEST(SimServerScenario, MalformedMessagesOnEveryChannelAreCountedAndSurvived) {
   EXPECT_EQ(system.SimCounter("plan_rejected_wrong_size"), kEach);
   EXPECT_EQ(system.SimCounter("command_rejected_unknown_command"), kEach);
   EXPECT_GT(system.SimCounter("plan_accepted"), accepted_before + 10);
+  // The planner heard the junk on the state channel too, and survived it.
+  EXPECT_TRUE(system.planner().Running());
+  EXPECT_EQ(system.PlannerCounter("state_undecodable"), kRandom);
+  // And so did this test's own subscriptions (state and heartbeat channels).
+  EXPECT_EQ(lcm_bus.counters().Get("state_undecodable"), kRandom);
+  EXPECT_EQ(lcm_bus.counters().Get("heartbeat_undecodable"), kRandom);
   EXPECT_EQ(system.StopAll(), 0);
 }
 

@@ -1,0 +1,190 @@
+// The physics core of sim_server, without a bus: resets, plan adoption, fallbacks, divergence.
+
+#include "sim_server/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "model/model.h"
+#include "plan/plan_message.h"
+
+namespace hbmpc::sim {
+namespace {
+
+using hbmpc_msgs::plan_t;
+
+Simulation MakeSim(const std::string& scene = "stand") {
+  return Simulation(model::LoadModel(model::ResolveScene(scene)));
+}
+
+// A zero-order plan holding `action` on [t0, t0 + duration].
+plan_t HoldPlan(const Simulation& sim, const std::vector<double>& action, double t0,
+                double duration, int64_t seq, int64_t answers) {
+  plan::Plan p;
+  p.interpolation = plan::Interpolation::kZero;
+  p.nu = sim.model()->nu;
+  p.times = {t0, t0 + duration};
+  p.actions = action;
+  p.actions.insert(p.actions.end(), action.begin(), action.end());
+  plan_t msg{};
+  plan::ToMessage(p, &msg);
+  msg.seq = seq;
+  msg.answers_state_seq = answers;
+  msg.model_fingerprint = sim.fingerprint();
+  msg.episode_id = sim.episode_id();
+  msg.planner = "test";
+  return msg;
+}
+
+std::vector<double> KeyPosture(const mjModel* m) {
+  std::vector<double> posture(m->nu);
+  for (int i = 0; i < m->nu; ++i) posture[i] = m->key_qpos[m->jnt_qposadr[m->actuator_trnid[2 * i]]];
+  return posture;
+}
+
+TEST(Simulation, ResetIsSeededAndWithinTheNoise) {
+  Simulation a = MakeSim(), b = MakeSim(), c = MakeSim();
+  a.Reset({.episode_id = 1, .seed = 11, .noise = 0.01});
+  b.Reset({.episode_id = 1, .seed = 11, .noise = 0.01});
+  c.Reset({.episode_id = 1, .seed = 12, .noise = 0.01});
+  const mjModel* m = a.model();
+  EXPECT_EQ(std::memcmp(a.data()->qpos, b.data()->qpos, sizeof(double) * m->nq), 0);
+  EXPECT_NE(std::memcmp(a.data()->qpos, c.data()->qpos, sizeof(double) * m->nq), 0);
+  double largest = 0;
+  for (int i = 0; i < m->nq; ++i) {
+    const double offset = a.data()->qpos[i] - m->key_qpos[i];
+    EXPECT_LE(std::abs(offset), 0.01) << "qpos[" << i << "]";
+    largest = std::max(largest, std::abs(offset));
+  }
+  EXPECT_GT(largest, 0.005);  // 26 draws of U(-0.01, 0.01): the noise is really there
+  for (int i = 0; i < m->nv; ++i) EXPECT_EQ(a.data()->qvel[i], 0.0);
+  EXPECT_EQ(a.physics_step(), 0);
+  EXPECT_EQ(a.control_source(), ControlSource::kIdle);
+}
+
+TEST(Simulation, HoldsTheResetPostureUntilAPlanArrives) {
+  Simulation sim = MakeSim();
+  sim.Reset({.episode_id = 1, .seed = 3, .noise = 0.01});
+  const mjModel* m = sim.model();
+  std::vector<double> joint_angles(m->nu);
+  for (int i = 0; i < m->nu; ++i) {
+    joint_angles[i] = sim.data()->qpos[m->jnt_qposadr[m->actuator_trnid[2 * i]]];
+  }
+  ASSERT_TRUE(sim.Step());
+  EXPECT_EQ(sim.control_source(), ControlSource::kHoldNoPlan);
+  for (int i = 0; i < m->nu; ++i) EXPECT_DOUBLE_EQ(sim.data()->ctrl[i], joint_angles[i]);
+  EXPECT_EQ(sim.physics_step(), 1);
+}
+
+TEST(Simulation, AppliesAPlanThenHoldsItsLastControlsWhenItRunsOut) {
+  Simulation sim = MakeSim();
+  sim.Reset({.episode_id = 4, .seed = 3, .noise = 0.01});
+  std::vector<double> action = KeyPosture(sim.model());
+  action[0] = 0.2;  // left hip yaw: distinguishable from the reset posture
+  const PlanDecision decision = sim.OfferPlan(HoldPlan(sim, action, 0.0, 0.01, 0, 0));
+  ASSERT_TRUE(decision.accepted) << decision.reason << ": " << decision.detail;
+  for (int k = 0; k < 5; ++k) {  // t = 0 .. 0.008: inside the plan
+    ASSERT_TRUE(sim.Step());
+    EXPECT_EQ(sim.control_source(), ControlSource::kPlan);
+    EXPECT_EQ(sim.applied_plan_seq(), 0);
+  }
+  EXPECT_EQ(sim.data()->ctrl[0], 0.2);
+  ASSERT_TRUE(sim.Step());  // t = 0.010: the last knot, still valid
+  EXPECT_EQ(sim.control_source(), ControlSource::kPlan);
+  ASSERT_TRUE(sim.Step());  // t = 0.012: past it
+  EXPECT_EQ(sim.control_source(), ControlSource::kHoldPlanExpired);
+  EXPECT_EQ(sim.data()->ctrl[0], 0.2);
+}
+
+TEST(Simulation, RejectsStaleDuplicateForeignAndInvalidPlans) {
+  Simulation sim = MakeSim();
+  sim.Reset({.episode_id = 2, .seed = 1, .noise = 0.0});
+  const std::vector<double> action = KeyPosture(sim.model());
+  ASSERT_TRUE(sim.OfferPlan(HoldPlan(sim, action, 0, 1, /*seq=*/5, /*answers=*/10)).accepted);
+
+  EXPECT_EQ(sim.OfferPlan(HoldPlan(sim, action, 0, 1, 6, 9)).reason, "stale");
+  EXPECT_EQ(sim.OfferPlan(HoldPlan(sim, action, 0, 1, 5, 10)).reason, "duplicate");
+  EXPECT_TRUE(sim.OfferPlan(HoldPlan(sim, action, 0, 1, 6, 10)).accepted);  // newer, same state
+
+  plan_t foreign = HoldPlan(sim, action, 0, 1, 7, 11);
+  foreign.episode_id = 3;
+  EXPECT_EQ(sim.OfferPlan(foreign).reason, "other_episode");
+  plan_t wrong_model = HoldPlan(sim, action, 0, 1, 7, 11);
+  wrong_model.model_fingerprint ^= 1;
+  EXPECT_EQ(sim.OfferPlan(wrong_model).reason, "wrong_model");
+  plan_t nan_action = HoldPlan(sim, action, 0, 1, 7, 11);
+  nan_action.actions[0][2] = std::nan("");
+  EXPECT_EQ(sim.OfferPlan(nan_action).reason, "non_finite");
+  EXPECT_EQ(sim.applied_plan_seq(), -1);  // nothing stepped yet
+  EXPECT_EQ(sim.plan_answers_state_seq(), 10);
+}
+
+TEST(Simulation, ReportsADivergedStateAndStopsStepping) {
+  Simulation sim = MakeSim();
+  sim.Reset({.episode_id = 1, .seed = 1, .noise = 0.0});
+  ASSERT_TRUE(sim.Step());
+  EXPECT_FALSE(sim.diverged());
+  const_cast<mjData*>(sim.data())->qvel[7] = std::numeric_limits<double>::infinity();
+  sim.Step();
+  EXPECT_TRUE(sim.diverged());
+  EXPECT_FALSE(sim.divergence_reason().empty());
+  const int64_t step = sim.physics_step();
+  EXPECT_FALSE(sim.Step());
+  EXPECT_EQ(sim.physics_step(), step);
+  hbmpc_msgs::robot_state_t state{};
+  sim.FillState(&state);
+  EXPECT_TRUE(state.diverged);
+}
+
+TEST(Simulation, TargetMarkerOnlyWhereTheSceneHasOne) {
+  Simulation stand = MakeSim("stand");
+  EXPECT_FALSE(stand.has_target());
+  EXPECT_THROW(stand.SetTarget({0.8, 0.1, 1.0}), std::runtime_error);
+  Simulation push = MakeSim("push");
+  ASSERT_TRUE(push.has_target());
+  push.Reset({.episode_id = 1, .seed = 1, .noise = 0.01, .target = std::array{0.9, -0.3, 1.0}});
+  EXPECT_EQ(push.data()->mocap_pos[0], 0.9);
+  EXPECT_EQ(push.data()->mocap_pos[1], -0.3);
+  push.SetTarget({0.75, 0.4, 1.0});
+  EXPECT_EQ(push.data()->mocap_pos[1], 0.4);
+}
+
+TEST(Simulation, StateMessageCarriesTheStepsData) {
+  Simulation sim = MakeSim("push");
+  sim.Reset({.episode_id = 9, .seed = 2, .noise = 0.01});
+  for (int i = 0; i < 7; ++i) sim.Step();
+  hbmpc_msgs::robot_state_t s{};
+  sim.FillState(&s);
+  const mjModel* m = sim.model();
+  const mjData* d = sim.data();
+  EXPECT_EQ(s.episode_id, 9);
+  EXPECT_EQ(s.physics_step, 7);
+  EXPECT_EQ(s.utime, std::llround(d->time * 1e6));
+  EXPECT_EQ(s.utime, 14000);
+  EXPECT_EQ(s.model_fingerprint, sim.fingerprint());
+  ASSERT_EQ(s.nq, m->nq);
+  ASSERT_EQ(s.nsensordata, m->nsensordata);
+  ASSERT_EQ(s.nmocap, 1);
+  EXPECT_EQ(std::memcmp(s.qpos.data(), d->qpos, sizeof(double) * m->nq), 0);
+  EXPECT_EQ(std::memcmp(s.sensordata.data(), d->sensordata, sizeof(double) * m->nsensordata), 0);
+  EXPECT_EQ(s.control_source, int8_t{hbmpc_msgs::robot_state_t::CONTROL_HOLD_NO_PLAN});
+  EXPECT_EQ(s.applied_plan_seq, -1);
+}
+
+TEST(Simulation, TwoSimulationsUnderTheSamePlanStayBitIdentical) {
+  Simulation a = MakeSim(), b = MakeSim();
+  for (Simulation* sim : {&a, &b}) {
+    sim->Reset({.episode_id = 1, .seed = 5, .noise = 0.01});
+    std::vector<double> action = KeyPosture(sim->model());
+    action[11] = 0.5;  // left shoulder pitch
+    ASSERT_TRUE(sim->OfferPlan(HoldPlan(*sim, action, 0, 1, 0, 0)).accepted);
+    for (int i = 0; i < 300; ++i) sim->Step();
+  }
+  EXPECT_EQ(std::memcmp(a.data()->qpos, b.data()->qpos, sizeof(double) * a.model()->nq), 0);
+  EXPECT_EQ(std::memcmp(a.data()->qvel, b.data()->qvel, sizeof(double) * a.model()->nv), 0);
+}
+
+}  // namespace
+}  // namespace hbmpc::sim
