@@ -1,0 +1,1 @@
+hbmpc_unit_test(state_check_test SOURCES state_check_test.cc LIBS hbmpc_state hbmpc_sim)
