@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
                  "lockstep: seconds to wait for a plan before stepping on the fallback (0: forever)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_flag("--wait-for-episode-status", config.wait_for_episode_status,
+               "lockstep: also wait at each boundary for the task manager's acknowledgement");
   app.add_flag("--autostart", autostart, "reset (keyframe, --seed, --reset-noise) and start at once");
   app.add_option("--keyframe", reset.keyframe, "autostart keyframe")->capture_default_str();
   app.add_option("--seed", seed, "autostart reset-noise seed")->capture_default_str();

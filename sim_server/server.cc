@@ -54,6 +54,22 @@ SimServer::SimServer(ServerConfig config, bus::Channels channels, bus::Bus* bus,
                                       [this](const auto& msg) { OnPlan(msg); });
   bus_->Subscribe<hbmpc_msgs::episode_command_t>(channels_.episode_command, "command",
                                                  [this](const auto& msg) { OnCommand(msg); });
+  if (config_.wait_for_episode_status) {
+    bus_->Subscribe<hbmpc_msgs::episode_status_t>(
+        channels_.episode_status, "episode_status",
+        [this](const auto& msg) { OnEpisodeStatus(msg); });
+  }
+}
+
+void SimServer::OnEpisodeStatus(const hbmpc_msgs::episode_status_t& msg) {
+  if (msg.episode_id != sim_->episode_id() || awaited_state_seq_ < 0) return;
+  if (msg.state_seq >= awaited_state_seq_ && msg.state_seq <= last_state_seq_) {
+    boundary_acknowledged_ = true;
+  }
+}
+
+bool SimServer::BoundaryReleased() const {
+  return boundary_answered_ && (!config_.wait_for_episode_status || boundary_acknowledged_);
 }
 
 void SimServer::OnPlan(const hbmpc_msgs::plan_t& msg) {
@@ -210,9 +226,10 @@ void SimServer::RunLockstep() {
         PublishState(true);
         awaited_state_seq_ = last_state_seq_;
         boundary_answered_ = false;
+        boundary_acknowledged_ = false;
         wait_started = announced = bus::MonotonicSeconds();
       }
-      if (!boundary_answered_) {
+      if (!BoundaryReleased()) {
         bus_->HandleFor(0.05);
         Beat();
         const double now = bus::MonotonicSeconds();
@@ -225,11 +242,11 @@ void SimServer::RunLockstep() {
         const double waited = now - wait_started;
         if (config_.plan_timeout_s > 0 && waited > config_.plan_timeout_s) {
           bus_->counters().Increment("lockstep_plan_timeouts");
-          log_.Warn("plan_timeout", "no plan answered state " + std::to_string(awaited_state_seq_) +
-                                        " within the plan timeout; stepping on the fallback");
-          boundary_answered_ = true;
+          log_.Warn("plan_timeout", "state " + std::to_string(awaited_state_seq_) +
+                                        " was not answered within the plan timeout; stepping on");
+          boundary_answered_ = boundary_acknowledged_ = true;
         }
-        if (!boundary_answered_ || !running_) continue;
+        if (!BoundaryReleased() || !running_) continue;
       }
       summary_.lockstep_wait_seconds += bus::MonotonicSeconds() - wait_started;
     } else {

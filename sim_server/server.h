@@ -15,6 +15,7 @@
 #include "bus/channels.h"
 #include "bus/heartbeat.h"
 #include "hbmpc_msgs/episode_command_t.hpp"
+#include "hbmpc_msgs/episode_status_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "sim_server/simulation.h"
@@ -33,6 +34,9 @@ struct ServerConfig {
   double realtime_rate = 1.0; // realtime: sim seconds per wall second
   double heartbeat_period_s = 0.5;
   double plan_timeout_s = 0;  // lockstep: step on the fallback after this long (0: wait forever)
+  // Lockstep: also wait, at each boundary, for the task manager's episode status acknowledging the
+  // boundary state — so that its commands (a re-spawned target, STOP) land at a deterministic step.
+  bool wait_for_episode_status = false;
   std::optional<ResetRequest> autostart;  // reset and start without an episode command
   double max_sim_seconds = 0;             // exit after this much sim time (0: run until stopped)
 };
@@ -63,6 +67,8 @@ class SimServer {
  private:
   void OnPlan(const hbmpc_msgs::plan_t& msg);
   void OnCommand(const hbmpc_msgs::episode_command_t& msg);
+  void OnEpisodeStatus(const hbmpc_msgs::episode_status_t& msg);
+  bool BoundaryReleased() const;
   void DoReset(const ResetRequest& request);
   void StepOnce();
   void RunLockstep();
@@ -84,6 +90,7 @@ class SimServer {
   int64_t awaited_state_seq_ = -1;
   hbmpc_msgs::robot_state_t last_state_{};
   bool boundary_answered_ = false;
+  bool boundary_acknowledged_ = false;
   // Latency: wall time each state was published, by state seq (ring of recent ones).
   std::vector<std::pair<int64_t, double>> published_at_;
   int64_t last_applied_plan_ = -1;

@@ -30,7 +30,10 @@ void Simulation::Reset(const ResetRequest& request) {
     throw std::runtime_error("this scene has no target marker (mocap body); drop the target");
   }
   model::ResetToKeyframe(model_.get(), data_.get(), request.keyframe, request.seed, request.noise);
-  if (request.target) SetTarget(*request.target);
+  if (request.target) {
+    SetTarget(*request.target);
+    mj_forward(model_.get(), data_.get());  // the reset state's sensors see the target
+  }
   episode_id_ = request.episode_id;
   physics_step_ = 0;
   has_plan_ = false;
@@ -43,9 +46,9 @@ void Simulation::Reset(const ResetRequest& request) {
 
 void Simulation::SetTarget(const std::array<double, 3>& position) {
   if (!has_target()) throw std::runtime_error("this scene has no target marker (mocap body)");
+  // No mj_forward: sensordata keeps meaning "computed by the last physics step" (HumanoidBench's
+  // lag); the next step's sensors see the new target.
   std::copy(position.begin(), position.end(), data_->mocap_pos);
-  // The marker's pose enters the sensors (e.g. a target-relative residual) only through mj_forward.
-  mj_forward(model_.get(), data_.get());
 }
 
 // Position servos hold a posture when their targets equal the joint angles; after a reset that is

@@ -121,7 +121,12 @@ TEST(Simulation, RejectsStaleDuplicateForeignAndInvalidPlans) {
   EXPECT_EQ(sim.plan_answers_state_seq(), 10);
 }
 
+std::string last_warning;
+void CaptureWarning(const char* message) { last_warning = message; }
+
 TEST(Simulation, ReportsADivergedStateAndStopsStepping) {
+  // MuJoCo's own handler would print and write MUJOCO_LOG.TXT into the working directory.
+  mju_user_warning = CaptureWarning;
   Simulation sim = MakeSim();
   sim.Reset({.episode_id = 1, .seed = 1, .noise = 0.0});
   ASSERT_TRUE(sim.Step());
@@ -130,6 +135,8 @@ TEST(Simulation, ReportsADivergedStateAndStopsStepping) {
   sim.Step();
   EXPECT_TRUE(sim.diverged());
   EXPECT_FALSE(sim.divergence_reason().empty());
+  EXPECT_NE(last_warning.find("QVEL"), std::string::npos) << last_warning;
+  mju_user_warning = nullptr;
   const int64_t step = sim.physics_step();
   EXPECT_FALSE(sim.Step());
   EXPECT_EQ(sim.physics_step(), step);

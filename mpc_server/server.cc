@@ -1,0 +1,204 @@
+#include "mpc_server/server.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "bus/clock.h"
+#include "bus/stop_signal.h"
+#include "hbmpc_msgs/heartbeat_t.hpp"
+#include "hbmpc_msgs/plan_t.hpp"
+#include "hbmpc_msgs/planner_status_t.hpp"
+#include "model/fingerprint.h"
+#include "plan/plan_message.h"
+#include "state/state_check.h"
+
+namespace hbmpc::planners {
+namespace {
+
+using hbmpc_msgs::episode_command_t;
+
+void ToPlannerState(const hbmpc_msgs::robot_state_t& msg, PlannerState* out) {
+  out->time = msg.time;
+  out->qpos = msg.qpos;
+  out->qvel = msg.qvel;
+  out->act = msg.act;
+  out->ctrl = msg.ctrl;
+  out->mocap_pos.clear();
+  out->mocap_quat.clear();
+  for (int i = 0; i < msg.nmocap; ++i) {
+    out->mocap_pos.insert(out->mocap_pos.end(), msg.mocap_pos[i].begin(), msg.mocap_pos[i].end());
+    out->mocap_quat.insert(out->mocap_quat.end(), msg.mocap_quat[i].begin(),
+                           msg.mocap_quat[i].end());
+  }
+}
+
+}  // namespace
+
+Mode ParseMode(const std::string& name) {
+  if (name == "lockstep") return Mode::kLockstep;
+  if (name == "realtime") return Mode::kRealtime;
+  throw std::invalid_argument("mode '" + name + "' is not one of lockstep, realtime");
+}
+
+MpcServer::MpcServer(MpcServerConfig config, bus::Channels channels, bus::Bus* bus,
+                     const mjModel* model, Planner* planner, ThreadPool* pool,
+                     CostFactory make_cost)
+    : config_(std::move(config)),
+      channels_(std::move(channels)),
+      bus_(bus),
+      model_(model),
+      fingerprint_(model::InterfaceFingerprint(model)),
+      planner_(planner),
+      pool_(pool),
+      make_cost_(std::move(make_cost)),
+      heartbeat_(bus, channels_.heartbeat, "mpc_server", config_.heartbeat_period_s,
+                 fingerprint_) {
+  if (config_.iterations < 1) throw std::invalid_argument("iterations must be >= 1");
+  UseCost(config_.task, config_.cost);
+  bus_->Subscribe<hbmpc_msgs::robot_state_t>(
+      channels_.state, "state", [this](const auto& msg) { OnState(msg); }, 1000);
+  bus_->Subscribe<episode_command_t>(channels_.episode_command, "command",
+                                     [this](const auto& msg) { OnCommand(msg); });
+}
+
+void MpcServer::UseCost(const std::string& task, const std::string& variant) {
+  if (cost_ && task == task_ && variant == variant_) return;
+  cost_ = make_cost_(task, variant);
+  task_ = task;
+  variant_ = variant;
+  planner_->SetCost(cost_.get());
+  planner_->Reset();
+  spdlog::info("planning {} with the {} cost", task_, variant_);
+}
+
+void MpcServer::OnState(const hbmpc_msgs::robot_state_t& msg) {
+  const state::StateCheck check = state::CheckState(msg, model_, fingerprint_);
+  if (!check.ok()) {
+    const std::string reason = state::RejectionName(check.rejection);
+    bus_->counters().Increment("state_rejected_" + reason);
+    log_.Warn("state_" + reason, "rejected a state (" + reason + "): " + check.detail);
+    return;
+  }
+  if (msg.episode_id != episode_id_) {
+    // A planner started (or restarted) mid-episode picks the episode up from the state stream.
+    episode_id_ = msg.episode_id;
+    planner_->Reset();
+    last_planned_seq_ = -1;
+    bus_->counters().Increment("episode_joined");
+  }
+  if (config_.mode == Mode::kLockstep && !msg.awaiting_plan) return;
+  if (msg.seq <= last_planned_seq_) return;  // a repeat of a state already answered
+  if (config_.mode == Mode::kLockstep && pending_ && pending_->seq != msg.seq) {
+    bus_->counters().Increment("state_superseded");  // the sim moved on without this answer
+  }
+  pending_ = msg;
+}
+
+void MpcServer::OnCommand(const episode_command_t& msg) {
+  auto reject = [&](const std::string& reason, const std::string& detail) {
+    bus_->counters().Increment("command_rejected_" + reason);
+    log_.Warn("command_" + reason, "rejected an episode command: " + detail);
+  };
+  const bool reset = msg.command == episode_command_t::RESET;
+  if (!reset && msg.command != episode_command_t::SET_TARGET &&
+      msg.command != episode_command_t::START && msg.command != episode_command_t::STOP) {
+    return reject("unknown_command", "command " + std::to_string(msg.command) + " is unknown");
+  }
+  if (msg.command == episode_command_t::START || msg.command == episode_command_t::STOP) return;
+  try {
+    if (reset) {
+      UseCost(msg.task.empty() ? task_ : msg.task, msg.cost.empty() ? variant_ : msg.cost);
+      episode_id_ = msg.episode_id;
+      pending_.reset();
+      last_planned_seq_ = -1;
+      planner_->Reset();
+    }
+    for (int i = 0; i < msg.num_params; ++i) {
+      cost_->SetParameter(msg.param_names[i], msg.param_values[i]);
+    }
+    if (task_ == "push") {
+      cost_->SetTarget(msg.target);
+    } else if (task_ == "walk" && msg.walk_speed > 0) {
+      cost_->SetParameter("goal.speed", msg.walk_speed);
+      cost_->SetParameter("goal.direction", msg.walk_direction);
+    }
+    bus_->counters().Increment("command_accepted");
+  } catch (const std::exception& e) {
+    reject("bad_value", e.what());
+  }
+}
+
+void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int iterations) {
+  ToPlannerState(state, &planner_state_);
+  planner_->SetState(planner_state_);
+  IterationStats sum;
+  for (int i = 0; i < iterations; ++i) {
+    planner_->Iterate(pool_);
+    const IterationStats& s = planner_->stats();
+    sum.total_ms += s.total_ms;
+    sum.derivatives_ms += s.derivatives_ms;
+    sum.backward_pass_ms += s.backward_pass_ms;
+    sum.rollouts_ms += s.rollouts_ms;
+    sum.diverged_rollouts += s.diverged_rollouts;
+  }
+  last_planned_seq_ = state.seq;
+  plan::Plan plan;
+  planner_->GetPlan(&plan);
+  if (plan.NumKnots() == 0) {
+    bus_->counters().Increment("plan_empty");
+    return;
+  }
+  hbmpc_msgs::plan_t msg{};
+  plan::ToMessage(plan, &msg);
+  msg.utime = state.utime;
+  msg.answers_state_seq = state.seq;
+  msg.model_fingerprint = fingerprint_;
+  msg.episode_id = state.episode_id;
+  msg.planner = planner_->name();
+  bus_->Publish(channels_.plan, &msg);
+
+  const IterationStats& last = planner_->stats();
+  hbmpc_msgs::planner_status_t status{};
+  status.utime = state.utime;
+  status.answers_state_seq = state.seq;
+  status.plan_seq = msg.seq;
+  status.planner = planner_->name();
+  status.threads = pool_->num_threads();
+  status.iterations = iterations;
+  status.iteration_ms = sum.total_ms / iterations;
+  status.derivatives_ms = sum.derivatives_ms / iterations;
+  status.backward_pass_ms = sum.backward_pass_ms / iterations;
+  status.rollouts_ms = sum.rollouts_ms / iterations;
+  status.total_return = last.total_return;
+  status.regularization = last.regularization;
+  status.step_size = last.step_size;
+  status.diverged_rollouts = sum.diverged_rollouts;
+  bus_->Publish(channels_.planner_status, &status);
+  bus_->counters().Increment("plans_published");
+}
+
+void MpcServer::Beat() {
+  heartbeat_.Tick(episode_id_ < 0 ? hbmpc_msgs::heartbeat_t::READY
+                                  : hbmpc_msgs::heartbeat_t::RUNNING,
+                  planner_->name() + " on " + task_ + "/" + variant_);
+}
+
+int MpcServer::Run() {
+  heartbeat_.Publish(hbmpc_msgs::heartbeat_t::READY, "waiting for states");
+  while (!bus::StopRequested()) {
+    bus_->HandleFor(pending_ ? 0.0 : 0.05);
+    if (pending_) {
+      const hbmpc_msgs::robot_state_t state = *pending_;
+      pending_.reset();
+      PlanAndPublish(state, config_.mode == Mode::kLockstep ? config_.iterations : 1);
+      if (config_.mode == Mode::kRealtime) pending_ = state;  // keep refining until a newer one
+    }
+    Beat();
+  }
+  heartbeat_.Publish(hbmpc_msgs::heartbeat_t::STOPPING, "exiting");
+  return 0;
+}
+
+}  // namespace hbmpc::planners

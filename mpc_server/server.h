@@ -1,0 +1,83 @@
+#pragma once
+// mpc_server's loop on the bus: states and episode commands in, plans and planner status out.
+//   lockstep — exactly `iterations` planner iterations for every state that awaits a plan; the plan
+//              answers that state;
+//   realtime — iterate continuously on the freshest state, publishing after every iteration.
+// The episode (task, cost variant, target, parameters) follows the episode commands; a RESET for a
+// new episode forgets the warm start.
+
+#include <mujoco/mujoco.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "bus/bus.h"
+#include "bus/channels.h"
+#include "bus/heartbeat.h"
+#include "hbmpc_msgs/episode_command_t.hpp"
+#include "hbmpc_msgs/robot_state_t.hpp"
+#include "mpc_server/planner.h"
+#include "mpc_server/thread_pool.h"
+#include "tasks/cost.h"
+
+namespace hbmpc::planners {
+
+enum class Mode { kLockstep, kRealtime };
+// "lockstep" | "realtime"; throws std::invalid_argument naming the allowed values.
+Mode ParseMode(const std::string& name);
+
+struct MpcServerConfig {
+  Mode mode = Mode::kLockstep;
+  int iterations = 1;  // lockstep: iterations per awaited state
+  // Until an episode command names them.
+  std::string task = "stand";
+  std::string cost = "shaped";
+  double heartbeat_period_s = 0.5;
+};
+
+// Builds the cost for (task, cost variant) on the planner's model; throws std::invalid_argument
+// naming what is allowed.
+using CostFactory =
+    std::function<std::unique_ptr<tasks::Cost>(const std::string& task, const std::string& variant)>;
+
+class MpcServer {
+ public:
+  // `model` is the scene as the sim loads it (for validating states); the planner plans on its own
+  // copy. Both must outlive the server.
+  MpcServer(MpcServerConfig config, bus::Channels channels, bus::Bus* bus, const mjModel* model,
+            Planner* planner, ThreadPool* pool, CostFactory make_cost);
+
+  // Runs until SIGINT/SIGTERM. Returns the process exit code.
+  int Run();
+
+ private:
+  void OnState(const hbmpc_msgs::robot_state_t& msg);
+  void OnCommand(const hbmpc_msgs::episode_command_t& msg);
+  void UseCost(const std::string& task, const std::string& variant);
+  void PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int iterations);
+  void Beat();
+
+  MpcServerConfig config_;
+  bus::Channels channels_;
+  bus::Bus* bus_;
+  const mjModel* model_;
+  int64_t fingerprint_;
+  Planner* planner_;
+  ThreadPool* pool_;
+  CostFactory make_cost_;
+  bus::Heartbeat heartbeat_;
+  bus::RateLimitedLog log_;
+
+  std::unique_ptr<tasks::Cost> cost_;
+  std::string task_, variant_;
+  int64_t episode_id_ = -1;
+  // Lockstep: the newest state awaiting a plan; realtime: the newest state.
+  std::optional<hbmpc_msgs::robot_state_t> pending_;
+  int64_t last_planned_seq_ = -1;
+  PlannerState planner_state_;
+};
+
+}  // namespace hbmpc::planners

@@ -1,0 +1,106 @@
+#pragma once
+// One episode as the task manager scores it, without any transport: states in, rewards, the
+// running score, terminations and re-spawned targets out. The task manager's loop feeds it the
+// state stream; the logger's `report` feeds it a log, so both compute the same numbers.
+//
+// Protocol step n (n ≥ 1) is scored from the state at physics step n · physics_steps_per_reward,
+// using the sensordata that state carries (computed by the physics step before it, as
+// HumanoidBench reads its rewards). Push rewards use the target this episode drew — the one it
+// commanded — not the marker position a state shows, so that the score does not depend on when
+// the sim applied a re-spawned target.
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "task_manager/protocol.h"
+#include "tasks/humanoidbench/reward.h"
+
+namespace hbmpc::task_manager {
+
+struct EpisodeConfig {
+  tasks::humanoidbench::TaskKind task = tasks::humanoidbench::TaskKind::kStand;
+  tasks::humanoidbench::RewardVariant reward_variant =
+      tasks::humanoidbench::RewardVariant::kHumanoidBench;
+  Protocol protocol;
+  uint64_t seed = 0;
+  double walk_speed = tasks::humanoidbench::kWalkSpeed;
+};
+
+// Matches episode_status_t's ENDED_* constants.
+enum class EndedBy : int8_t {
+  kNotEnded = 0,
+  kTimeLimit = 1,
+  kFell = 2,
+  kSuccess = 3,
+  kStopped = 4,
+  kAborted = 5,
+  kDiverged = 6,
+};
+const char* EndedByName(EndedBy e);
+
+// Push goals: x ~ U(0.7, 1.0), y ~ U(−0.5, 0.5), z = 1.0, draw k from its own seeded stream.
+std::array<double, 3> DrawPushTarget(uint64_t seed, int64_t draw);
+
+class Episode {
+ public:
+  Episode(const mjModel* m, EpisodeConfig config);
+
+  const EpisodeConfig& config() const { return config_; }
+  // The Push goal now in force (drawn at construction, re-drawn at each re-spawn); NaN otherwise.
+  const std::array<double, 3>& target() const { return goals_.push_target; }
+
+  struct Update {
+    bool scored = false;                          // this state was a protocol step
+    bool ended = false;                           // the episode ended at it
+    std::optional<std::array<double, 3>> respawned_target;  // command the sim to move the marker
+  };
+  // Feeds the next state of the episode (states must come in physics-step order; states between
+  // protocol steps are ignored, states after the end too).
+  Update OnState(int64_t physics_step, double time, std::span<const double> qpos,
+                 std::span<const double> qvel, std::span<const double> sensordata,
+                 std::span<const double> ctrl);
+
+  // Ends the episode from outside (operator stop, a process failure, a diverged sim).
+  void End(EndedBy why, const std::string& reason);
+
+  bool ended() const { return ended_by_ != EndedBy::kNotEnded; }
+  EndedBy ended_by() const { return ended_by_; }
+  const std::string& reason() const { return reason_; }
+  int64_t env_step() const { return env_step_; }
+  double score() const { return score_; }
+  double score_per_1000() const;
+  const tasks::humanoidbench::RewardResult& last() const { return last_; }
+  const std::vector<double>& rewards() const { return rewards_; }  // one per protocol step
+  bool fell() const { return fall_time_ >= 0; }
+  double fall_time() const { return fall_time_; }
+  int targets_reached() const { return targets_reached_; }
+  int64_t reward_steps_missed() const { return missed_; }
+  // Mean over protocol steps of the mean squared hinge-joint velocity of the robot (rad²/s²).
+  double smoothness() const;
+  bool success() const { return targets_reached_ > 0; }
+
+ private:
+  EpisodeConfig config_;
+  tasks::humanoidbench::Reward reward_;
+  tasks::humanoidbench::Goals goals_;
+  std::vector<int> robot_hinge_dofs_;
+  int64_t env_step_ = 0;
+  int64_t missed_ = 0;
+  int64_t target_draws_ = 0;
+  double score_ = 0;
+  double squared_velocity_sum_ = 0;
+  double fall_time_ = -1;
+  int targets_reached_ = 0;
+  tasks::humanoidbench::RewardResult last_;
+  std::vector<double> rewards_;
+  EndedBy ended_by_ = EndedBy::kNotEnded;
+  std::string reason_;
+};
+
+}  // namespace hbmpc::task_manager

@@ -1,0 +1,59 @@
+#include "task_manager/summary_json.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hbmpc::task_manager {
+namespace {
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double rank = p / 100.0 * static_cast<double>(v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(rank));
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+}  // namespace
+
+nlohmann::json SummaryToJson(const TaskManagerConfig& config, const Episode& episode,
+                             const TaskManagerReport& report, const std::string& git_commit) {
+  const EpisodeConfig& e = config.episode;
+  nlohmann::json messages = report.messages;
+  return {
+      {"task", tasks::humanoidbench::TaskKindName(e.task)},
+      {"protocol", ProtocolName(e.protocol.kind)},
+      {"cost", config.cost},
+      {"planner", report.planner},
+      {"reward_variant", tasks::humanoidbench::RewardVariantName(e.reward_variant)},
+      {"seed", e.seed},
+      {"clock", config.clock},
+      {"episode_id", config.episode_id},
+      {"physics_steps_per_reward", e.protocol.physics_steps_per_reward},
+      {"episode_steps", e.protocol.num_rewards},
+      {"env_steps", episode.env_step()},
+      {"score", episode.score()},
+      {"score_per_1000", episode.score_per_1000()},
+      {"rewards", episode.rewards()},
+      {"terminated_by", EndedByName(episode.ended_by())},
+      {"reason", episode.reason()},
+      {"fell", episode.fell()},
+      {"fall_time", episode.fall_time()},
+      {"success", episode.success()},
+      {"targets_reached", episode.targets_reached()},
+      {"smoothness", episode.smoothness()},
+      {"wall_seconds", report.wall_seconds},
+      {"sim_seconds", report.sim_seconds},
+      {"realtime_factor", report.realtime_factor},
+      {"planner_iterations", report.planner_iterations},
+      {"planner_ms_median", Percentile(report.planner_ms, 50)},
+      {"planner_ms_p95", Percentile(report.planner_ms, 95)},
+      {"messages", messages},
+      {"state_gaps", report.state_gaps},
+      {"reward_steps_missed", episode.reward_steps_missed()},
+      {"git_commit", git_commit},
+  };
+}
+
+}  // namespace hbmpc::task_manager

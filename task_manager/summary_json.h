@@ -1,0 +1,25 @@
+#pragma once
+// summary.json: one episode's result and the run's measurements. Field by field:
+//   task, protocol, cost, planner, reward_variant, seed, clock — what ran;
+//   episode_seconds — the protocol's length (protocol steps × their duration);
+//   env_steps — protocol steps scored; score — their reward sum; score_per_1000 — the sum scaled
+//     to 1000 protocol steps; rewards — every step's reward;
+//   terminated_by — time_limit | fell | success | stopped | aborted | diverged; reason;
+//   fell, fall_time (s, −1 if never); success (Push: the box reached a target); targets_reached;
+//   smoothness — mean squared hinge-joint velocity (rad²/s²) over protocol steps, as the paper;
+//   wall_seconds, sim_seconds, realtime_factor (sim over wall time while the episode ran);
+//   planner_iterations, planner_ms_median, planner_ms_p95 — per planner iteration;
+//   messages — per channel received, state_gaps — states never received, reward_steps_missed;
+//   git_commit.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "task_manager/server.h"
+
+namespace hbmpc::task_manager {
+
+nlohmann::json SummaryToJson(const TaskManagerConfig& config, const Episode& episode,
+                             const TaskManagerReport& report, const std::string& git_commit);
+
+}  // namespace hbmpc::task_manager
