@@ -118,11 +118,11 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
     for (int i = 0; i < msg.num_params; ++i) {
       cost_->SetParameter(msg.param_names[i], msg.param_values[i]);
     }
-    if (task_ == "push") {
-      cost_->SetTarget(msg.target);
-    } else if (task_ == "walk" && msg.walk_speed > 0) {
+    // The Push target is not taken from commands: each plan uses the marker position of the state
+    // it answers, so lockstep runs do not depend on when a command arrived.
+    if (task_ == "walk" && msg.walk_speed > 0) {
       cost_->SetParameter("goal.speed", msg.walk_speed);
-      cost_->SetParameter("goal.direction", msg.walk_direction);
+      cost_->SetParameter("goal.direction", msg.walk_direction * 180.0 / M_PI);  // degrees
     }
     bus_->counters().Increment("command_accepted");
   } catch (const std::exception& e) {
@@ -131,6 +131,7 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
 }
 
 void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int iterations) {
+  if (task_ == "push" && state.nmocap > 0) cost_->SetTarget(state.mocap_pos[0].data());
   ToPlannerState(state, &planner_state_);
   planner_->SetState(planner_state_);
   IterationStats sum;

@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
   app.add_option("--reset-noise", config.reset_noise)->capture_default_str();
   app.add_option("--cost", config.cost, "cost variant the planner is told: shaped | hb")
       ->capture_default_str();
+  std::vector<std::string> cost_params;
+  app.add_option("--cost-param", cost_params, "cost parameter name=value sent with the reset");
   app.add_option("--walk-speed", config.episode.walk_speed, "Walk target speed (m/s)")
       ->capture_default_str();
   app.add_option("--clock", config.clock, "the sim's clock, for the report")->capture_default_str();
@@ -63,6 +65,11 @@ int main(int argc, char** argv) {
     config.episode.task = hb::ParseTaskKind(task);
     config.episode.reward_variant = hb::ParseRewardVariant(reward_variant);
     config.episode.seed = static_cast<uint64_t>(seed);
+    for (const std::string& arg : cost_params) {
+      const size_t eq = arg.find('=');
+      if (eq == std::string::npos) throw std::invalid_argument("--cost-param " + arg + ": expected name=value");
+      config.cost_parameters[arg.substr(0, eq)] = std::stod(arg.substr(eq + 1));
+    }
     config.wait_for.clear();
     for (size_t start = 0; start <= wait_for.size();) {
       const size_t comma = std::min(wait_for.find(',', start), wait_for.size());
@@ -79,8 +86,11 @@ int main(int argc, char** argv) {
     const int code = manager.Run();
     const auto summary =
         task_manager::SummaryToJson(config, manager.episode(), manager.report(), git_commit);
-    if (!summary_path.empty()) std::ofstream(summary_path) << summary.dump(2) << "\n";
-    std::cout << summary.dump() << std::endl;
+    if (summary_path.empty()) {
+      std::cout << summary.dump() << std::endl;
+    } else {
+      std::ofstream(summary_path) << summary.dump(2) << "\n";
+    }
     return code;
   } catch (const std::exception& e) {
     spdlog::error("task_manager: {}", e.what());

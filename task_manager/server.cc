@@ -69,6 +69,13 @@ void TaskManager::SendCommand(int8_t command, const std::array<double, 3>* targe
   std::copy(t.begin(), t.end(), c.target);
   c.walk_speed = config_.episode.walk_speed;
   c.walk_direction = 0;
+  if (command == episode_command_t::RESET) {
+    for (const auto& [name, value] : config_.cost_parameters) {
+      c.param_names.push_back(name);
+      c.param_values.push_back(value);
+    }
+    c.num_params = static_cast<int32_t>(c.param_names.size());
+  }
   bus_->Publish(channels_.episode_command, &c);
 }
 

@@ -29,6 +29,7 @@ struct TaskManagerConfig {
   std::string keyframe = "home";
   double reset_noise = 0.01;
   std::string cost = "shaped";   // sent to the planner with the reset
+  std::map<std::string, double> cost_parameters;  // likewise, e.g. "weight.posture"
   std::string clock = "lockstep";  // the sim's clock, for the report
   std::vector<std::string> wait_for = {"sim_server"};  // processes that must be up first
   double ready_timeout_s = 30;

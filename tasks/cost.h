@@ -1,12 +1,12 @@
 #pragma once
 // A task's stage cost as the planners see it: c(x, u) = Σ_k w_k · n_k(r_k(x, u)), with residual
-// terms r_k, norms n_k and weights w_k (no division by a term's dimension). The trajectory return is
-// the mean stage cost over the horizon's steps.
+// terms r_k, norms n_k and weights w_k (no division by a term's dimension). The trajectory return
+// is the mean stage cost over the horizon's steps.
 //
 // Residuals are functions of what a physics step exposes about (x_t, u_t): the sensordata computed
 // by mj_step at x_t (before integration), the state x_t itself (qpos, qvel, act) and the controls
-// u_t. Because sensordata enters only through its values, the residual Jacobians follow by the chain
-// rule from the sensor derivatives mjd_transitionFD already computes:
+// u_t. Because sensordata enters only through its values, the residual Jacobians follow by the
+// chain rule from the sensor derivatives mjd_transitionFD already computes:
 //   dr/dx = ∂r/∂s · ds/dx + ∂r/∂x|explicit,   dr/du = ∂r/∂s · ds/du + ∂r/∂u|explicit,
 // with the partials of the cheap residual function taken by finite differences (no physics).
 //
@@ -53,15 +53,22 @@ class Cost {
   // Σ_k w_k n_k(r_k).
   double StageCost(const double* residual) const;
 
-  // Sets a named parameter; names are "weight.<term>", "<term>.p", "<term>.q" for every cost, plus
-  // task goals an implementation declares (e.g. "goal.speed"). Throws std::invalid_argument naming
-  // the parameter and listing what is allowed. Not thread-safe: call between planner iterations.
+  // Sets a named parameter; names are "weight.<term>" (finite, ≥ 0) for every term, "<term>.p" for
+  // terms whose norm reads p and "<term>.q" for those that also read q (values checked with
+  // ValidateNorm; a quadratic term has neither), plus task goals an implementation declares (e.g.
+  // "goal.speed"). Throws std::invalid_argument naming the parameter and listing ParameterNames().
+  // Not thread-safe: call between planner iterations. Implementations with goals override it,
+  // handle their own names and pass the rest to Cost::SetParameter.
   virtual void SetParameter(const std::string& name, double value);
+  // Every name SetParameter accepts, terms in order. Implementations with goals override it and
+  // append theirs to Cost::ParameterNames(), so that error messages list them too.
+  virtual std::vector<std::string> ParameterNames() const;
   // Task target (the Push goal, world frame, m). Default: the cost has no target (throws).
   virtual void SetTarget(const double target[3]);
 
  protected:
-  // Implementations declare their terms once, in their constructor.
+  // Implementations declare their terms once, in their constructor. Throws std::invalid_argument
+  // for an empty or repeated name, dim ≤ 0, an invalid norm or a negative or non-finite weight.
   void SetTerms(std::vector<CostTerm> terms);
 
  private:

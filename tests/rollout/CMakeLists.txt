@@ -1,1 +1,12 @@
-# tests/rollout
+# Tests for mpc_server/thread_pool and mpc_server/rollout.
+hbmpc_unit_test(thread_pool_test SOURCES thread_pool_test.cc
+                LIBS hbmpc_planner_core hbmpc_allocation_counter)
+
+# The point mass and its cost, shared with tests/sampling.
+add_library(hbmpc_point_mass_fixture STATIC point_mass.cc)
+target_include_directories(hbmpc_point_mass_fixture PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hbmpc_point_mass_fixture PUBLIC hbmpc_tasks hbmpc_plan_test_models mujoco_lib)
+hbmpc_strict(hbmpc_point_mass_fixture)
+
+hbmpc_unit_test(rollout_test SOURCES rollout_test.cc
+                LIBS hbmpc_rollout hbmpc_point_mass_fixture hbmpc_allocation_counter)

@@ -1,4 +1,4 @@
-#include "tests/scenario_support/process.h"
+#include "launcher/child_process.h"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -12,9 +12,7 @@
 
 extern char** environ;
 
-namespace hbmpc::scenario {
-
-std::string BinPath(const std::string& name) { return std::string(HBMPC_BIN_DIR) + "/" + name; }
+namespace hbmpc::launcher {
 
 Process::Process(std::vector<std::string> argv, const std::string& log_path) {
   std::vector<char*> args;
@@ -68,4 +66,4 @@ int Process::Stop(double timeout_s) {
   return Wait(5.0).value_or(-1);
 }
 
-}  // namespace hbmpc::scenario
+}  // namespace hbmpc::launcher

@@ -1,0 +1,16 @@
+# hbmpc_launcher_core: child processes (also used by scenario tests and benchmarks);
+# hbmpc_launcher: scenario files and running them; hbmpc: the command.
+add_library(hbmpc_launcher_core child_process.cc)
+target_include_directories(hbmpc_launcher_core PUBLIC ${PROJECT_SOURCE_DIR})
+hbmpc_strict(hbmpc_launcher_core)
+
+add_library(hbmpc_launcher scenario.cc run.cc)
+target_link_libraries(hbmpc_launcher PUBLIC hbmpc_launcher_core hbmpc_bus hbmpc_model
+                      hbmpc_task_manager yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog)
+hbmpc_strict(hbmpc_launcher)
+
+add_executable(hbmpc main.cc)
+target_link_libraries(hbmpc PRIVATE hbmpc_launcher CLI11::CLI11)
+target_compile_definitions(hbmpc PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hbmpc_strict(hbmpc)
+add_dependencies(hbmpc sim_server task_manager scripted_planner)

@@ -1,0 +1,145 @@
+#include "launcher/run.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <optional>
+
+#include "bus/bus.h"
+#include "bus/clock.h"
+#include "bus/stop_signal.h"
+#include "hbmpc_msgs/episode_status_t.hpp"
+#include "hbmpc_msgs/planner_status_t.hpp"
+#include "launcher/child_process.h"
+#include "model/model.h"
+#include "task_manager/protocol.h"
+#include "tasks/humanoidbench/task_kind.h"
+
+namespace hbmpc::launcher {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
+}
+
+struct Progress {
+  std::optional<hbmpc_msgs::episode_status_t> status;
+  double planner_ms = 0;
+};
+
+}  // namespace
+
+int RunScenario(const Scenario& s, const RunOptions& o) {
+  namespace fs = std::filesystem;
+  fs::create_directories(fs::path(o.out_dir) / "logs");
+  std::ofstream(fs::path(o.out_dir) / "scenario.yaml") << ToYaml(s);
+  const std::string logs = (fs::path(o.out_dir) / "logs").string();
+  const std::string summary_path = (fs::path(o.out_dir) / "summary.json").string();
+  fs::remove(summary_path);
+
+  // The protocol decides how often the sim must publish states for the task manager.
+  const model::ModelPtr model = model::LoadModel(model::ResolveScene(s.scene));
+  const auto protocol = task_manager::MakeProtocol(
+      task_manager::ParseProtocol(s.protocol), tasks::humanoidbench::ParseTaskKind(s.task),
+      model->opt.timestep, s.episode_seconds, s.physics_steps_per_reward);
+  const bool lockstep = s.clock == "lockstep";
+
+  auto bin = [&](const std::string& name) { return (fs::path(o.bin_dir) / name).string(); };
+  std::vector<std::string> planner_cmd;
+  std::string planner_process;
+  if (s.planner == "scripted") {
+    planner_process = "scripted_planner";
+    planner_cmd = {bin("scripted_planner"), "--lcm-url", o.lcm_url, "--scene", s.scene};
+  } else {
+    planner_process = "mpc_server";
+    planner_cmd = {bin("mpc_server"), "--lcm-url", o.lcm_url, "--scene", s.scene,
+                   "--planner", s.planner, "--mode", s.clock, "--iterations",
+                   std::to_string(s.iterations), "--threads", std::to_string(s.threads),
+                   "--task", s.task, "--cost", s.cost};
+    for (const auto& [name, value] : s.planner_settings) {
+      planner_cmd.insert(planner_cmd.end(), {"--setting", name + "=" + Num(value)});
+    }
+  }
+  std::vector<std::string> sim_cmd = {bin("sim_server"), "--lcm-url", o.lcm_url, "--scene", s.scene,
+                                      "--clock", s.clock, "--plan-every",
+                                      std::to_string(s.plan_every), "--publish-every",
+                                      std::to_string(protocol.physics_steps_per_reward)};
+  if (lockstep) sim_cmd.push_back("--wait-for-episode-status");
+  std::vector<std::string> tm_cmd = {
+      bin("task_manager"), "--lcm-url", o.lcm_url, "--task", s.task, "--scene", s.scene,
+      "--protocol", s.protocol, "--episode-seconds", Num(s.episode_seconds),
+      "--physics-steps-per-reward", std::to_string(protocol.physics_steps_per_reward),
+      "--reward-variant", s.reward_variant, "--seed", std::to_string(s.seed), "--reset-noise",
+      Num(s.reset_noise), "--cost", s.cost, "--walk-speed", Num(s.walk_speed), "--clock", s.clock,
+      "--wait-for", "sim_server," + planner_process, "--summary-json", summary_path,
+      "--git-commit", o.git_commit};
+  for (const auto& [name, value] : s.cost_parameters) {
+    tm_cmd.insert(tm_cmd.end(), {"--cost-param", name + "=" + Num(value)});
+  }
+
+  bus::Bus bus(o.lcm_url);
+  Progress progress;
+  bus.Subscribe<hbmpc_msgs::episode_status_t>(
+      "HBMPC_EPISODE_STATUS", "episode_status",
+      [&](const hbmpc_msgs::episode_status_t& m) { progress.status = m; }, 1000);
+  bus.Subscribe<hbmpc_msgs::planner_status_t>(
+      "HBMPC_PLANNER_STATUS", "planner_status",
+      [&](const hbmpc_msgs::planner_status_t& m) { progress.planner_ms = m.iteration_ms; }, 1000);
+
+  Process planner(planner_cmd, logs + "/" + planner_process + ".log");
+  Process sim(sim_cmd, logs + "/sim_server.log");
+  Process manager(tm_cmd, logs + "/task_manager.log");
+  const double started = bus::MonotonicSeconds();
+  double printed = 0;
+  std::string failure;
+  std::optional<int> manager_status;
+  while (!manager_status) {
+    bus.HandleFor(0.05);
+    manager_status = manager.Wait(0.0);
+    if (manager_status) break;
+    const double now = bus::MonotonicSeconds();
+    if (!sim.Running()) failure = "sim_server exited early; see " + logs + "/sim_server.log";
+    if (!planner.Running()) {
+      failure = planner_process + " exited early; see " + logs + "/" + planner_process + ".log";
+    }
+    if (s.timeout_seconds > 0 && now - started > s.timeout_seconds) {
+      failure = "the run exceeded timeout_seconds (" + Num(s.timeout_seconds) + " s)";
+    }
+    if (bus::StopRequested()) failure = "interrupted";
+    if (!failure.empty()) break;
+    if (o.progress && progress.status && now - printed > 0.5) {
+      const auto& st = *progress.status;
+      const double sim_t = static_cast<double>(st.utime) * 1e-6;
+      std::fprintf(stderr, "\r[%s %s %s] t %.2f s  step %lld/%lld  score %.1f  rtf %.2f  planner %.1f ms   ",
+                   s.task.c_str(), s.planner.c_str(), s.clock.c_str(), sim_t,
+                   static_cast<long long>(st.env_step), static_cast<long long>(st.num_env_steps),
+                   st.score, sim_t / (now - started), progress.planner_ms);
+      printed = now;
+    }
+  }
+  if (o.progress && printed > 0) std::fprintf(stderr, "\n");
+  // Stop in order: the task manager (it owns the episode), then the planner, then the sim.
+  if (!manager_status) manager_status = manager.Stop();
+  planner.Stop();
+  sim.Stop();
+  if (!failure.empty()) {
+    spdlog::error("hbmpc run: {}", failure);
+    return 1;
+  }
+  if (*manager_status != 0 || !fs::exists(summary_path)) {
+    spdlog::error("hbmpc run: the episode could not be carried out (task_manager exit {}); see {}",
+                  *manager_status, logs + "/task_manager.log");
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace hbmpc::launcher

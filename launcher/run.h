@@ -1,0 +1,24 @@
+#pragma once
+// `hbmpc run`: one episode with every process on a bus of its own — start them, wait until each
+// reports ready (the task manager waits for the others' heartbeats), run, stop them in order, and
+// leave DIR/summary.json, DIR/scenario.yaml and DIR/logs/.
+
+#include <string>
+
+#include "launcher/scenario.h"
+
+namespace hbmpc::launcher {
+
+struct RunOptions {
+  std::string out_dir;
+  std::string bin_dir;      // where sim_server, mpc_server, task_manager live
+  std::string lcm_url;      // the run's own bus
+  std::string git_commit;
+  bool progress = true;     // a live progress line on stderr
+};
+
+// Returns the exit code: 0 when the episode ran (a fall is a result), 1 when it could not be
+// carried out (a process died or timed out; the message says which and where its log is).
+int RunScenario(const Scenario& scenario, const RunOptions& options);
+
+}  // namespace hbmpc::launcher

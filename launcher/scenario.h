@@ -1,0 +1,66 @@
+#pragma once
+// Scenario files: what one `hbmpc run` runs. YAML, every key optional except `task`; unknown keys,
+// wrong types and out-of-range values are errors naming the file, the key and what is allowed.
+//
+//   task: walk                 # stand | walk | push
+//   scene: walk                # a scene name or MJCF path (default: the task's scene)
+//   protocol: humanoidbench    # humanoidbench | paper | extended
+//   episode_seconds: 0         # 0: the protocol's length
+//   physics_steps_per_reward: 0  # 0: the protocol's cadence
+//   reward_variant: humanoidbench  # humanoidbench | mjpc_port
+//   planner: ilqg              # ilqg | sampling | scripted (a stand-in for tests)
+//   planner_settings: {horizon: 0.35, planning_timestep: 0.015}   # name: number
+//   cost: shaped               # shaped | hb
+//   cost_parameters: {weight.posture: 0.025}                       # name: number
+//   clock: lockstep            # lockstep | realtime
+//   plan_every: 10             # physics steps between plans (lockstep)
+//   iterations: 1              # planner iterations per plan (lockstep)
+//   threads: 0                 # planner threads (0: all hardware threads)
+//   seed: 0
+//   reset_noise: 0.01
+//   walk_speed: 1.0
+//   timeout_seconds: 0         # wall-clock limit of the run (0: none)
+//
+// `--set key=value` overrides any key; map entries as `planner_settings.horizon=0.5`.
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hbmpc::launcher {
+
+struct Scenario {
+  std::string source = "<defaults>";  // the file it came from, for messages
+  std::string task;
+  std::string scene;
+  std::string protocol = "humanoidbench";
+  double episode_seconds = 0;
+  int physics_steps_per_reward = 0;
+  std::string reward_variant = "humanoidbench";
+  std::string planner = "ilqg";
+  std::map<std::string, double> planner_settings;
+  std::string cost = "shaped";
+  std::map<std::string, double> cost_parameters;
+  std::string clock = "lockstep";
+  int plan_every = 10;
+  int iterations = 1;
+  int threads = 0;
+  int64_t seed = 0;
+  double reset_noise = 0.01;
+  double walk_speed = 1.0;
+  double timeout_seconds = 0;
+};
+
+// Thrown for anything wrong in a scenario; what() names the file, the key and what is allowed.
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Reads a scenario file and applies the `key=value` overrides in order.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The scenario as YAML with every key resolved (written beside each run's results).
+std::string ToYaml(const Scenario& scenario);
+
+}  // namespace hbmpc::launcher

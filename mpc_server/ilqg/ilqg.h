@@ -1,0 +1,106 @@
+#pragma once
+// iLQG (iterative LQR with Gauss–Newton cost Hessians and control limits) on a copy of the model
+// stepping with the planning timestep. One Iterate:
+//  1. Warm start (first iteration after SetState): the held plan re-timed onto the new knot times
+//     (retime.h); with no plan yet, the state's ctrl (else zeros), clamped, held over the horizon.
+//  2. Nominal rollout of the held plan (rollout::Rollout, the sim's plan evaluation): x̄_t, ū_t.
+//  3. Derivatives at the knots in parallel: mjd_transitionFD (forward differences; the dynamics
+//     A, B and the sensor Jacobians), every (skip + 1)-th knot and the last, linear in between;
+//     then Gauss–Newton cost derivatives (tasks/cost_derivatives.h) with weights / T.
+//  4. Backward pass (backward_pass.h) with μ raised ×factor and retried on failure.
+//  5. Line search: the policies u = ū_t + α du_t + K_t (x ⊖ x̄_t), clamped, expressed as plans
+//     with feedback at every knot, rolled out in parallel for the log-spaced step sizes; the
+//     lowest return wins if it beats the nominal's, otherwise the held plan is kept. μ shrinks
+//     on a good step (actual / expected improvement > 0.5 or α > 0.3), grows when nothing
+//     improved, and stays otherwise; it is clamped to its bounds.
+// Diverging rollouts (non-finite, MuJoCo warnings) count in stats().diverged_rollouts and never
+// win. Results do not depend on the pool's thread count: every knot and candidate has its own
+// slot, and every mjData is reset before use.
+//
+// Allocation: SetCost and SetState size the storage; an Iterate with a pool larger than any seen
+// before creates the extra per-thread scratch; otherwise iterations allocate nothing.
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mpc_server/ilqg/backward_pass.h"
+#include "mpc_server/ilqg/ilqg_settings.h"
+#include "mpc_server/ilqg/knot_model.h"
+#include "mpc_server/planner.h"
+#include "mpc_server/rollout/rollout.h"
+#include "mpc_server/rollout/trajectory.h"
+#include "plan/plan.h"
+#include "tasks/cost_derivatives.h"
+
+namespace hbmpc::ilqg {
+
+class Ilqg : public planners::Planner {
+ public:
+  // Copies `model` (which need not outlive the planner) and sets the copy's timestep to
+  // settings.planning_timestep. Throws std::invalid_argument for bad settings.
+  explicit Ilqg(const mjModel* model, IlqgSettings settings = {});
+  ~Ilqg() override;
+
+  std::string name() const override { return "ilqg"; }
+  void SetCost(const tasks::Cost* cost) override;
+  void SetState(const planners::PlannerState& state) override;
+  // Throws std::logic_error before SetCost and SetState.
+  void Iterate(planners::ThreadPool* pool) override;
+  void GetPlan(plan::Plan* out) const override;
+  const planners::IterationStats& stats() const override { return stats_; }
+  void Reset() override;
+
+  const IlqgSettings& settings() const { return settings_; }
+  const mjModel* planning_model() const { return model_; }
+  int steps() const { return steps_; }
+  double regularization() const { return regularization_; }
+  // The last backward pass (knots t < steps − 1): whether control row `row` was clamped by the
+  // box QP, i.e. its feedback gains are zero.
+  bool clamped(int t, int row) const { return backward_.clamped(t, row); }
+  // The rollout of the plan now held (valid after an Iterate).
+  const rollout::Trajectory& held_trajectory() const { return *held_trajectory_; }
+
+ private:
+  struct ThreadScratch;
+
+  void EnsureThreads(int num_threads);
+  void InitialPlan(plan::Plan* out) const;
+  // Knot times of the horizon from the state's time, accumulated as mj_step advances d->time.
+  void FillKnotTimes();
+  void ComputeDerivatives(planners::ThreadPool* pool);
+  void InterpolateKnot(int t, int before, int after);
+  // Candidate plan for step size alpha around the nominal trajectory.
+  void BuildCandidate(double alpha, plan::Plan* out) const;
+
+  IlqgSettings settings_;
+  mjModel* model_ = nullptr;
+  const tasks::Cost* cost_ = nullptr;
+  int steps_ = 0, ndx_ = 0, nu_ = 0;
+
+  planners::PlannerState state_;
+  bool has_state_ = false;
+  bool needs_warm_start_ = false;
+  bool has_plan_ = false;
+  plan::Plan held_, warm_;
+  std::unique_ptr<rollout::Trajectory> held_trajectory_, nominal_;
+
+  std::vector<std::unique_ptr<ThreadScratch>> threads_;
+  std::vector<double> knot_times_;
+  std::vector<int> evaluated_knots_;  // knots with their own mjd_transitionFD
+  std::vector<KnotModel> knots_;
+  std::vector<double> lower_, upper_;  // du bounds, (steps − 1) × nu
+  BackwardPass backward_;
+  double regularization_ = 1.0;
+
+  std::vector<double> step_sizes_;
+  std::vector<plan::Plan> candidates_;
+  std::vector<std::unique_ptr<rollout::Trajectory>> candidate_trajectories_;
+  std::vector<double> candidate_returns_;
+
+  planners::IterationStats stats_;
+};
+
+}  // namespace hbmpc::ilqg

@@ -1,0 +1,40 @@
+#include "mpc_server/ilqg/ilqg_settings.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace hbmpc::ilqg {
+namespace {
+
+void Require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument("ilqg settings: " + message);
+}
+
+}  // namespace
+
+int IlqgSettings::Steps() const {
+  return static_cast<int>(std::floor(horizon / planning_timestep + 1));
+}
+
+void ValidateSettings(const IlqgSettings& s) {
+  Require(std::isfinite(s.planning_timestep) && s.planning_timestep > 0,
+          "planning_timestep must be finite and > 0");
+  Require(std::isfinite(s.horizon) && s.horizon > 0, "horizon must be finite and > 0");
+  Require(s.Steps() >= 2, "horizon / planning_timestep must give at least 2 knots");
+  Require(std::isfinite(s.finite_difference_eps) && s.finite_difference_eps > 0,
+          "finite_difference_eps must be finite and > 0");
+  Require(s.derivative_skip >= 0, "derivative_skip must be >= 0");
+  Require(s.num_step_sizes >= 1, "num_step_sizes must be >= 1");
+  Require(s.min_step_size > 0 && s.min_step_size <= 1, "min_step_size must be in (0, 1]");
+  Require(s.regularization_min > 0 && s.regularization_min <= s.regularization_max &&
+              std::isfinite(s.regularization_max),
+          "regularization bounds must satisfy 0 < min <= max < inf");
+  Require(s.regularization_initial >= s.regularization_min &&
+              s.regularization_initial <= s.regularization_max,
+          "regularization_initial must lie within the bounds");
+  Require(s.regularization_factor > 1, "regularization_factor must be > 1");
+  Require(s.max_regularization_retries >= 0, "max_regularization_retries must be >= 0");
+}
+
+}  // namespace hbmpc::ilqg

@@ -1,0 +1,33 @@
+#pragma once
+// iLQG's settings. Defaults are the MJPC port's (mpc-port.md).
+
+#include "mpc_server/ilqg/box_qp.h"
+
+namespace hbmpc::ilqg {
+
+struct IlqgSettings {
+  double planning_timestep = 0.015;     // the planner's model copy steps with this (s)
+  double horizon = 0.35;                // s; knots = floor(horizon / planning_timestep + 1)
+  double finite_difference_eps = 1e-6;  // mjd_transitionFD, forward differences
+  // Evaluate the dynamics derivatives at every (derivative_skip + 1)-th knot (and the last) and
+  // interpolate A, B and the sensor Jacobians linearly in between.
+  int derivative_skip = 0;
+  // Line search: step sizes log-spaced from 1 down to min_step_size, plus the nominal (α = 0).
+  int num_step_sizes = 10;
+  double min_step_size = 1e-3;
+  // Control regularisation Q_uu + μI.
+  double regularization_initial = 1.0;
+  double regularization_factor = 2.0;
+  double regularization_min = 1e-6;
+  double regularization_max = 1e6;
+  int max_regularization_retries = 5;  // extra backward passes, μ raised each time
+  BoxQpOptions box_qp;
+
+  int Steps() const;
+};
+
+// Throws std::invalid_argument naming the first bad setting (non-positive timestep, fewer than two
+// knots, negative skip, bad step sizes or regularisation bounds).
+void ValidateSettings(const IlqgSettings& settings);
+
+}  // namespace hbmpc::ilqg

@@ -1,0 +1,79 @@
+// mpc_server: a planner on an LCM bus. It plans from the states sim_server publishes and answers
+// with plans (and planner status), for the task and cost the episode commands name.
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <map>
+#include <thread>
+
+#include "bus/bus.h"
+#include "bus/channels.h"
+#include "bus/logging.h"
+#include "bus/stop_signal.h"
+#include "model/model.h"
+#include "model/mujoco_log.h"
+#include "mpc_server/planner_factory.h"
+#include "mpc_server/server.h"
+#include "mpc_server/thread_pool.h"
+#include "tasks/costs/task_cost.h"
+
+int main(int argc, char** argv) {
+  using namespace hbmpc;
+  CLI::App app{"mpc_server: iLQG or predictive-sampling MPC for hbmpc on an LCM bus"};
+  std::string scene, planner_name = "ilqg", mode = "lockstep";
+  int threads = 0;
+  std::vector<std::string> setting_args;
+  std::string lcm_url;
+  bus::Channels channels;
+  planners::MpcServerConfig config;
+  app.add_option("--scene", scene, "scene the sim runs (default: the task's)");
+  app.add_option("--planner", planner_name, "ilqg | sampling")->capture_default_str();
+  app.add_option("--mode", mode, "lockstep | realtime")->capture_default_str();
+  app.add_option("--iterations", config.iterations, "lockstep: iterations per state")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--threads", threads, "planner threads (0: all hardware threads)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--task", config.task, "task until an episode command names one")
+      ->capture_default_str();
+  app.add_option("--cost", config.cost, "cost variant until an episode command names one")
+      ->capture_default_str();
+  app.add_option("--setting", setting_args, "planner setting name=value (repeatable)");
+  bus::AddBusFlags(&app, &lcm_url, &channels);
+  CLI11_PARSE(app, argc, argv);
+  bus::LogToStderr("mpc_server");
+  model::RouteMuJoCoMessagesToLog();
+
+  try {
+    config.mode = planners::ParseMode(mode);
+    std::map<std::string, double> settings;
+    for (const std::string& arg : setting_args) {
+      const size_t eq = arg.find('=');
+      if (eq == std::string::npos) throw std::invalid_argument("--setting " + arg + ": expected name=value");
+      size_t used = 0;
+      const std::string value = arg.substr(eq + 1);
+      const double v = std::stod(value, &used);
+      if (used != value.size()) throw std::invalid_argument("--setting " + arg + ": not a number");
+      settings[arg.substr(0, eq)] = v;
+    }
+    model::ModelPtr model = model::LoadModel(model::ResolveScene(scene.empty() ? config.task : scene));
+    std::unique_ptr<planners::Planner> planner = planners::MakePlanner(planner_name, model.get(), settings);
+    if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    planners::ThreadPool pool(threads);
+    bus::Bus bus(lcm_url);
+    bus::InstallStopSignals();
+    const mjModel* m = model.get();
+    planners::MpcServer server(config, channels, &bus, m, planner.get(), &pool,
+                               [m](const std::string& task, const std::string& variant) {
+                                 return tasks::costs::MakeTaskCost(m, task, variant);
+                               });
+    spdlog::info("mpc_server: {} planner, {} mode, {} threads, bus {}", planner_name, mode, threads,
+                 lcm_url);
+    return server.Run();
+  } catch (const std::exception& e) {
+    spdlog::error("mpc_server: {}", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,25 @@
+#pragma once
+// Builds a planner by name with named settings, so that processes and scenario files configure
+// planners without knowing their types.
+//   ilqg:     horizon, planning_timestep, derivative_skip, num_step_sizes, min_step_size,
+//             regularization_initial, regularization_factor, regularization_min,
+//             regularization_max, max_regularization_retries, finite_difference_eps
+//   sampling: horizon, planning_timestep, num_knots, interpolation (0 zero, 1 linear, 2 cubic),
+//             num_candidates, noise_std, seed
+
+#include <mujoco/mujoco.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "mpc_server/planner.h"
+
+namespace hbmpc::planners {
+
+// Throws std::invalid_argument for an unknown planner or setting (naming what is allowed) or a
+// value the planner refuses.
+std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* model,
+                                     const std::map<std::string, double>& settings);
+
+}  // namespace hbmpc::planners

@@ -1,0 +1,93 @@
+#pragma once
+// Predictive sampling (the MJPC port's sampling planner): the plan is a spline of P knots spread
+// over the horizon. Each iteration re-times the current plan to knots starting at the state's time
+// (the warm start), keeps it noise-free as candidate 0 (the nominal), perturbs N − 1 copies with
+// seeded Gaussian noise, rolls all N out in parallel on the planning model and keeps the lowest
+// return (ties: lowest index; diverged candidates are discarded and counted). Because the nominal
+// is always rolled out again, the return cannot increase while the state stays the same.
+
+#include <mujoco/mujoco.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mpc_server/planner.h"
+#include "mpc_server/rollout/rollout.h"
+#include "mpc_server/rollout/trajectory.h"
+#include "plan/evaluator.h"
+#include "plan/plan.h"
+
+namespace hbmpc::sampling {
+
+struct SamplingSettings {
+  double horizon = 1.0;              // s; the rollouts have floor(horizon / timestep + 1) knots
+  double planning_timestep = 0.015;  // s; the planner's model copy steps with this
+  int num_knots = 3;                 // P ≥ 1 spline knots, evenly spread over the rollout span
+  plan::Interpolation interpolation = plan::Interpolation::kCubic;
+  int num_candidates = 10;  // N ≥ 1, the nominal included
+  double noise_std = 0.05;  // × half the control range (absolute for actuators without a range)
+  uint64_t seed = 0;
+};
+
+// floor(horizon / timestep + 1): 67 for 1.0 s at 0.015 s, 24 for 0.35 s.
+int PlanningSteps(double horizon, double timestep);
+
+class SamplingPlanner final : public planners::Planner {
+ public:
+  // Copies the model (with the planning timestep). Throws std::invalid_argument for settings out
+  // of range.
+  SamplingPlanner(const mjModel* model, const SamplingSettings& settings);
+  ~SamplingPlanner() override;
+
+  std::string name() const override { return "sampling"; }
+  // Allocates when the residual dimension changes (the trajectories are resized).
+  void SetCost(const tasks::Cost* cost) override;
+  // Throws std::invalid_argument when the state does not fit the model.
+  void SetState(const planners::PlannerState& state) override;
+  // Needs a cost and a state (std::logic_error otherwise). A null pool runs inline. Allocates only
+  // when the pool has more threads than any before (one mjData per thread).
+  void Iterate(planners::ThreadPool* pool) override;
+  void GetPlan(plan::Plan* out) const override;
+  const planners::IterationStats& stats() const override { return stats_; }
+  void Reset() override;
+
+  // For tests and diagnostics: the last iteration's candidates (candidate 0 is the nominal).
+  const SamplingSettings& settings() const { return settings_; }
+  const mjModel* planning_model() const { return model_.get(); }
+  int steps() const { return steps_; }
+  int winner() const { return winner_; }
+  const plan::Plan& candidate(int i) const { return candidates_[i]; }
+  const rollout::Trajectory& candidate_trajectory(int i) const { return trajectories_[i]; }
+
+ private:
+  struct ModelDeleter {
+    void operator()(mjModel* m) const { mj_deleteModel(m); }
+  };
+
+  void SetKnotTimes(double start_time);
+  void WriteNominal();  // candidate 0: the plan held, re-timed, or the state's controls
+  void RolloutCandidate(int i, int thread);
+
+  SamplingSettings settings_;
+  std::unique_ptr<mjModel, ModelDeleter> model_;
+  int steps_ = 0;
+  std::vector<double> noise_scales_;  // nu
+
+  const tasks::Cost* cost_ = nullptr;
+  planners::PlannerState state_;
+  bool has_state_ = false;
+
+  std::vector<std::unique_ptr<rollout::RolloutWorker>> workers_;  // one per pool thread
+  plan::PlanEvaluator resampler_;                                 // re-times the held plan
+  std::vector<plan::Plan> candidates_;                            // N
+  std::vector<rollout::Trajectory> trajectories_;                 // N
+  plan::Plan best_;                                               // the plan held
+  bool has_plan_ = false;
+  int winner_ = 0;
+  uint64_t iterations_since_reset_ = 0;  // the noise streams' iteration index
+  planners::IterationStats stats_;
+};
+
+}  // namespace hbmpc::sampling
