@@ -13,8 +13,14 @@ namespace {
 // One scenario key: how to set it from a YAML node, and what is allowed (for messages).
 struct Key {
   std::string allowed;
-  std::function<void(Scenario*, const YAML::Node&, const std::string& where)> set;
+  // prefix: the file (or the --set argument); key: the key's full name, e.g. planner_settings.horizon.
+  std::function<void(Scenario*, const YAML::Node&, const std::string& prefix, const std::string& key)>
+      set;
 };
+
+std::string Where(const std::string& prefix, const std::string& key) {
+  return prefix + ": key '" + key + "'";
+}
 
 [[noreturn]] void Fail(const std::string& where, const std::string& what) {
   throw ScenarioError(where + ": " + what);
@@ -45,7 +51,9 @@ int64_t Integer(const YAML::Node& node, const std::string& where) {
 Key Choice(std::string Scenario::*field, std::vector<std::string> options) {
   std::string allowed;
   for (const auto& o : options) allowed += (allowed.empty() ? "" : " | ") + o;
-  return {allowed, [field, options, allowed](Scenario* s, const YAML::Node& n, const std::string& where) {
+  return {allowed, [field, options, allowed](Scenario* s, const YAML::Node& n,
+                                             const std::string& prefix, const std::string& key) {
+            const std::string where = Where(prefix, key);
             if (!n.IsScalar()) Fail(where, "expected one of " + allowed);
             const std::string v = n.as<std::string>();
             if (std::find(options.begin(), options.end(), v) == options.end()) {
@@ -56,15 +64,18 @@ Key Choice(std::string Scenario::*field, std::vector<std::string> options) {
 }
 
 Key Path(std::string Scenario::*field) {
-  return {"a scene name or path", [field](Scenario* s, const YAML::Node& n, const std::string& where) {
-            if (!n.IsScalar()) Fail(where, "expected a scene name or path");
+  return {"a scene name or path", [field](Scenario* s, const YAML::Node& n,
+                                          const std::string& prefix, const std::string& key) {
+            if (!n.IsScalar()) Fail(Where(prefix, key), "expected a scene name or path");
             s->*field = n.as<std::string>();
           }};
 }
 
 template <class T>
 Key Ranged(T Scenario::*field, double lo, double hi, const std::string& allowed) {
-  return {allowed, [=](Scenario* s, const YAML::Node& n, const std::string& where) {
+  return {allowed, [=](Scenario* s, const YAML::Node& n, const std::string& prefix,
+                       const std::string& key) {
+            const std::string where = Where(prefix, key);
             const double v = std::is_integral_v<T> ? static_cast<double>(Integer(n, where))
                                                    : Number(n, where);
             if (v < lo || v > hi) Fail(where, Text(n) + " is outside " + allowed);
@@ -74,11 +85,12 @@ Key Ranged(T Scenario::*field, double lo, double hi, const std::string& allowed)
 
 Key NumberMap(std::map<std::string, double> Scenario::*field) {
   return {"a map of name: number",
-          [field](Scenario* s, const YAML::Node& n, const std::string& where) {
-            if (!n.IsMap()) Fail(where, "expected a map of name: number");
+          [field](Scenario* s, const YAML::Node& n, const std::string& prefix,
+                  const std::string& key) {
+            if (!n.IsMap()) Fail(Where(prefix, key), "expected a map of name: number");
             for (const auto& entry : n) {
               const std::string name = entry.first.as<std::string>();
-              (s->*field)[name] = Number(entry.second, where + "." + name);
+              (s->*field)[name] = Number(entry.second, Where(prefix, key + "." + name));
             }
           }};
 }
@@ -114,10 +126,12 @@ std::string AllowedKeys() {
   return all;
 }
 
-void Apply(Scenario* s, const std::string& key, const YAML::Node& value, const std::string& where) {
+void Apply(Scenario* s, const std::string& key, const YAML::Node& value, const std::string& prefix) {
   const auto it = Keys().find(key);
-  if (it == Keys().end()) Fail(where, "unknown key '" + key + "' (allowed: " + AllowedKeys() + ")");
-  it->second.set(s, value, where);
+  if (it == Keys().end()) {
+    Fail(Where(prefix, key), "unknown key (allowed: " + AllowedKeys() + ")");
+  }
+  it->second.set(s, value, prefix, key);
 }
 
 }  // namespace
@@ -138,7 +152,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   if (!root.IsMap()) throw ScenarioError(path + ": a scenario is a YAML map of key: value");
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
-    Apply(&s, key, entry.second, path + ": key '" + key + "'");
+    Apply(&s, key, entry.second, path);
   }
   for (const std::string& o : overrides) {
     const size_t eq = o.find('=');

@@ -1,0 +1,96 @@
+// `hbmpc run` as a user runs it: real processes, a summary with the documented keys, clear errors
+// and nothing left behind.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/scenario_support/process.h"
+
+namespace hbmpc {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("hbmpc_run_test_" + std::to_string(getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+// Runs `hbmpc run` and returns its exit status; stdout+stderr go to DIR/hbmpc.log.
+int Hbmpc(const std::vector<std::string>& args, const std::string& dir) {
+  std::vector<std::string> argv = {scenario::BinPath("hbmpc"), "run"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  scenario::Process p(argv, dir + "/hbmpc.log");
+  return p.Wait(300).value_or(-1);
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// No process of this test's run is still alive (they all carry the output folder in their flags).
+bool NothingLeftBehind(const std::string& dir) {
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string cmdline = Slurp(entry.path().string() + "/cmdline");
+    if (cmdline.find(dir) != std::string::npos && entry.path().filename() != std::to_string(getpid())) {
+      return false;
+    }
+  }
+  return true;
+}
+
+TEST(HbmpcRun, RunsAnEpisodeAndWritesTheSummary) {
+  const std::string dir = TempDir("ok");
+  std::ofstream(dir + "/stand.yaml") << "task: stand\nplanner: scripted\nepisode_seconds: 1\nseed: 3\n";
+  ASSERT_EQ(Hbmpc({dir + "/stand.yaml", "--out", dir + "/out", "--quiet"}, dir), 0)
+      << Slurp(dir + "/hbmpc.log");
+  std::ifstream in(dir + "/out/summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  for (const char* key : {"score", "score_per_1000", "fell", "success", "targets_reached",
+                          "smoothness", "realtime_factor", "planner_ms_median", "wall_seconds",
+                          "terminated_by"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  EXPECT_EQ(s["task"], "stand");
+  EXPECT_EQ(s["seed"], 3);
+  EXPECT_EQ(s["env_steps"], 50);  // 1 s of 0.02 s protocol steps
+  EXPECT_EQ(s["terminated_by"], "time_limit");
+  EXPECT_EQ(s["reward_steps_missed"], 0);
+  EXPECT_TRUE(fs::exists(dir + "/out/scenario.yaml"));
+  EXPECT_TRUE(fs::exists(dir + "/out/logs/sim_server.log"));
+  const std::string out = Slurp(dir + "/hbmpc.log");
+  EXPECT_NE(out.find("stand humanoidbench scripted/shaped: score"), std::string::npos) << out;
+  EXPECT_TRUE(NothingLeftBehind(dir));
+}
+
+TEST(HbmpcRun, ABadScenarioIsAClearErrorWithExitCodeTwoAndStartsNothing) {
+  const std::string dir = TempDir("bad");
+  std::ofstream(dir + "/bad.yaml") << "task: stand\niterations: 0\n";
+  EXPECT_EQ(Hbmpc({dir + "/bad.yaml", "--out", dir + "/out"}, dir), 2);
+  const std::string out = Slurp(dir + "/hbmpc.log");
+  EXPECT_NE(out.find("bad.yaml: key 'iterations'"), std::string::npos) << out;
+  EXPECT_NE(out.find("[1, 10000]"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+  EXPECT_TRUE(NothingLeftBehind(dir));
+}
+
+TEST(HbmpcRun, AProcessThatCannotStartFailsTheRunWithItsLog) {
+  const std::string dir = TempDir("broken");
+  std::ofstream(dir + "/broken.yaml") << "task: stand\nplanner: ilqg\nplanner_settings: {horizon: -1}\n"
+                                          "episode_seconds: 1\ntimeout_seconds: 60\n";
+  EXPECT_EQ(Hbmpc({dir + "/broken.yaml", "--out", dir + "/out", "--quiet"}, dir), 1);
+  const std::string out = Slurp(dir + "/hbmpc.log");
+  EXPECT_NE(out.find("mpc_server exited early; see"), std::string::npos) << out;
+  EXPECT_NE(Slurp(dir + "/out/logs/mpc_server.log").find("horizon"), std::string::npos);
+  EXPECT_TRUE(NothingLeftBehind(dir));
+}
+
+}  // namespace
+}  // namespace hbmpc

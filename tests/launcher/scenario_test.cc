@@ -1,0 +1,125 @@
+// Scenario files: every mistake is an error naming the file, the key and what is allowed.
+
+#include "launcher/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace hbmpc::launcher {
+namespace {
+
+std::string Write(const std::string& text) {
+  static int n = 0;
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("hbmpc_scenario_test_" + std::to_string(getpid()) + "_" + std::to_string(n++) + ".yaml");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+// The error message of loading `text`, or "" if it loaded.
+std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    LoadScenario(Write(text), overrides);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, LoadsEveryKeyAndFillsDefaults) {
+  const std::string path = Write(R"(
+task: push
+protocol: extended
+episode_seconds: 60
+planner: sampling
+planner_settings: {num_candidates: 20, horizon: 1.0}
+cost: hb
+cost_parameters: {weight.posture: 0.5}
+clock: realtime
+plan_every: 5
+iterations: 3
+threads: 2
+seed: 11
+reset_noise: 0.02
+walk_speed: 1.5
+timeout_seconds: 600
+)");
+  const Scenario s = LoadScenario(path);
+  EXPECT_EQ(s.task, "push");
+  EXPECT_EQ(s.scene, "push");  // the task's scene by default
+  EXPECT_EQ(s.protocol, "extended");
+  EXPECT_EQ(s.episode_seconds, 60);
+  EXPECT_EQ(s.planner, "sampling");
+  EXPECT_EQ(s.planner_settings.at("num_candidates"), 20);
+  EXPECT_EQ(s.cost, "hb");
+  EXPECT_EQ(s.cost_parameters.at("weight.posture"), 0.5);
+  EXPECT_EQ(s.clock, "realtime");
+  EXPECT_EQ(s.plan_every, 5);
+  EXPECT_EQ(s.iterations, 3);
+  EXPECT_EQ(s.threads, 2);
+  EXPECT_EQ(s.seed, 11);
+  EXPECT_EQ(s.reset_noise, 0.02);
+  EXPECT_EQ(s.walk_speed, 1.5);
+  EXPECT_EQ(s.reward_variant, "humanoidbench");  // default
+  // The resolved YAML loads back to the same scenario.
+  const Scenario again = LoadScenario(Write(ToYaml(s)));
+  EXPECT_EQ(ToYaml(again), ToYaml(s));
+}
+
+TEST(Scenario, OverridesApplyInOrderIncludingMapEntries) {
+  const std::string path = Write("task: stand\nseed: 1\n");
+  const Scenario s = LoadScenario(path, {"seed=4", "clock=realtime", "planner_settings.horizon=0.5",
+                                         "cost_parameters.weight.height=7", "seed=5"});
+  EXPECT_EQ(s.seed, 5);
+  EXPECT_EQ(s.clock, "realtime");
+  EXPECT_EQ(s.planner_settings.at("horizon"), 0.5);
+  EXPECT_EQ(s.cost_parameters.at("weight.height"), 7);
+}
+
+TEST(Scenario, ErrorsNameTheFileTheKeyAndWhatIsAllowed) {
+  const std::string unknown = ErrorOf("task: stand\nplaner: ilqg\n");
+  EXPECT_NE(unknown.find(".yaml: key 'planer'"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("allowed:"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("planner"), std::string::npos) << unknown;
+
+  const std::string choice = ErrorOf("task: run\n");
+  EXPECT_NE(choice.find("key 'task'"), std::string::npos) << choice;
+  EXPECT_NE(choice.find("stand | walk | push"), std::string::npos) << choice;
+
+  const std::string type = ErrorOf("task: stand\nplan_every: often\n");
+  EXPECT_NE(type.find("key 'plan_every'"), std::string::npos) << type;
+  EXPECT_NE(type.find("not an integer"), std::string::npos) << type;
+
+  const std::string range = ErrorOf("task: stand\nreset_noise: 2\n");
+  EXPECT_NE(range.find("key 'reset_noise'"), std::string::npos) << range;
+  EXPECT_NE(range.find("[0, 1]"), std::string::npos) << range;
+
+  const std::string map = ErrorOf("task: stand\nplanner_settings: {horizon: long}\n");
+  EXPECT_NE(map.find("planner_settings.horizon"), std::string::npos) << map;
+
+  EXPECT_NE(ErrorOf("protocol: paper\n").find("'task' is required"), std::string::npos);
+  EXPECT_NE(ErrorOf("task: [stand\n").find("not valid YAML"), std::string::npos);
+  EXPECT_NE(ErrorOf("- task\n- stand\n").find("YAML map"), std::string::npos);
+  EXPECT_NE(ErrorOf("task: stand\n", {"seed"}).find("--set seed: expected key=value"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("task: stand\n", {"clock=fast"}).find("lockstep | realtime"), std::string::npos);
+  try {
+    LoadScenario("/nonexistent/walk.yaml");
+    FAIL() << "a missing file must be an error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/walk.yaml: no such scenario file"),
+              std::string::npos);
+  }
+}
+
+TEST(Scenario, ShippedScenariosLoad) {
+  for (const auto& entry : std::filesystem::directory_iterator(HBMPC_SCENARIOS_DIR)) {
+    if (entry.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(LoadScenario(entry.path().string())) << entry.path();
+  }
+}
+
+}  // namespace
+}  // namespace hbmpc::launcher
