@@ -1,6 +1,7 @@
 #include "launcher/run.h"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -98,6 +99,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   Process sim(sim_cmd, logs + "/sim_server.log");
   Process manager(tm_cmd, logs + "/task_manager.log");
   const double started = bus::MonotonicSeconds();
+  const bool tty = isatty(STDERR_FILENO) != 0;
   double printed = 0;
   std::string failure;
   std::optional<int> manager_status;
@@ -115,17 +117,19 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
     }
     if (bus::StopRequested()) failure = "interrupted";
     if (!failure.empty()) break;
-    if (o.progress && progress.status && now - printed > 0.5) {
+    // On a terminal one line is redrawn; in a log a line is appended every few seconds.
+    if (o.progress && progress.status && now - printed > (tty ? 0.5 : 5.0)) {
       const auto& st = *progress.status;
       const double sim_t = static_cast<double>(st.utime) * 1e-6;
-      std::fprintf(stderr, "\r[%s %s %s] t %.2f s  step %lld/%lld  score %.1f  rtf %.2f  planner %.1f ms   ",
+      std::fprintf(stderr, "%s[%s %s %s] t %.2f s  step %lld/%lld  score %.1f  rtf %.2f  planner %.1f ms%s",
+                   tty ? "\r" : "",
                    s.task.c_str(), s.planner.c_str(), s.clock.c_str(), sim_t,
                    static_cast<long long>(st.env_step), static_cast<long long>(st.num_env_steps),
-                   st.score, sim_t / (now - started), progress.planner_ms);
+                   st.score, sim_t / (now - started), progress.planner_ms, tty ? "   " : "\n");
       printed = now;
     }
   }
-  if (o.progress && printed > 0) std::fprintf(stderr, "\n");
+  if (o.progress && tty && printed > 0) std::fprintf(stderr, "\n");
   // Stop in order: the task manager (it owns the episode), then the planner, then the sim.
   if (!manager_status) manager_status = manager.Stop();
   planner.Stop();
