@@ -4,3 +4,8 @@ target_link_libraries(sim_bench PRIVATE hbmpc_model hbmpc_bus hbmpc_scenario_sup
                                         nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
 add_dependencies(sim_bench sim_server scripted_planner)
 hbmpc_strict(sim_bench)
+
+add_executable(planner_bench planner_bench.cc)
+target_link_libraries(planner_bench PRIVATE hbmpc_mpc_server hbmpc_task_costs hbmpc_model
+                                            nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
+hbmpc_strict(planner_bench)
