@@ -1,0 +1,3 @@
+hbmpc_scenario_test(mpc_scenario_test SOURCES mpc_scenario_test.cc
+                    LIBS hbmpc_bus hbmpc_sim hbmpc_scenario_support TIMEOUT 300)
+add_dependencies(mpc_scenario_test mpc_server)

@@ -1,0 +1,170 @@
+// mpc_server as a real process on a private bus: this test plays the sim (valid states, and
+// hostile ones) and checks that every valid awaiting state is answered, and that every bad message
+// is counted and answered with nothing.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "bus/bus.h"
+#include "bus/clock.h"
+#include "hbmpc_msgs/episode_command_t.hpp"
+#include "hbmpc_msgs/heartbeat_t.hpp"
+#include "hbmpc_msgs/plan_t.hpp"
+#include "hbmpc_msgs/planner_status_t.hpp"
+#include "hbmpc_msgs/robot_state_t.hpp"
+#include "model/model.h"
+#include "sim_server/simulation.h"
+#include "tests/scenario_support/bus_wait.h"
+#include "tests/scenario_support/process.h"
+
+namespace hbmpc {
+namespace {
+
+using hbmpc_msgs::episode_command_t;
+using hbmpc_msgs::heartbeat_t;
+using hbmpc_msgs::plan_t;
+using hbmpc_msgs::robot_state_t;
+
+class MpcServerScenario : public ::testing::Test {
+ protected:
+  MpcServerScenario()
+      : url_(scenario::TestBusUrl(7711)),
+        bus_(url_),
+        sim_(model::LoadModel(model::ResolveScene("push"))) {
+    bus_.Subscribe<plan_t>("HBMPC_PLAN", "plan", [this](const plan_t& p) { plans_.push_back(p); });
+    bus_.Subscribe<hbmpc_msgs::planner_status_t>(
+        "HBMPC_PLANNER_STATUS", "planner_status",
+        [this](const hbmpc_msgs::planner_status_t& s) { statuses_.push_back(s); });
+    bus_.Subscribe<heartbeat_t>("HBMPC_HEARTBEAT", "heartbeat",
+                                [this](const heartbeat_t& h) { heartbeats_[h.process] = h; });
+    // Sampling with few candidates keeps each answer cheap; the checks are about messages.
+    planner_ = std::make_unique<scenario::Process>(std::vector<std::string>{
+        scenario::BinPath("mpc_server"), "--lcm-url", url_, "--scene", "push", "--planner",
+        "sampling", "--task", "push", "--threads", "1", "--setting", "num_candidates=2",
+        "--setting", "horizon=0.2"});
+    EXPECT_TRUE(scenario::HandleUntil(bus_, [&] { return heartbeats_.count("mpc_server") > 0; }, 20));
+    sim_.Reset({.episode_id = 1, .seed = 1, .noise = 0.01, .target = std::array{0.8, 0.1, 1.0}});
+  }
+  ~MpcServerScenario() override { planner_->Stop(); }
+
+  robot_state_t State(int64_t seq) {
+    robot_state_t s{};
+    sim_.FillState(&s);
+    s.seq = seq;
+    s.awaiting_plan = true;
+    return s;
+  }
+  int64_t Counter(const std::string& name) {
+    const auto& h = heartbeats_.at("mpc_server");
+    for (int i = 0; i < h.num_counters; ++i) {
+      if (h.counter_names[i] == name) return h.counter_values[i];
+    }
+    return 0;
+  }
+  bool FreshHeartbeat() {
+    const int64_t after = bus::WallMicros();
+    return scenario::HandleUntil(bus_, [&] { return heartbeats_["mpc_server"].utime > after; }, 5);
+  }
+
+  std::string url_;
+  bus::Bus bus_;
+  sim::Simulation sim_;
+  std::unique_ptr<scenario::Process> planner_;
+  std::vector<plan_t> plans_;
+  std::vector<hbmpc_msgs::planner_status_t> statuses_;
+  std::map<std::string, heartbeat_t> heartbeats_;
+};
+
+TEST_F(MpcServerScenario, AnswersEveryAwaitingStateWithAPlanTaggedWithIt) {
+  lcm::LCM raw(url_);
+  for (int64_t seq = 0; seq < 5; ++seq) {
+    robot_state_t s = State(seq);
+    raw.publish("HBMPC_STATE", &s);
+    ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() == size_t(seq + 1); }, 10));
+    const plan_t& p = plans_.back();
+    EXPECT_EQ(p.answers_state_seq, seq);
+    EXPECT_EQ(p.model_fingerprint, sim_.fingerprint());
+    EXPECT_EQ(p.episode_id, 1);
+    EXPECT_EQ(p.planner, "sampling");
+    EXPECT_EQ(p.utime, s.utime);
+    EXPECT_GE(p.num_knots, 1);
+    EXPECT_EQ(p.knot_times[0], s.time);
+    sim_.Step();
+  }
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return statuses_.size() == 5; }, 5));
+  EXPECT_EQ(statuses_.back().plan_seq, plans_.back().seq);
+  EXPECT_EQ(statuses_.back().iterations, 1);
+  // A state that does not await a plan gets none in lockstep.
+  robot_state_t quiet = State(10);
+  quiet.awaiting_plan = false;
+  raw.publish("HBMPC_STATE", &quiet);
+  scenario::HandleUntil(bus_, [] { return false; }, 0.5);
+  EXPECT_EQ(plans_.size(), 5u);
+}
+
+TEST_F(MpcServerScenario, RejectsAndCountsEveryBadMessageAndStillAnswersGoodOnes) {
+  lcm::LCM raw(url_);
+  std::mt19937 rng(3);
+  const int kEach = 40;
+  int sent = 0;
+  auto pace = [&] {
+    if (++sent % 20 == 0) {
+      bus_.HandlePending();
+      usleep(4000);
+    }
+  };
+  const robot_state_t good = State(100);
+  std::vector<uint8_t> bytes(static_cast<size_t>(good.getEncodedSize()));
+  good.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  for (int i = 0; i < kEach; ++i) {
+    std::vector<uint8_t> junk(1 + rng() % 3000);
+    for (auto& b : junk) b = static_cast<uint8_t>(rng());
+    raw.publish("HBMPC_STATE", junk.data(), static_cast<unsigned>(junk.size()));
+    pace();
+    raw.publish("HBMPC_EPISODE_COMMAND", junk.data(), static_cast<unsigned>(junk.size()));
+    pace();
+    raw.publish("HBMPC_STATE", bytes.data(), static_cast<unsigned>(1 + rng() % (bytes.size() - 1)));
+    pace();
+    robot_state_t wrong_model = good;
+    wrong_model.model_fingerprint ^= 8;
+    raw.publish("HBMPC_STATE", &wrong_model);
+    pace();
+    robot_state_t wrong_size = good;
+    wrong_size.nv -= 1;
+    wrong_size.qvel.pop_back();
+    raw.publish("HBMPC_STATE", &wrong_size);
+    pace();
+    robot_state_t non_finite = good;
+    non_finite.sensordata[5] = INFINITY;
+    raw.publish("HBMPC_STATE", &non_finite);
+    pace();
+    episode_command_t bad_task{};
+    bad_task.command = episode_command_t::RESET;
+    bad_task.episode_id = 1;
+    bad_task.task = "juggle";
+    raw.publish("HBMPC_EPISODE_COMMAND", &bad_task);
+    pace();
+  }
+  scenario::HandleUntil(bus_, [] { return false; }, 1.0);
+  ASSERT_TRUE(FreshHeartbeat());
+  EXPECT_TRUE(planner_->Running());
+  EXPECT_EQ(plans_.size(), 0u) << "a bad state was answered";
+  EXPECT_EQ(Counter("state_undecodable"), 2 * kEach);  // random bytes and truncations
+  EXPECT_EQ(Counter("command_undecodable"), kEach);
+  EXPECT_EQ(Counter("state_rejected_wrong_model"), kEach);
+  EXPECT_EQ(Counter("state_rejected_wrong_size"), kEach);
+  EXPECT_EQ(Counter("state_rejected_non_finite"), kEach);
+  EXPECT_EQ(Counter("command_rejected_bad_value"), kEach);
+
+  robot_state_t s = State(200);
+  raw.publish("HBMPC_STATE", &s);
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return !plans_.empty(); }, 10));
+  EXPECT_EQ(plans_.back().answers_state_seq, 200);
+}
+
+}  // namespace
+}  // namespace hbmpc
