@@ -147,7 +147,10 @@ int main(int argc, char** argv) {
   CLI::App app{"planner_bench: planner iteration time against its MuJoCo floor"};
   int iterations = 20;
   int threads_all = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::string out;
+  std::string out, only;
+  bool skip_scaling = false;
+  app.add_option("--case", only, "run only this case (stand_ilqg, walk_ilqg, push_sampling)");
+  app.add_flag("--skip-scaling", skip_scaling, "skip the compute-loop scaling (e.g. under callgrind)");
   app.add_option("--iterations", iterations, "timed iterations per case (median)")->capture_default_str();
   app.add_option("--threads", threads_all, "the 'all threads' count")->capture_default_str();
   app.add_option("--out", out, "write the JSON report here too");
@@ -163,8 +166,9 @@ int main(int argc, char** argv) {
         {"interpolation", 2}}},
   };
   nlohmann::json report = {{"benchmark", "planner"}, {"iterations", iterations}};
-  report["compute_loop_scaling"] = ComputeLoopScaling(threads_all);
+  report["compute_loop_scaling"] = skip_scaling ? 0.0 : ComputeLoopScaling(threads_all);
   for (const Case& c : cases) {
+    if (!only.empty() && c.name != only) continue;
     model::ModelPtr model = model::LoadModel(model::ResolveScene(c.task));
     nlohmann::json row;
     std::map<int, double> median_ms;
@@ -206,7 +210,7 @@ int main(int argc, char** argv) {
       spdlog::info("{} with {} thread(s): {:.1f} ms per iteration, floor {:.1f} ms", c.name, threads,
                    Median(total), Median(floor));
     }
-    if (threads_all > 1) {
+    if (threads_all > 1 && !skip_scaling) {
       const double speedup = median_ms[1] / median_ms[threads_all];
       row["speedup"] = speedup;
       row["thread_efficiency_vs_machine"] = speedup / report["compute_loop_scaling"].get<double>();

@@ -50,10 +50,11 @@ SimServer::SimServer(ServerConfig config, bus::Channels channels, bus::Bus* bus,
   if (config_.plan_every < 1) throw std::invalid_argument("plan_every must be >= 1");
   if (config_.publish_every < 1) throw std::invalid_argument("publish_every must be >= 1");
   if (!(config_.realtime_rate > 0)) throw std::invalid_argument("realtime_rate must be > 0");
-  bus_->Subscribe<hbmpc_msgs::plan_t>(channels_.plan, "plan",
-                                      [this](const auto& msg) { OnPlan(msg); });
-  bus_->Subscribe<hbmpc_msgs::episode_command_t>(channels_.episode_command, "command",
-                                                 [this](const auto& msg) { OnCommand(msg); });
+  // Room for bursts (a restarted planner, a flood of bad messages) while a step runs; bounded.
+  bus_->Subscribe<hbmpc_msgs::plan_t>(
+      channels_.plan, "plan", [this](const auto& msg) { OnPlan(msg); }, 500);
+  bus_->Subscribe<hbmpc_msgs::episode_command_t>(
+      channels_.episode_command, "command", [this](const auto& msg) { OnCommand(msg); }, 500);
   if (config_.wait_for_episode_status) {
     bus_->Subscribe<hbmpc_msgs::episode_status_t>(
         channels_.episode_status, "episode_status",

@@ -112,7 +112,7 @@ TEST_F(MpcServerScenario, RejectsAndCountsEveryBadMessageAndStillAnswersGoodOnes
   const int kEach = 40;
   int sent = 0;
   auto pace = [&] {
-    if (++sent % 20 == 0) {
+    if (++sent % 10 == 0) {
       bus_.HandlePending();
       usleep(4000);
     }

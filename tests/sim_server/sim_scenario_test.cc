@@ -214,7 +214,7 @@ TEST(SimServerScenario, MalformedMessagesOnEveryChannelAreCountedAndSurvived) {
   auto& lcm_bus = system.bus();
   int sent = 0;
   auto pace = [&] {
-    if (++sent % 20 == 0) {
+    if (++sent % 10 == 0) {
       lcm_bus.HandlePending();
       usleep(4000);
     }
