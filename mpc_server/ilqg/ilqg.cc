@@ -193,9 +193,9 @@ void Ilqg::ComputeDerivatives(planners::ThreadPool* pool) {
   pool->ParallelFor(static_cast<int>(evaluated_knots_.size()), [&](int i, int thread) {
     const int t = evaluated_knots_[i];
     mjData* d = threads_[thread]->worker.data();
-    // A fresh mjData state per knot, so that the result does not depend on which thread (and
-    // which earlier knot) used this mjData.
-    mj_resetData(m, d);
+    // A fresh start per knot, so that the result does not depend on which thread (and which
+    // earlier knot) used this mjData.
+    rollout::ResetStepInputs(m, d);
     d->time = nominal.time(t);
     std::copy_n(nominal.qpos(t), m->nq, d->qpos);
     std::copy_n(nominal.qvel(t), m->nv, d->qvel);

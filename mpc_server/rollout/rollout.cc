@@ -82,26 +82,9 @@ void CheckPlannerState(const mjModel* m, const planners::PlannerState& state) {
   CheckSize("ctrl", state.ctrl, m->nu, true);
 }
 
-void SetPlannerState(const mjModel* m, const planners::PlannerState& state, mjData* d) {
-  CheckPlannerState(m, state);
-  // What mj_resetData would leave, restricted to mj_step's inputs: mj_resetData also clears the
-  // whole stack (~11 MB for the H1 scenes, 0.1 ms per call) and is memory-bound, so it does not
-  // scale over threads.
+void ResetStepInputs(const mjModel* m, mjData* d) {
   std::fill(std::begin(d->warning), std::end(d->warning), mjWarningStat{0, 0});
-  d->time = state.time;
-  std::copy(state.qpos.begin(), state.qpos.end(), d->qpos);
-  std::copy(state.qvel.begin(), state.qvel.end(), d->qvel);
-  if (state.act.empty()) {
-    std::fill_n(d->act, m->na, 0.0);
-  } else {
-    std::copy(state.act.begin(), state.act.end(), d->act);
-  }
   std::fill_n(d->qacc_warmstart, m->nv, 0.0);
-  if (state.ctrl.empty()) {
-    std::fill_n(d->ctrl, m->nu, 0.0);
-  } else {
-    std::copy(state.ctrl.begin(), state.ctrl.end(), d->ctrl);
-  }
   std::fill_n(d->qfrc_applied, m->nv, 0.0);
   std::fill_n(d->xfrc_applied, 6 * m->nbody, 0.0);
   std::fill_n(d->userdata, m->nuserdata, 0.0);
@@ -110,6 +93,24 @@ void SetPlannerState(const mjModel* m, const planners::PlannerState& state, mjDa
     if (id < 0) continue;
     std::copy_n(m->body_pos + 3 * b, 3, d->mocap_pos + 3 * id);
     std::copy_n(m->body_quat + 4 * b, 4, d->mocap_quat + 4 * id);
+  }
+}
+
+void SetPlannerState(const mjModel* m, const planners::PlannerState& state, mjData* d) {
+  CheckPlannerState(m, state);
+  ResetStepInputs(m, d);
+  d->time = state.time;
+  std::copy(state.qpos.begin(), state.qpos.end(), d->qpos);
+  std::copy(state.qvel.begin(), state.qvel.end(), d->qvel);
+  if (state.act.empty()) {
+    std::fill_n(d->act, m->na, 0.0);
+  } else {
+    std::copy(state.act.begin(), state.act.end(), d->act);
+  }
+  if (state.ctrl.empty()) {
+    std::fill_n(d->ctrl, m->nu, 0.0);
+  } else {
+    std::copy(state.ctrl.begin(), state.ctrl.end(), d->ctrl);
   }
   std::copy(state.mocap_pos.begin(), state.mocap_pos.end(), d->mocap_pos);
   std::copy(state.mocap_quat.begin(), state.mocap_quat.end(), d->mocap_quat);

@@ -35,6 +35,12 @@ namespace hbmpc::rollout {
 // when a non-empty array does not match the model's size (qpos and qvel must always match).
 void SetPlannerState(const mjModel* m, const planners::PlannerState& state, mjData* d);
 
+// Clears what a previous use of d could pass on to the next mj_step or mjd_transitionFD (warnings,
+// solver warm start, applied forces, userdata, mocap poses back to the model's): what
+// mj_resetData would do for mj_step's inputs, without clearing the whole stack (≈ 11 MB for the H1
+// scenes, 0.1 ms per call, memory-bound so it does not scale over threads).
+void ResetStepInputs(const mjModel* m, mjData* d);
+
 // The size checks SetPlannerState makes, for planners that validate a state when it arrives.
 void CheckPlannerState(const mjModel* m, const planners::PlannerState& state);
 
