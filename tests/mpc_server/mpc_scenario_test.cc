@@ -166,5 +166,38 @@ TEST_F(MpcServerScenario, RejectsAndCountsEveryBadMessageAndStillAnswersGoodOnes
   EXPECT_EQ(plans_.back().answers_state_seq, 200);
 }
 
+// The Push cost's target is the marker position of the state a plan answers: a target the sim has
+// moved is in the planner's cost from the next plan on. With the hb cost the return is the mean of
+// |1000 − r| ≈ 1000 + goal distance + 0.1·hand distance, so moving the marker shifts the return by
+// the change in the box's distance to it (the box rests on the table over the 0.2 s horizon).
+TEST_F(MpcServerScenario, PushPlansUseTheTargetOfTheStateTheyAnswer) {
+  lcm::LCM raw(url_);
+  episode_command_t reset{};
+  reset.command = episode_command_t::RESET;
+  reset.episode_id = 1;
+  reset.task = "push";
+  reset.cost = "hb";
+  raw.publish("HBMPC_EPISODE_COMMAND", &reset);
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return Counter("command_accepted") == 1; }, 5));
+
+  const double* box = sim_.data()->sensordata + sim_.model()->nsensordata - 3;  // box_pos
+  auto distance = [&](const std::array<double, 3>& t) {
+    return std::hypot(box[0] - t[0], box[1] - t[1], box[2] - t[2]);
+  };
+  const std::array<double, 3> a = {0.8, 0.1, 1.0}, b = {0.95, -0.4, 1.0};
+  std::vector<double> returns;
+  for (const auto& target : {a, b}) {
+    robot_state_t s = State(static_cast<int64_t>(returns.size()));
+    s.mocap_pos[0].assign(target.begin(), target.end());
+    raw.publish("HBMPC_STATE", &s);
+    const size_t want = returns.size() + 1;
+    ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return statuses_.size() == want; }, 10));
+    returns.push_back(statuses_.back().total_return);
+  }
+  EXPECT_GT(returns[0], 1000.0);
+  EXPECT_NEAR(returns[1] - returns[0], distance(b) - distance(a), 0.02)
+      << "returns " << returns[0] << " and " << returns[1];
+}
+
 }  // namespace
 }  // namespace hbmpc
