@@ -15,6 +15,7 @@
 #include "bus/clock.h"
 #include "bus/stop_signal.h"
 #include "hbmpc_msgs/episode_status_t.hpp"
+#include "hbmpc_msgs/heartbeat_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
 #include "launcher/child_process.h"
 #include "model/model.h"
@@ -95,6 +96,29 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
       "HBMPC_PLANNER_STATUS", "planner_status",
       [&](const hbmpc_msgs::planner_status_t& m) { progress.planner_ms = m.iteration_ms; }, 1000);
 
+  // The logger records the whole run into DIR/run.lcmlog: started first so that it sees every
+  // message, stopped last (SIGTERM: it drains and closes the log).
+  std::optional<Process> recorder;
+  if (fs::exists(bin("logger"))) {
+    bool recorder_up = false;
+    bus.Subscribe<hbmpc_msgs::heartbeat_t>(
+        "HBMPC_HEARTBEAT", "heartbeat",
+        [&](const hbmpc_msgs::heartbeat_t& m) { recorder_up |= m.process == "logger"; }, 1000);
+    recorder.emplace(std::vector<std::string>{bin("logger"), "--lcm-url", o.lcm_url, "record",
+                                              (fs::path(o.out_dir) / "run.lcmlog").string(),
+                                              "--git-commit", o.git_commit, "--config-file",
+                                              (fs::path(o.out_dir) / "scenario.yaml").string(),
+                                              "--seed", std::to_string(s.seed), "--stats-json",
+                                              (fs::path(o.out_dir) / "logger_stats.json").string()},
+                     logs + "/logger.log");
+    const double deadline = bus::MonotonicSeconds() + 5.0;
+    while (!recorder_up && recorder->Running() && bus::MonotonicSeconds() < deadline) {
+      bus.HandleFor(0.05);
+    }
+    if (!recorder_up) spdlog::warn("hbmpc run: the logger did not report; see {}/logger.log", logs);
+  } else {
+    spdlog::warn("hbmpc run: no logger executable in {}; the run is not recorded", o.bin_dir);
+  }
   Process planner(planner_cmd, logs + "/" + planner_process + ".log");
   Process sim(sim_cmd, logs + "/sim_server.log");
   Process manager(tm_cmd, logs + "/task_manager.log");
@@ -134,6 +158,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   if (!manager_status) manager_status = manager.Stop();
   planner.Stop();
   sim.Stop();
+  if (recorder) recorder->Stop(10.0);
   if (!failure.empty()) {
     spdlog::error("hbmpc run: {}", failure);
     return 1;

@@ -1,0 +1,32 @@
+#pragma once
+// `logger report`: the episode summary recomputed from a log alone. The states are fed, in log
+// order, to the same task_manager::Episode the task manager ran, under the scoring configuration
+// the log itself records (run_metadata_t.config_yaml: the launcher's resolved scenario; the task
+// manager's RESET command: seed, episode id, walk speed; its episode statuses: task, protocol,
+// reward variant), and written with the task manager's own SummaryToJson. So every field equals
+// summary.json except those measured on the task manager's wall clock, which a log cannot hold
+// (kNotRecomputable); they are left out of the report.
+
+#include <array>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "logger/decoded_log.h"
+
+namespace hbmpc::logger {
+
+inline constexpr std::array<std::string_view, 2> kNotRecomputable = {"wall_seconds",
+                                                                     "realtime_factor"};
+
+// Thrown when the log lacks what scoring needs (no states, no RESET, no configuration).
+struct ReportError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The summary fields, plus "last_factors" (the last scored reward's factors), "log" (events per
+// channel, sequence gaps, unknown and undecodable events) and "not_recomputable".
+nlohmann::json ReportFromLog(const DecodedLog& log);
+
+}  // namespace hbmpc::logger
