@@ -11,6 +11,7 @@
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
 #include "model/fingerprint.h"
+#include "mpc_server/state_message.h"
 #include "plan/plan_message.h"
 #include "state/state_check.h"
 
@@ -18,21 +19,6 @@ namespace hbmpc::planners {
 namespace {
 
 using hbmpc_msgs::episode_command_t;
-
-void ToPlannerState(const hbmpc_msgs::robot_state_t& msg, PlannerState* out) {
-  out->time = msg.time;
-  out->qpos = msg.qpos;
-  out->qvel = msg.qvel;
-  out->act = msg.act;
-  out->ctrl = msg.ctrl;
-  out->mocap_pos.clear();
-  out->mocap_quat.clear();
-  for (int i = 0; i < msg.nmocap; ++i) {
-    out->mocap_pos.insert(out->mocap_pos.end(), msg.mocap_pos[i].begin(), msg.mocap_pos[i].end());
-    out->mocap_quat.insert(out->mocap_quat.end(), msg.mocap_quat[i].begin(),
-                           msg.mocap_quat[i].end());
-  }
-}
 
 }  // namespace
 
@@ -115,14 +101,15 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
       last_planned_seq_ = -1;
       planner_->Reset();
     }
-    for (int i = 0; i < msg.num_params; ++i) {
-      cost_->SetParameter(msg.param_names[i], msg.param_values[i]);
-    }
     // The Push target is not taken from commands: each plan uses the marker position of the state
     // it answers, so lockstep runs do not depend on when a command arrived.
     if (task_ == "walk" && msg.walk_speed > 0) {
       cost_->SetParameter("goal.speed", msg.walk_speed);
       cost_->SetParameter("goal.direction", msg.walk_direction * 180.0 / M_PI);  // degrees
+    }
+    // Named parameters last, so that an explicit "goal.speed" overrides the episode's walk speed.
+    for (int i = 0; i < msg.num_params; ++i) {
+      cost_->SetParameter(msg.param_names[i], msg.param_values[i]);
     }
     bus_->counters().Increment("command_accepted");
   } catch (const std::exception& e) {
@@ -132,7 +119,7 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
 
 void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int iterations) {
   if (task_ == "push" && state.nmocap > 0) cost_->SetTarget(state.mocap_pos[0].data());
-  ToPlannerState(state, &planner_state_);
+  FromStateMessage(state, &planner_state_);
   planner_->SetState(planner_state_);
   IterationStats sum;
   for (int i = 0; i < iterations; ++i) {
