@@ -1,5 +1,6 @@
 #include "task_manager/episode.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "random/rng.h"
@@ -84,6 +85,7 @@ Episode::Update Episode::OnState(int64_t physics_step, double time, std::span<co
   for (int dof : robot_hinge_dofs_) squared += qvel[dof] * qvel[dof];
   squared_velocity_sum_ += squared / static_cast<double>(robot_hinge_dofs_.size());
 
+  min_pelvis_height_ = std::min(min_pelvis_height_, qpos[2]);
   if (fall_time_ < 0 && Fell(qpos)) fall_time_ = time;
   const bool push = config_.task == TaskKind::kPush;
   if (push && last_.success()) {

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -78,6 +79,9 @@ class Episode {
   const tasks::humanoidbench::RewardResult& last() const { return last_; }
   const std::vector<double>& rewards() const { return rewards_; }  // one per protocol step
   bool fell() const { return fall_time_ >= 0; }
+  // Lowest pelvis height (qpos[2], m) over the protocol steps: a robot sitting on the floor stays
+  // above HumanoidBench's 0.2 m fall line, so fell() alone does not say it stayed up.
+  double min_pelvis_height() const { return min_pelvis_height_; }
   double fall_time() const { return fall_time_; }
   int targets_reached() const { return targets_reached_; }
   int64_t reward_steps_missed() const { return missed_; }
@@ -96,6 +100,7 @@ class Episode {
   double score_ = 0;
   double squared_velocity_sum_ = 0;
   double fall_time_ = -1;
+  double min_pelvis_height_ = std::numeric_limits<double>::infinity();
   int targets_reached_ = 0;
   tasks::humanoidbench::RewardResult last_;
   std::vector<double> rewards_;

@@ -40,6 +40,7 @@ nlohmann::json SummaryToJson(const TaskManagerConfig& config, const Episode& epi
       {"reason", episode.reason()},
       {"fell", episode.fell()},
       {"fall_time", episode.fall_time()},
+      {"min_pelvis_height", episode.env_step() > 0 ? episode.min_pelvis_height() : 0.0},
       {"success", episode.success()},
       {"targets_reached", episode.targets_reached()},
       {"smoothness", episode.smoothness()},

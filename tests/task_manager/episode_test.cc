@@ -133,6 +133,7 @@ TEST(Episode, AFallIsRecordedAndEndsStandButNotPush) {
   EXPECT_EQ(e.ended_by(), EndedBy::kFell);
   EXPECT_TRUE(e.fell());
   EXPECT_DOUBLE_EQ(e.fall_time(), 0.04);
+  EXPECT_DOUBLE_EQ(e.min_pelvis_height(), 0.19);
   EXPECT_EQ(e.env_step(), 2);  // the terminal step is scored, as gym does
 
   Scene p("push");
