@@ -68,6 +68,7 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
     config.episode.task = hb::ParseTaskKind(task);
     config.episode.reward_variant = hb::ParseRewardVariant(variant);
     model = model::LoadModel(model::ResolveScene(scenario.scene.empty() ? task : scenario.scene));
+    config.physics_timestep = model->opt.timestep;
     config.episode.protocol =
         tmgr::MakeProtocol(tmgr::ParseProtocol(protocol), config.episode.task, model->opt.timestep,
                            scenario.episode_seconds, scenario.physics_steps_per_reward);
@@ -100,10 +101,7 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
       if (s->episode_id == config.episode_id) last_status = s;
     } else if (const auto* p = std::get_if<hbmpc_msgs::planner_status_t>(&e.message)) {
       if (!started || episode.ended()) continue;
-      ++report.messages["planner_status"];
-      report.planner = p->planner;
-      report.planner_iterations += p->iterations;
-      if (std::isfinite(p->iteration_ms)) report.planner_ms.push_back(p->iteration_ms);
+      report.AddPlannerStatus(*p);
     } else if (const auto* st = std::get_if<hbmpc_msgs::robot_state_t>(&e.message)) {
       if (st->episode_id != config.episode_id) continue;
       if (!state::CheckState(*st, model.get(), fingerprint).ok()) continue;

@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
       start = comma + 1;
     }
     model::ModelPtr model = model::LoadModel(model::ResolveScene(scene.empty() ? task : scene));
+    config.physics_timestep = model->opt.timestep;
     config.episode.protocol =
         task_manager::MakeProtocol(task_manager::ParseProtocol(protocol), config.episode.task,
                                    model->opt.timestep, episode_seconds, physics_steps_per_reward);

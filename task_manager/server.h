@@ -31,6 +31,7 @@ struct TaskManagerConfig {
   std::string cost = "shaped";   // sent to the planner with the reset
   std::map<std::string, double> cost_parameters;  // likewise, e.g. "weight.posture"
   std::string clock = "lockstep";  // the sim's clock, for the report
+  double physics_timestep = 0.002;  // the scene's (s), for rates per minute
   std::vector<std::string> wait_for = {"sim_server"};  // processes that must be up first
   double ready_timeout_s = 30;
   double heartbeat_period_s = 0.5;
@@ -45,9 +46,14 @@ struct TaskManagerReport {
   double realtime_factor = 0;
   std::vector<double> planner_ms;  // iteration_ms of every planner status
   int64_t planner_iterations = 0;
+  double planner_seconds = 0;      // planner time in the episode: Σ iterations × iteration_ms
   std::string planner;
   std::map<std::string, int64_t> messages;  // received per channel
   int64_t state_gaps = 0;                   // states never received (sequence-number gaps)
+
+  // Accounts one planner status received during the episode (the task manager online and the
+  // logger's report from a log both call this).
+  void AddPlannerStatus(const hbmpc_msgs::planner_status_t& msg);
 };
 
 class TaskManager {

@@ -43,11 +43,17 @@ nlohmann::json SummaryToJson(const TaskManagerConfig& config, const Episode& epi
       {"min_pelvis_height", episode.env_step() > 0 ? episode.min_pelvis_height() : 0.0},
       {"success", episode.success()},
       {"targets_reached", episode.targets_reached()},
+      {"targets_per_minute",
+       episode.env_step() > 0 ? 60.0 * episode.targets_reached() /
+                                    (static_cast<double>(episode.env_step()) *
+                                     e.protocol.physics_steps_per_reward * config.physics_timestep)
+                              : 0.0},
       {"smoothness", episode.smoothness()},
       {"wall_seconds", report.wall_seconds},
       {"sim_seconds", report.sim_seconds},
       {"realtime_factor", report.realtime_factor},
       {"planner_iterations", report.planner_iterations},
+      {"planner_seconds", report.planner_seconds},
       {"planner_ms_median", Percentile(report.planner_ms, 50)},
       {"planner_ms_p95", Percentile(report.planner_ms, 95)},
       {"messages", messages},

@@ -9,7 +9,9 @@
 //     the 0.2 m fall line); success (Push: the box reached a target); targets_reached;
 //   smoothness — mean squared hinge-joint velocity (rad²/s²) over protocol steps, as the paper;
 //   wall_seconds, sim_seconds, realtime_factor (sim over wall time while the episode ran);
-//   planner_iterations, planner_ms_median, planner_ms_p95 — per planner iteration;
+//   targets_per_minute — Push targets reached per minute of episode;
+//   planner_iterations, planner_seconds (planner time in the episode), planner_ms_median,
+//     planner_ms_p95 — per planner iteration;
 //   messages — per channel received, state_gaps — states never received, reward_steps_missed;
 //   git_commit.
 
