@@ -25,6 +25,7 @@ enable_testing()
 set(HBMPC_ASSETS_DIR ${PROJECT_SOURCE_DIR}/assets)
 
 add_subdirectory(lcmtypes)
+add_subdirectory(wire)
 add_subdirectory(random)
 add_subdirectory(model)
 add_subdirectory(plan)

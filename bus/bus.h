@@ -15,7 +15,7 @@
 
 #include "bus/counters.h"
 #include "bus/rate_limited_log.h"
-#include "lcmtypes/wire_check.h"
+#include "wire/wire_check.h"
 
 namespace hbmpc::bus {
 
@@ -73,8 +73,8 @@ void Bus::Subscribe(const std::string& channel, const std::string& counter,
                     std::function<void(const T&)> handler, int queue_capacity) {
   auto raw = std::make_unique<RawHandler>();
   raw->fn = [this, channel, counter, handler = std::move(handler)](const lcm::ReceiveBuffer* rbuf) {
-    lcmtypes::WireCheck why;
-    std::optional<T> msg = lcmtypes::DecodeChecked<T>(rbuf->data, static_cast<int>(rbuf->data_size), &why);
+    wire::WireCheck why;
+    std::optional<T> msg = wire::DecodeChecked<T>(rbuf->data, static_cast<int>(rbuf->data_size), &why);
     if (!msg) {
       counters_.Increment(counter + "_undecodable");
       log_.Warn(channel, "dropped an undecodable message on " + channel + ": " + why.reason + " (" +

@@ -6,7 +6,8 @@ hbmpc_strict(hbmpc_launcher_core)
 
 add_library(hbmpc_launcher scenario.cc run.cc)
 target_link_libraries(hbmpc_launcher PUBLIC hbmpc_launcher_core hbmpc_bus hbmpc_model
-                      hbmpc_task_manager yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog)
+                      hbmpc_task_manager hbmpc_task_costs yaml-cpp nlohmann_json::nlohmann_json
+                      spdlog::spdlog)
 hbmpc_strict(hbmpc_launcher)
 
 add_executable(hbmpc main.cc)
@@ -14,3 +15,15 @@ target_link_libraries(hbmpc PRIVATE hbmpc_launcher CLI11::CLI11)
 target_compile_definitions(hbmpc PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hbmpc_strict(hbmpc)
 add_dependencies(hbmpc sim_server mpc_server task_manager logger scripted_planner)
+
+# Evaluation campaigns: hbmpc_campaign is the library, hbmpc_eval the program that `hbmpc eval`
+# hands its arguments to.
+add_library(hbmpc_campaign campaign.cc eval.cc eval_report.cc)
+target_link_libraries(hbmpc_campaign PUBLIC hbmpc_launcher)
+hbmpc_strict(hbmpc_campaign)
+
+add_executable(hbmpc_eval eval_main.cc)
+target_link_libraries(hbmpc_eval PRIVATE hbmpc_campaign CLI11::CLI11)
+target_compile_definitions(hbmpc_eval PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hbmpc_strict(hbmpc_eval)
+add_dependencies(hbmpc_eval hbmpc)

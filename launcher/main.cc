@@ -2,6 +2,8 @@
 //   hbmpc run SCENARIO.yaml [--set key=value]... [--out DIR]
 // runs one episode with sim_server, mpc_server and task_manager as separate processes on a bus of
 // its own (inside a private network namespace when it has the rights), and prints the result.
+//   hbmpc eval CAMPAIGN.yaml --out DIR [...]
+// runs an evaluation campaign (launcher/eval.h); hbmpc_eval does the work.
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -58,11 +60,25 @@ std::string GitCommit() {
   return out.empty() ? "unknown" : out;
 }
 
+// `hbmpc eval ...` is `hbmpc_eval ...` (beside this executable), so that its options and help are
+// its own.
+[[noreturn]] void HandOverToEval(int argc, char** argv) {
+  const std::string eval =
+      (fs::read_symlink("/proc/self/exe").parent_path() / "hbmpc_eval").string();
+  std::vector<char*> args = {const_cast<char*>(eval.c_str())};
+  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  execv(eval.c_str(), args.data());
+  spdlog::error("hbmpc eval: cannot start {} (build the hbmpc_eval target)", eval);
+  std::exit(2);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace hbmpc;
   bus::LogToStderr("hbmpc");
+  if (argc >= 2 && std::string(argv[1]) == "eval") HandOverToEval(argc, argv);
   CLI::App app{"hbmpc: MPC for the Unitree H1 on HumanoidBench"};
   app.require_subcommand(1);
   CLI::App* run = app.add_subcommand("run", "run one episode from a scenario file");
@@ -73,6 +89,8 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
   run->add_option("--out", out_dir, "output folder (default: runs/<scenario>-<time>)");
   run->add_flag("--quiet", quiet, "no live progress line");
+  // Listed for --help only; HandOverToEval takes `eval` before parsing.
+  app.add_subcommand("eval", "run an evaluation campaign (hbmpc eval --help)");
   CLI11_PARSE(app, argc, argv);
 
   launcher::Scenario scenario;

@@ -20,6 +20,7 @@
 #include "launcher/child_process.h"
 #include "model/model.h"
 #include "task_manager/protocol.h"
+#include "tasks/costs/task_cost.h"
 #include "tasks/humanoidbench/task_kind.h"
 
 namespace hbmpc::launcher {
@@ -32,6 +33,34 @@ std::string Num(double v) {
   return out.str();
 }
 
+// Refuses, before anything starts, what the processes would otherwise fail on after a 30 s wait
+// for a reset that never succeeds (a Push target on a scene without the marker, a marker that
+// only Push sets) or, for cost parameters, reject while the run quietly goes on with defaults.
+void CheckFitsTheTask(const Scenario& s, const mjModel* model) {
+  const bool needs_target = s.task == "push";
+  if (needs_target != (model->nmocap > 0)) {
+    throw ScenarioError(s.source + ": key 'scene': '" + s.scene + "' " +
+                        (needs_target ? "has no target marker (mocap body), which task push needs"
+                                      : "has a target marker (mocap body), which only task push "
+                                        "uses") +
+                        "; use the task's scene (scene: " + s.task + ")");
+  }
+  std::unique_ptr<tasks::Cost> cost;
+  try {
+    cost = tasks::costs::MakeTaskCost(model, s.task, s.cost);
+  } catch (const std::exception& e) {
+    throw ScenarioError(s.source + ": key 'cost': '" + s.cost + "' does not fit task " + s.task +
+                        " on scene '" + s.scene + "': " + e.what());
+  }
+  for (const auto& [name, value] : s.cost_parameters) {
+    try {
+      cost->SetParameter(name, value);
+    } catch (const std::exception& e) {
+      throw ScenarioError(s.source + ": key 'cost_parameters." + name + "': " + e.what());
+    }
+  }
+}
+
 struct Progress {
   std::optional<hbmpc_msgs::episode_status_t> status;
   double planner_ms = 0;
@@ -41,6 +70,13 @@ struct Progress {
 
 int RunScenario(const Scenario& s, const RunOptions& o) {
   namespace fs = std::filesystem;
+  model::ModelPtr model;
+  try {
+    model = model::LoadModel(model::ResolveScene(s.scene));
+  } catch (const std::exception& e) {
+    throw ScenarioError(s.source + ": key 'scene': " + e.what());
+  }
+  CheckFitsTheTask(s, model.get());
   fs::create_directories(fs::path(o.out_dir) / "logs");
   std::ofstream(fs::path(o.out_dir) / "scenario.yaml") << ToYaml(s);
   const std::string logs = (fs::path(o.out_dir) / "logs").string();
@@ -48,7 +84,6 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   fs::remove(summary_path);
 
   // The protocol decides how often the sim must publish states for the task manager.
-  const model::ModelPtr model = model::LoadModel(model::ResolveScene(s.scene));
   const auto protocol = task_manager::MakeProtocol(
       task_manager::ParseProtocol(s.protocol), tasks::humanoidbench::ParseTaskKind(s.task),
       model->opt.timestep, s.episode_seconds, s.physics_steps_per_reward);

@@ -19,6 +19,8 @@ struct RunOptions {
 
 // Returns the exit code: 0 when the episode ran (a fall is a result), 1 when it could not be
 // carried out (a process died or timed out; the message says which and where its log is).
+// Throws ScenarioError, before creating anything, for a scene that does not compile or a scene,
+// cost or cost parameter that does not fit the task.
 int RunScenario(const Scenario& scenario, const RunOptions& options);
 
 }  // namespace hbmpc::launcher

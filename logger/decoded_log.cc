@@ -49,7 +49,7 @@ DecodedLog DecodeEvents(std::vector<RawEvent> raw, const bus::Channels& channels
     if (e.type == MessageType::kUnknown) {
       ++log.unknown[e.channel];
     } else {
-      lcmtypes::WireCheck why;
+      wire::WireCheck why;
       e.message = DecodeAs(e.type, r.data.data(), len, &why);
       if (std::holds_alternative<std::monostate>(e.message)) {
         Undecodable& u = log.undecodable[e.channel];

@@ -12,8 +12,8 @@ int64_t LeadingFingerprint(const void* data, int len) {
 }
 
 template <class T>
-AnyMessage Decode(const void* data, int len, lcmtypes::WireCheck* why) {
-  std::optional<T> m = lcmtypes::DecodeChecked<T>(data, len, why);
+AnyMessage Decode(const void* data, int len, wire::WireCheck* why) {
+  std::optional<T> m = wire::DecodeChecked<T>(data, len, why);
   if (!m) return std::monostate{};
   return std::move(*m);
 }
@@ -63,7 +63,7 @@ MessageType IdentifyType(const bus::Channels& c, const std::string& channel, con
   return MessageType::kUnknown;
 }
 
-AnyMessage DecodeAs(MessageType type, const void* data, int len, lcmtypes::WireCheck* why) {
+AnyMessage DecodeAs(MessageType type, const void* data, int len, wire::WireCheck* why) {
   switch (type) {
     case MessageType::kRobotState:
       return Decode<hbmpc_msgs::robot_state_t>(data, len, why);
@@ -83,7 +83,7 @@ AnyMessage DecodeAs(MessageType type, const void* data, int len, lcmtypes::WireC
       break;
   }
   if (why != nullptr) {
-    *why = lcmtypes::WireCheck::Failure(lcmtypes::WireError::kFingerprintMismatch,
+    *why = wire::WireCheck::Failure(wire::WireError::kFingerprintMismatch,
                                         "not a project type");
   }
   return std::monostate{};

@@ -17,7 +17,7 @@
 #include "hbmpc_msgs/planner_status_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "hbmpc_msgs/run_metadata_t.hpp"
-#include "lcmtypes/wire_check.h"
+#include "wire/wire_check.h"
 
 namespace hbmpc::logger {
 
@@ -43,9 +43,9 @@ using AnyMessage =
                  hbmpc_msgs::episode_command_t, hbmpc_msgs::episode_status_t,
                  hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t, hbmpc_msgs::run_metadata_t>;
 
-// Decodes through lcmtypes::DecodeChecked; monostate (and the reason in *why) when the data is not
+// Decodes through wire::DecodeChecked; monostate (and the reason in *why) when the data is not
 // a valid message of `type`.
-AnyMessage DecodeAs(MessageType type, const void* data, int len, lcmtypes::WireCheck* why);
+AnyMessage DecodeAs(MessageType type, const void* data, int len, wire::WireCheck* why);
 
 // Sequence numbers are per publisher and channel: heartbeats share one channel among all
 // processes, so their stream key includes the process name.

@@ -99,7 +99,7 @@ void Recorder::Write(RawEvent event) {
   AnyMessage message;
   bool undecodable = false;
   if (type != MessageType::kUnknown) {
-    lcmtypes::WireCheck why;
+    wire::WireCheck why;
     message = DecodeAs(type, event.data.data(), len, &why);
     undecodable = std::holds_alternative<std::monostate>(message);
   }

@@ -4,3 +4,10 @@ target_compile_definitions(scenario_test PRIVATE HBMPC_SCENARIOS_DIR="${PROJECT_
 hbmpc_scenario_test(run_scenario_test SOURCES run_scenario_test.cc
                     LIBS hbmpc_scenario_support nlohmann_json::nlohmann_json TIMEOUT 600)
 add_dependencies(run_scenario_test hbmpc mpc_server sim_server task_manager scripted_planner)
+
+hbmpc_unit_test(campaign_test SOURCES campaign_test.cc LIBS hbmpc_campaign)
+hbmpc_unit_test(eval_report_test SOURCES eval_report_test.cc LIBS hbmpc_campaign)
+hbmpc_scenario_test(eval_test SOURCES eval_test.cc LIBS hbmpc_scenario_support hbmpc_campaign
+                    TIMEOUT 900)
+target_compile_definitions(eval_test PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(eval_test hbmpc hbmpc_eval mpc_server sim_server task_manager scripted_planner)

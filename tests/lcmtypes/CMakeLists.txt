@@ -1,4 +1,4 @@
-# Tests for lcmtypes/ (schema parser, wire check, encoded sizes), the types jar and tools/lcm-spy.
+# Tests for lcmtypes/ and wire/ (schema parser, wire check, encoded sizes), the types jar and tools/lcm-spy.
 
 add_library(hbmpc_lcmtypes_known_messages STATIC known_messages.cc memory_limit.cc)
 target_include_directories(hbmpc_lcmtypes_known_messages PUBLIC ${PROJECT_SOURCE_DIR})

@@ -8,7 +8,7 @@
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 namespace {
 
 hbmpc_msgs::robot_state_t State(int nq, int nv, int nu, int nmocap, int nsensordata) {
@@ -80,4 +80,4 @@ TEST(EncodedSize, PlanWithThreeFeedbackKnots) {
 }
 
 }  // namespace
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

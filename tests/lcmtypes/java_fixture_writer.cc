@@ -14,7 +14,7 @@ namespace {
 
 template <class T>
 bool Write(const std::string& dir, const T& message, std::ofstream& manifest) {
-  const std::vector<uint8_t> bytes = hbmpc::lcmtypes::testing::Encode(message);
+  const std::vector<uint8_t> bytes = hbmpc::wire::testing::Encode(message);
   const std::string name = T::getTypeName();
   std::ofstream out(dir + "/" + name + ".bin", std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(bytes.data()),
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
     std::cerr << "usage: lcmtypes_java_fixture DIR\n";
     return 2;
   }
-  namespace known = hbmpc::lcmtypes::testing;
+  namespace known = hbmpc::wire::testing;
   const std::string dir = argv[1];
   std::ofstream manifest(dir + "/manifest.txt", std::ios::trunc);
   const bool ok = Write(dir, known::KnownRobotState(), manifest) &&

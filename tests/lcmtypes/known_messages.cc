@@ -1,6 +1,6 @@
 #include "tests/lcmtypes/known_messages.h"
 
-namespace hbmpc::lcmtypes::testing {
+namespace hbmpc::wire::testing {
 namespace {
 
 // Steps are binary fractions so that Java and C++ compute bit-identical doubles.
@@ -178,4 +178,4 @@ hbmpc_msgs::run_metadata_t KnownRunMetadata() {
   return m;
 }
 
-}  // namespace hbmpc::lcmtypes::testing
+}  // namespace hbmpc::wire::testing

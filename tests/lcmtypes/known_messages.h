@@ -14,7 +14,7 @@
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "hbmpc_msgs/run_metadata_t.hpp"
 
-namespace hbmpc::lcmtypes::testing {
+namespace hbmpc::wire::testing {
 
 hbmpc_msgs::robot_state_t KnownRobotState();
 hbmpc_msgs::plan_t KnownPlan();
@@ -32,4 +32,4 @@ std::vector<uint8_t> Encode(const T& message) {
   return bytes;
 }
 
-}  // namespace hbmpc::lcmtypes::testing
+}  // namespace hbmpc::wire::testing

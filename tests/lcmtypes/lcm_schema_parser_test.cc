@@ -1,11 +1,11 @@
-#include "lcmtypes/lcm_schema_parser.h"
+#include "wire/lcm_schema_parser.h"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 #include <string>
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 namespace {
 
 // The error message of a parse that must fail ("" if it did not fail).
@@ -106,4 +106,4 @@ TEST(LcmSchemaParser, KnowsThePrimitives) {
 }
 
 }  // namespace
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

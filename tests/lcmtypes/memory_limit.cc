@@ -5,7 +5,7 @@
 
 #include <fstream>
 
-namespace hbmpc::lcmtypes::testing {
+namespace hbmpc::wire::testing {
 
 bool LimitAddressSpace(size_t headroom_bytes) {
   std::ifstream statm("/proc/self/statm");
@@ -20,4 +20,4 @@ bool LimitAddressSpace(size_t headroom_bytes) {
   return setrlimit(RLIMIT_AS, &limit) == 0;
 }
 
-}  // namespace hbmpc::lcmtypes::testing
+}  // namespace hbmpc::wire::testing

@@ -4,10 +4,10 @@
 
 #include <cstddef>
 
-namespace hbmpc::lcmtypes::testing {
+namespace hbmpc::wire::testing {
 
 // Sets RLIMIT_AS to the current virtual size plus `headroom_bytes` (never raises the limit).
 // Returns false if the limit could not be set.
 bool LimitAddressSpace(size_t headroom_bytes);
 
-}  // namespace hbmpc::lcmtypes::testing
+}  // namespace hbmpc::wire::testing

@@ -1,4 +1,4 @@
-#include "lcmtypes/wire_check.h"
+#include "wire/wire_check.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include "tests/lcmtypes/known_messages.h"
 #include "tests/lcmtypes/memory_limit.h"
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 namespace {
 
 using testing::Encode;
@@ -375,4 +375,4 @@ TEST(WireErrorName, NamesAreStable) {
 }
 
 }  // namespace
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

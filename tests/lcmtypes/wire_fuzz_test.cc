@@ -5,12 +5,12 @@
 
 #include <cstdio>
 
-#include "lcmtypes/wire_check.h"
+#include "wire/wire_check.h"
 #include "random/rng.h"
 #include "tests/lcmtypes/known_messages.h"
 #include "tests/lcmtypes/memory_limit.h"
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 namespace {
 
 using testing::Encode;
@@ -123,4 +123,4 @@ TYPED_TEST(WireFuzz, ByteFlipsOfValidMessagesNeverCrash) {
 }
 
 }  // namespace
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

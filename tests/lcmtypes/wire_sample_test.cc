@@ -10,12 +10,12 @@
 
 #include "hbmpc_wire_sample/every_construct_t.hpp"
 #include "hbmpc_wire_sample/wire_schemas.h"
-#include "lcmtypes/lcm_fingerprint.h"
-#include "lcmtypes/lcm_schema_parser.h"
-#include "lcmtypes/wire_check.h"
+#include "wire/lcm_fingerprint.h"
+#include "wire/lcm_schema_parser.h"
+#include "wire/wire_check.h"
 #include "tests/lcmtypes/known_messages.h"
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 namespace {
 
 using hbmpc_wire_sample::every_construct_t;
@@ -110,4 +110,4 @@ TEST(WireSample, RowsOfAFixedMiddleDimensionCount) {
 }
 
 }  // namespace
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

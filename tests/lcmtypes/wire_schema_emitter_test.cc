@@ -1,13 +1,13 @@
-#include "lcmtypes/wire_schema_emitter.h"
+#include "wire/wire_schema_emitter.h"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 #include <string>
 
-#include "lcmtypes/lcm_schema_parser.h"
+#include "wire/lcm_schema_parser.h"
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 namespace {
 
 TEST(WireSchemaEmitter, EmitsOneSpecialisationPerStruct) {
@@ -37,4 +37,4 @@ TEST(WireSchemaEmitter, RejectsWhatTheTablesCannotHold) {
 }
 
 }  // namespace
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

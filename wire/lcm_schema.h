@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 
 struct LcmDimension {
   // A variable dimension names an earlier integer member; a fixed one is an integer literal.
@@ -35,4 +35,4 @@ struct LcmStruct {
   std::string source_file;
 };
 
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

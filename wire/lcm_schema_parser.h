@@ -6,9 +6,9 @@
 #include <string_view>
 #include <vector>
 
-#include "lcmtypes/lcm_schema.h"
+#include "wire/lcm_schema.h"
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 
 // Throws std::runtime_error("<file>:<line>: <what>") on a syntax error or an unsupported construct
 // (nested struct members, enums, dimensions that are not earlier integer members or literals).
@@ -19,4 +19,4 @@ bool IsLcmPrimitive(std::string_view type);
 // True for the primitive types that may size an array (int8_t, int16_t, int32_t, int64_t).
 bool IsLcmIntegerType(std::string_view type);
 
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

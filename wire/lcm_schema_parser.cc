@@ -1,11 +1,11 @@
-#include "lcmtypes/lcm_schema_parser.h"
+#include "wire/lcm_schema_parser.h"
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <stdexcept>
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 namespace {
 
 constexpr std::array<std::string_view, 4> kIntegerTypes = {"int8_t", "int16_t", "int32_t",
@@ -268,4 +268,4 @@ std::vector<LcmStruct> ParseLcm(std::string_view text, const std::string& file_n
   return Parser(text, file_name).ParseFile();
 }
 
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

@@ -1,8 +1,8 @@
-#include "lcmtypes/lcm_fingerprint.h"
+#include "wire/lcm_fingerprint.h"
 
 #include <string>
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 namespace {
 
 // lcm-gen mixes with a signed 64-bit value, an arithmetic right shift and a signed char; the same
@@ -39,4 +39,4 @@ int64_t LcmFingerprint(const LcmStruct& def) {
   return static_cast<int64_t>((base << 1) | (base >> 63));
 }
 
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

@@ -5,9 +5,9 @@
 
 #include <cstdint>
 
-#include "lcmtypes/lcm_schema.h"
+#include "wire/lcm_schema.h"
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 
 // lcm-gen's per-struct hash of member names, primitive type names and dimensions (constants and the
 // struct's own name do not take part).
@@ -17,4 +17,4 @@ int64_t LcmBaseHash(const LcmStruct& def);
 // base hash rotated left by one bit.
 int64_t LcmFingerprint(const LcmStruct& def);
 
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

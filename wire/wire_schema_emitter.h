@@ -4,12 +4,12 @@
 #include <string>
 #include <vector>
 
-#include "lcmtypes/lcm_schema.h"
+#include "wire/lcm_schema.h"
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 
 // Throws std::runtime_error for structs the tables cannot describe (no members, more than
 // kMaxWireFields members, more than kMaxWireDims dimensions).
 std::string EmitWireSchemaHeader(const std::vector<LcmStruct>& structs);
 
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

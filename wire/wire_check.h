@@ -14,9 +14,9 @@
 #include <utility>
 
 #include "hbmpc_msgs/wire_schemas.h"
-#include "lcmtypes/wire_schema.h"
+#include "wire/wire_schema.h"
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 
 enum class WireError {
   kOk,
@@ -86,4 +86,4 @@ std::optional<T> DecodeChecked(const void* buf, int len, WireCheck* why) {
   return message;
 }
 
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

@@ -6,7 +6,7 @@
 #include <array>
 #include <cstdint>
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 
 enum class WireType : uint8_t {
   kInt8,
@@ -52,4 +52,4 @@ struct WireSchema {
 template <class T>
 struct WireSchemaOf;
 
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

@@ -1,11 +1,11 @@
-#include "lcmtypes/wire_check.h"
+#include "wire/wire_check.h"
 
 #include <array>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
 
-namespace hbmpc::lcmtypes {
+namespace hbmpc::wire {
 namespace {
 
 // Smallest encoding of one string: the int32 length and the NUL terminator.
@@ -232,4 +232,4 @@ WireCheck CheckWireAgainst(const WireSchema& schema, int64_t expected_hash, cons
   return Walker(schema, static_cast<const uint8_t*>(buf), len < 0 ? -1 : len).Run(expected_hash);
 }
 
-}  // namespace hbmpc::lcmtypes
+}  // namespace hbmpc::wire

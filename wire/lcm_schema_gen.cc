@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "lcmtypes/lcm_schema_parser.h"
-#include "lcmtypes/wire_schema_emitter.h"
+#include "wire/lcm_schema_parser.h"
+#include "wire/wire_schema_emitter.h"
 
 namespace {
 
@@ -27,13 +27,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    std::vector<hbmpc::lcmtypes::LcmStruct> structs;
+    std::vector<hbmpc::wire::LcmStruct> structs;
     for (int i = 2; i < argc; ++i) {
-      for (auto& def : hbmpc::lcmtypes::ParseLcm(ReadFile(argv[i]), argv[i])) {
+      for (auto& def : hbmpc::wire::ParseLcm(ReadFile(argv[i]), argv[i])) {
         structs.push_back(std::move(def));
       }
     }
-    const std::string header = hbmpc::lcmtypes::EmitWireSchemaHeader(structs);
+    const std::string header = hbmpc::wire::EmitWireSchemaHeader(structs);
     const std::string output = argv[1];
     if (std::ifstream(output).good() && ReadFile(output) == header) return 0;
     std::ofstream out(output, std::ios::binary | std::ios::trunc);

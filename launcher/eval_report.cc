@@ -1,0 +1,256 @@
+#include "launcher/eval_report.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <tuple>
+
+#include "launcher/scenario.h"
+
+namespace hbmpc::launcher {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Fixed(double value, int digits = 1) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.*f", digits, value);
+  return text;
+}
+
+// A method is the planner and cost, plus any axis value that is not the task or the seed.
+std::string MethodOf(const CampaignRun& run, const nlohmann::json& summary) {
+  std::string method = summary.value("planner", "?") + "/" + summary.value("cost", "?");
+  for (const auto& [key, value] : run.axis_values) {
+    if (key != "task" && key != "seed" && key != "planner" && key != "cost") {
+      method += " " + key + "=" + value;
+    }
+  }
+  return method;
+}
+
+struct Group {
+  std::string task, method;
+  std::vector<const nlohmann::json*> summaries;
+};
+
+// Groups in the order their first run appears in the campaign.
+std::vector<Group> Groups(const ReportInput& input) {
+  std::vector<Group> groups;
+  for (size_t i = 0; i < input.runs.size(); ++i) {
+    const nlohmann::json& s = input.summaries[i];
+    if (s.is_null()) continue;
+    const std::string task = s.value("task", "?"), method = MethodOf(input.runs[i], s);
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const Group& g) { return g.task == task && g.method == method; });
+    if (it == groups.end()) it = groups.insert(groups.end(), {task, method, {}});
+    it->summaries.push_back(&s);
+  }
+  return groups;
+}
+
+std::vector<double> Field(const Group& g, const char* key) {
+  std::vector<double> out;
+  for (const auto* s : g.summaries) out.push_back(s->value(key, 0.0));
+  return out;
+}
+
+std::vector<double> PlannerSecondsPerEpisode(const Group& g) {
+  std::vector<double> out;
+  for (const auto* s : g.summaries) {
+    out.push_back(s->value("planner_iterations", 0.0) * s->value("planner_ms_median", 0.0) / 1000);
+  }
+  return out;
+}
+
+}  // namespace
+
+Spread SpreadOf(std::vector<double> values) {
+  Spread s;
+  s.n = static_cast<int>(values.size());
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  auto quantile = [&](double q) {
+    const double pos = q * static_cast<double>(values.size() - 1);
+    const size_t lo = static_cast<size_t>(pos);
+    const size_t hi = std::min(lo + 1, values.size() - 1);
+    return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
+  };
+  s.min = values.front();
+  s.max = values.back();
+  s.median = quantile(0.5);
+  s.q1 = quantile(0.25);
+  s.q3 = quantile(0.75);
+  return s;
+}
+
+double SuccessBar(const std::string& task) {
+  if (task == "stand") return 800;
+  if (task == "walk" || task == "push") return 700;
+  return 0;
+}
+
+double PublishedRlScore(const std::string& task) {
+  if (task == "stand") return 848;  // SimbaV2, 1M steps
+  if (task == "walk") return 846;   // SimbaV2
+  if (task == "push") return 519;   // DreamerV3 mean, 10M steps
+  return 0;
+}
+
+std::string MarkdownTable(const std::vector<std::string>& header,
+                          const std::vector<std::vector<std::string>>& rows) {
+  auto line = [](const std::vector<std::string>& cells) {
+    std::string out = "|";
+    for (const auto& c : cells) out += " " + c + " |";
+    return out + "\n";
+  };
+  std::string out = line(header);
+  out += line(std::vector<std::string>(header.size(), "---"));
+  for (const auto& row : rows) {
+    if (row.size() != header.size()) throw std::logic_error("markdown row of the wrong width");
+    out += line(row);
+  }
+  return out;
+}
+
+ReportInput ReadRuns(const Campaign& campaign, const std::vector<CampaignRun>& runs,
+                     const std::string& out_dir) {
+  ReportInput input{campaign.name, runs, {}};
+  for (const CampaignRun& run : runs) {
+    std::ifstream in(fs::path(out_dir) / "runs" / run.id / "summary.json");
+    nlohmann::json summary = in ? nlohmann::json::parse(in) : nlohmann::json();
+    // A planner that publishes no status (the scripted stand-in) leaves the summary's name empty.
+    if (!summary.is_null() && summary.value("planner", "").empty()) {
+      summary["planner"] = LoadScenario(campaign.base, run.overrides).planner;
+    }
+    input.summaries.push_back(std::move(summary));
+  }
+  return input;
+}
+
+std::string ReportMarkdown(const ReportInput& input, const std::vector<std::string>& figures) {
+  const std::vector<Group> groups = Groups(input);
+  std::string missing;
+  int done = 0;
+  for (size_t i = 0; i < input.runs.size(); ++i) {
+    if (input.summaries[i].is_null()) {
+      missing += (missing.empty() ? "" : ", ") + input.runs[i].id;
+    } else {
+      ++done;
+    }
+  }
+  std::string md = "# Campaign " + input.campaign_name + "\n\n" + std::to_string(done) + " of " +
+                   std::to_string(input.runs.size()) + " runs done" +
+                   (missing.empty() ? "." : "; not done: " + missing + ".") + "\n\n";
+  auto figure = [&](const std::string& file, const std::string& caption) {
+    const bool made = std::find(figures.begin(), figures.end(), file) != figures.end();
+    return made ? "![" + caption + "](" + file + ")\n\n"
+                : "(" + file + " not made: needs python3-matplotlib and matching runs)\n\n";
+  };
+
+  md +=
+      "## Fig. 1 — scores per task and method\n\nMedian and spread over seeds; *≥ bar* counts "
+      "episodes at or above HumanoidBench's success bar; *best RL* is the best published RL "
+      "score (SimbaV2 for Stand and Walk, DreamerV3 for Push).\n\n";
+  std::vector<std::vector<std::string>> rows;
+  for (const Group& g : groups) {
+    const Spread s = SpreadOf(Field(g, "score"));
+    int above = 0, falls = 0, successes = 0;
+    for (const auto* j : g.summaries) {
+      above += j->value("score", 0.0) >= SuccessBar(g.task);
+      falls += j->value("fell", false);
+      successes += j->value("success", false);
+    }
+    rows.push_back({g.task, g.method, std::to_string(s.n), Fixed(s.median), Fixed(s.min),
+                    Fixed(s.max), Fixed(s.q1) + "–" + Fixed(s.q3),
+                    std::to_string(above) + "/" + std::to_string(s.n) + " (bar " +
+                        Fixed(SuccessBar(g.task), 0) + ")",
+                    std::to_string(falls), std::to_string(successes),
+                    Fixed(PublishedRlScore(g.task), 0)});
+  }
+  md += MarkdownTable({"task", "method", "seeds", "median", "min", "max", "IQR", "≥ bar", "falls",
+                       "successes", "best RL"},
+                      rows);
+  md += "\n";
+  md += figure("fig1_scores.png", "scores per task and method");
+
+  md +=
+      "## Fig. 3 — Walk reward over time, shaped vs hb\n\nPer-step reward, median and "
+      "interquartile band over seeds.\n\n";
+  md += figure("fig3_walk_reward.png", "walk reward over time");
+
+  md +=
+      "## Table 1 — smoothness\n\nMean squared hinge-joint velocity (rad²/s²) over the "
+      "episode; lower is smoother.\n\n";
+  rows.clear();
+  for (const Group& g : groups) {
+    const Spread s = SpreadOf(Field(g, "smoothness"));
+    rows.push_back({g.task, g.method, std::to_string(s.n), Fixed(s.median, 3), Fixed(s.min, 3),
+                    Fixed(s.max, 3)});
+  }
+  md += MarkdownTable({"task", "method", "seeds", "median", "min", "max"}, rows);
+
+  md +=
+      "\n## Table 2 — planner time per episode\n\nWall clock, so it varies with the machine and "
+      "its load: planner iterations × median ms per iteration.\n\n";
+  rows.clear();
+  for (const Group& g : groups) {
+    const Spread s = SpreadOf(PlannerSecondsPerEpisode(g));
+    const Spread ms = SpreadOf(Field(g, "planner_ms_median"));
+    rows.push_back({g.task, g.method, std::to_string(s.n), Fixed(s.median, 2), Fixed(s.min, 2),
+                    Fixed(s.max, 2), Fixed(ms.median, 2)});
+  }
+  md += MarkdownTable({"task", "method", "seeds", "median s", "min s", "max s", "ms/iteration"},
+                      rows);
+  return md;
+}
+
+nlohmann::json ReportData(const ReportInput& input) {
+  nlohmann::json data = {{"name", input.campaign_name}, {"groups", nlohmann::json::array()}};
+  for (const Group& g : Groups(input)) {
+    nlohmann::json group = {{"task", g.task},
+                            {"method", g.method},
+                            {"cost", g.summaries.front()->value("cost", "?")},
+                            {"bar", SuccessBar(g.task)},
+                            {"best_rl", PublishedRlScore(g.task)},
+                            {"scores", Field(g, "score")},
+                            {"rewards", nlohmann::json::array()},
+                            {"step_seconds", nlohmann::json::array()}};
+    for (const auto* s : g.summaries) {
+      const auto& rewards = s->contains("rewards") ? (*s)["rewards"] : nlohmann::json::array();
+      group["rewards"].push_back(rewards);
+      group["step_seconds"].push_back(rewards.empty() ? 0.0
+                                                      : s->value("sim_seconds", 0.0) /
+                                                            static_cast<double>(rewards.size()));
+    }
+    data["groups"].push_back(group);
+  }
+  return data;
+}
+
+std::string WriteReport(const ReportInput& input, const std::string& out_dir,
+                        const std::string& plot_script) {
+  const fs::path dir(out_dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "report_data.json") << ReportData(input).dump(1) << "\n";
+  std::vector<std::string> figures;
+  // Debian's matplotlib lives with the system interpreter, not with any python3 earlier on PATH.
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + plot_script + "' '" +
+                              (dir / "report_data.json").string() + "' '" + dir.string() + "' > '" +
+                              (dir / "plots.log").string() + "' 2>&1";
+  for (const char* f : {"fig1_scores.png", "fig3_walk_reward.png"}) fs::remove(dir / f);
+  if (fs::exists(plot_script) && std::system(command.c_str()) == 0) {
+    for (const char* f : {"fig1_scores.png", "fig3_walk_reward.png"}) {
+      if (fs::exists(dir / f)) figures.push_back(f);
+    }
+  }
+  const fs::path report = dir / "report.md";
+  std::ofstream(report) << ReportMarkdown(input, figures);
+  return report.string();
+}
+
+}  // namespace hbmpc::launcher

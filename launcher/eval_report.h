@@ -1,0 +1,48 @@
+#pragma once
+// The campaign report: DIR/report.md (markdown tables) and DIR/report_data.json (what the plots
+// need), from the summaries in DIR/runs/<id>/summary.json. Everything above the "Table 2" heading
+// depends only on the episodes (deterministic in lockstep), so reports of the same campaign made
+// on one machine or merged from shards agree there; Table 2 is wall-clock time.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "launcher/campaign.h"
+
+namespace hbmpc::launcher {
+
+struct Spread {
+  int n = 0;
+  double median = 0, min = 0, max = 0, q1 = 0, q3 = 0;
+};
+
+// Quantiles by linear interpolation between order statistics (q at position q·(n−1)).
+Spread SpreadOf(std::vector<double> values);
+
+// HumanoidBench's success bar and the best published RL score (humanoidbench.md); 0 if unknown.
+double SuccessBar(const std::string& task);
+double PublishedRlScore(const std::string& task);
+
+// One markdown table; every row must have as many cells as the header.
+std::string MarkdownTable(const std::vector<std::string>& header,
+                          const std::vector<std::vector<std::string>>& rows);
+
+struct ReportInput {
+  std::string campaign_name;
+  std::vector<CampaignRun> runs;
+  std::vector<nlohmann::json> summaries;  // one per run, null where the run is not done
+};
+
+ReportInput ReadRuns(const Campaign& campaign, const std::vector<CampaignRun>& runs,
+                     const std::string& out_dir);
+
+std::string ReportMarkdown(const ReportInput& input, const std::vector<std::string>& figures);
+nlohmann::json ReportData(const ReportInput& input);
+
+// Writes report_data.json, runs scripts/report/plots.py (when python3 with matplotlib is there)
+// and report.md. Returns the path of report.md.
+std::string WriteReport(const ReportInput& input, const std::string& out_dir,
+                        const std::string& plot_script);
+
+}  // namespace hbmpc::launcher

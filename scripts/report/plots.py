@@ -1,0 +1,95 @@
+#!/usr/bin/env python3
+"""Plots for `hbmpc eval` reports, from DIR/report_data.json (written by launcher/eval_report.cc).
+
+    plots.py REPORT_DATA.json OUT_DIR
+
+fig1_scores.png: score per task and method, median bar with the min-max range and every seed as a
+dot, HumanoidBench's success bar and the best published RL score as reference lines.
+fig3_walk_reward.png: per-step reward over time on Walk, median line and interquartile band over
+seeds, one line per method (shaped vs hb). Needs Debian's python3-matplotlib.
+"""
+import json
+import math
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only; no display on build machines
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def quantile(values, q):
+    values = sorted(v for v in values if not math.isnan(v))
+    if not values:
+        return math.nan
+    pos = q * (len(values) - 1)
+    lo = int(pos)
+    hi = min(lo + 1, len(values) - 1)
+    return values[lo] + (pos - lo) * (values[hi] - values[lo])
+
+
+def scores_figure(groups, path):
+    tasks = list(dict.fromkeys(g["task"] for g in groups))
+    fig, axes = plt.subplots(1, len(tasks), figsize=(4.5 * len(tasks), 4), squeeze=False)
+    for ax, task in zip(axes[0], tasks):
+        mine = [g for g in groups if g["task"] == task]
+        for i, g in enumerate(mine):
+            scores = g["scores"]
+            med = quantile(scores, 0.5)
+            ax.bar(i, med, color="C%d" % (0 if g["cost"] == "shaped" else 1), alpha=0.7)
+            ax.errorbar(i, med, yerr=[[med - min(scores)], [max(scores) - med]], color="k",
+                        capsize=4)
+            ax.scatter([i] * len(scores), scores, color="k", s=8, zorder=3)
+        if mine and mine[0]["bar"]:
+            ax.axhline(mine[0]["bar"], color="g", linestyle="--", label="success bar")
+        if mine and mine[0]["best_rl"]:
+            ax.axhline(mine[0]["best_rl"], color="r", linestyle=":", label="best RL")
+        ax.set_xticks(range(len(mine)))
+        ax.set_xticklabels([g["method"] for g in mine], rotation=20, ha="right", fontsize=8)
+        ax.set_title(task)
+        ax.set_ylabel("score")
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def walk_reward_figure(groups, path):
+    walk = [g for g in groups if g["task"] == "walk" and any(g["rewards"])]
+    if not walk:
+        return False
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for i, g in enumerate(walk):
+        length = max(len(r) for r in g["rewards"])
+        dt = max(g["step_seconds"])
+        # An episode that ended early (a fall) has no reward afterwards, not a zero one.
+        padded = [list(r) + [math.nan] * (length - len(r)) for r in g["rewards"]]
+        columns = list(zip(*padded))
+        t = [k * dt for k in range(length)]
+        ax.plot(t, [quantile(c, 0.5) for c in columns], color="C%d" % i, label=g["method"])
+        ax.fill_between(t, [quantile(c, 0.25) for c in columns],
+                        [quantile(c, 0.75) for c in columns], color="C%d" % i, alpha=0.25)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("reward per step")
+    ax.set_title("Walk: median and interquartile band over seeds")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return True
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit("usage: plots.py REPORT_DATA.json OUT_DIR")
+    with open(sys.argv[1]) as f:
+        data = json.load(f)
+    groups = data["groups"]
+    if not groups:
+        return
+    scores_figure(groups, sys.argv[2] + "/fig1_scores.png")
+    walk_reward_figure(groups, sys.argv[2] + "/fig3_walk_reward.png")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,96 @@
+// The campaign report's numbers, checked against values worked by hand.
+
+#include "launcher/eval_report.h"
+
+#include <gtest/gtest.h>
+
+namespace hbmpc::launcher {
+namespace {
+
+TEST(EvalReport, SpreadInterpolatesBetweenOrderStatistics) {
+  const Spread s = SpreadOf({4, 1, 3, 2});
+  EXPECT_EQ(s.n, 4);
+  EXPECT_DOUBLE_EQ(s.min, 1);
+  EXPECT_DOUBLE_EQ(s.max, 4);
+  EXPECT_DOUBLE_EQ(s.median, 2.5);
+  EXPECT_DOUBLE_EQ(s.q1, 1.75);  // position 0.75 between 1 and 2
+  EXPECT_DOUBLE_EQ(s.q3, 3.25);
+  const Spread odd = SpreadOf({10, 30, 20, 50, 40});
+  EXPECT_DOUBLE_EQ(odd.median, 30);
+  EXPECT_DOUBLE_EQ(odd.q1, 20);
+  EXPECT_DOUBLE_EQ(odd.q3, 40);
+  EXPECT_EQ(SpreadOf({}).n, 0);
+  EXPECT_DOUBLE_EQ(SpreadOf({7}).q3, 7);
+}
+
+TEST(EvalReport, MarkdownTableHasAHeaderRuleAndRejectsRaggedRows) {
+  EXPECT_EQ(MarkdownTable({"a", "b"}, {{"1", "2"}}), "| a | b |\n| --- | --- |\n| 1 | 2 |\n");
+  EXPECT_THROW(MarkdownTable({"a", "b"}, {{"1"}}), std::logic_error);
+}
+
+TEST(EvalReport, ReferenceLinesAreHumanoidBenchs) {
+  EXPECT_EQ(SuccessBar("stand"), 800);
+  EXPECT_EQ(SuccessBar("walk"), 700);
+  EXPECT_EQ(SuccessBar("push"), 700);
+  EXPECT_EQ(PublishedRlScore("walk"), 846);
+}
+
+nlohmann::json Summary(const std::string& task, const std::string& cost, double score, bool fell,
+                       double smoothness, double iterations, double ms) {
+  return {{"task", task},
+          {"planner", "ilqg"},
+          {"cost", cost},
+          {"score", score},
+          {"fell", fell},
+          {"success", false},
+          {"smoothness", smoothness},
+          {"planner_iterations", iterations},
+          {"planner_ms_median", ms},
+          {"rewards", {1.0, 2.0}},
+          {"sim_seconds", 0.04}};
+}
+
+TEST(EvalReport, TablesGroupRunsByTaskAndMethod) {
+  ReportInput input;
+  input.campaign_name = "hand";
+  for (int seed = 0; seed < 3; ++seed) {
+    input.runs.push_back({"stand-shaped-seed" + std::to_string(seed),
+                          {{"task", "stand"}, {"cost", "shaped"}, {"seed", std::to_string(seed)}},
+                          {}});
+    input.runs.push_back({"stand-hb-seed" + std::to_string(seed),
+                          {{"task", "stand"}, {"cost", "hb"}, {"seed", std::to_string(seed)}},
+                          {}});
+  }
+  // shaped: scores 900, 850, 700 (two at or above the 800 bar); hb: one run not done.
+  input.summaries = {Summary("stand", "shaped", 900, false, 0.5, 100, 20),
+                     Summary("stand", "hb", 100, true, 2, 50, 10),
+                     Summary("stand", "shaped", 850, false, 0.25, 200, 20),
+                     nlohmann::json(),
+                     Summary("stand", "shaped", 700, true, 1, 300, 20),
+                     Summary("stand", "hb", 300, true, 4, 50, 10)};
+  const std::string md = ReportMarkdown(input, {"fig1_scores.png"});
+  EXPECT_NE(md.find("5 of 6 runs done; not done: stand-hb-seed1."), std::string::npos) << md;
+  EXPECT_NE(md.find("| stand | ilqg/shaped | 3 | 850.0 | 700.0 | 900.0 | 775.0–875.0 | 2/3 (bar "
+                    "800) | 1 | 0 | 848 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| stand | ilqg/hb | 2 | 200.0 | 100.0 | 300.0 | 150.0–250.0 | 0/2 (bar 800) | "
+                    "2 | 0 | 848 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| stand | ilqg/shaped | 3 | 0.500 | 0.250 | 1.000 |"), std::string::npos);
+  // Planner seconds per episode: iterations × ms: 100·20, 200·20, 300·20 ms → 2, 4, 6 s.
+  EXPECT_NE(md.find("| stand | ilqg/shaped | 3 | 4.00 | 2.00 | 6.00 | 20.00 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("![scores per task and method](fig1_scores.png)"), std::string::npos);
+  EXPECT_NE(md.find("fig3_walk_reward.png not made"), std::string::npos);
+
+  const nlohmann::json data = ReportData(input);
+  ASSERT_EQ(data["groups"].size(), 2u);
+  EXPECT_EQ(data["groups"][0]["scores"], nlohmann::json({900, 850, 700}));
+  EXPECT_DOUBLE_EQ(data["groups"][0]["step_seconds"][0].get<double>(), 0.02);
+  EXPECT_EQ(data["groups"][1]["cost"], "hb");
+}
+
+}  // namespace
+}  // namespace hbmpc::launcher

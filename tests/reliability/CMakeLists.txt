@@ -1,0 +1,9 @@
+# Reliability scenarios (issue 8): processes killed and restarted mid-episode, and bad
+# configurations, each against real processes on a private bus.
+hbmpc_scenario_test(process_loss_test SOURCES process_loss_test.cc
+                    LIBS hbmpc_bus hbmpc_scenario_support nlohmann_json::nlohmann_json TIMEOUT 180)
+add_dependencies(process_loss_test hbmpc sim_server mpc_server task_manager scripted_planner)
+
+hbmpc_scenario_test(bad_config_test SOURCES bad_config_test.cc
+                    LIBS hbmpc_scenario_support TIMEOUT 120)
+add_dependencies(bad_config_test hbmpc sim_server mpc_server task_manager scripted_planner)

@@ -1,0 +1,130 @@
+// Scenario 8 of issue 8: a bad configuration through `hbmpc run` is exit code 2, with a message
+// that names the file, the key or element, and what is allowed, and nothing is started or created.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "tests/reliability/run_dir.h"
+#include "tests/scenario_support/process.h"
+
+namespace hbmpc {
+namespace {
+
+using reliability::FreshDir;
+using reliability::NothingLeftBehind;
+using reliability::Slurp;
+
+struct BadConfig {
+  std::string name;
+  std::string yaml;  // written to DIR/<name>.yaml; empty: the file is not written
+  std::vector<std::string> extra_args;
+  std::vector<std::string> message_parts;  // each must appear in the output; "@" is DIR
+};
+
+// Compiles as XML but not as MJCF: a geom type MuJoCo does not know.
+constexpr char kUncompilableScene[] =
+    "<mujoco><worldbody><body><geom type=\"teapot\" size=\"1\"/></body></worldbody></mujoco>\n";
+
+std::vector<BadConfig> Table() {
+  return {
+      {"missing_file", "", {}, {"@/missing_file.yaml: no such scenario file"}},
+      {"not_yaml", "task: [stand\n", {}, {"@/not_yaml.yaml: not valid YAML"}},
+      {"no_task",
+       "seed: 1\n",
+       {},
+       {"@/no_task.yaml: key 'task' is required", "stand | walk | push"}},
+      {"unknown_key",
+       "task: stand\nepisode_secs: 1\n",
+       {},
+       {"@/unknown_key.yaml: key 'episode_secs': unknown key", "episode_seconds"}},
+      {"wrong_type",
+       "task: stand\nseed: zero\n",
+       {},
+       {"@/wrong_type.yaml: key 'seed': 'zero' is not an integer"}},
+      {"wrong_type_map",
+       "task: stand\nplanner_settings: 0.35\n",
+       {},
+       {"@/wrong_type_map.yaml: key 'planner_settings': expected a map of name: number"}},
+      {"wrong_type_setting",
+       "task: stand\nplanner_settings: {horizon: long}\n",
+       {},
+       {"key 'planner_settings.horizon': 'long' is not a finite number"}},
+      {"out_of_range",
+       "task: stand\nreset_noise: 2\n",
+       {},
+       {"@/out_of_range.yaml: key 'reset_noise': 2 is outside [0, 1]"}},
+      {"unknown_choice",
+       "task: stand\nplanner: mppi\n",
+       {},
+       {"key 'planner': 'mppi' is not one of ilqg | sampling | scripted"}},
+      {"unknown_cost_variant",
+       "task: walk\ncost: fancy\n",
+       {},
+       {"key 'cost': 'fancy' is not one of shaped | hb"}},
+      {"bad_override",
+       "task: stand\n",
+       {"--set", "iterations=0"},
+       {"--set iterations=0: key 'iterations'", "[1, 10000]"}},
+      {"missing_scene",
+       "task: stand\nscene: @/nowhere.xml\n",
+       {},
+       {"@/missing_scene.yaml: key 'scene'", "@/nowhere.xml", "does not exist"}},
+      {"scene_does_not_compile",
+       "task: stand\nscene: @/teapot.xml\n",
+       {},
+       {"@/scene_does_not_compile.yaml: key 'scene'", "@/teapot.xml", "Element 'geom'"}},
+      {"stand_on_the_push_scene",
+       "task: stand\nscene: push\n",
+       {},
+       {"@/stand_on_the_push_scene.yaml: key 'scene': 'push' has a target marker", "scene: stand"}},
+      {"push_on_the_walk_scene",
+       "task: push\nscene: walk\nplanner: sampling\n",
+       {},
+       {"key 'scene': 'walk' has no target marker (mocap body), which task push needs",
+        "scene: push"}},
+      {"unknown_cost_parameter",
+       "task: stand\ncost_parameters: {weight.speed: 1}\n",
+       {},
+       {"@/unknown_cost_parameter.yaml: key 'cost_parameters.weight.speed'",
+        "allowed: goal.head_height"}},
+  };
+}
+
+std::string WithDir(std::string text, const std::string& dir) {
+  for (size_t at = text.find('@'); at != std::string::npos; at = text.find('@', at + dir.size())) {
+    text.replace(at, 1, dir);
+  }
+  return text;
+}
+
+TEST(BadConfig, EveryBadScenarioIsExitTwoWithAMessageNamingWhatIsWrongAndStartsNothing) {
+  const std::string root = FreshDir("bad_config");
+  std::ofstream(root + "/teapot.xml") << kUncompilableScene;
+  for (const BadConfig& c : Table()) {
+    SCOPED_TRACE(c.name);
+    const std::string scenario = root + "/" + c.name + ".yaml";
+    if (!c.yaml.empty()) std::ofstream(scenario) << WithDir(c.yaml, root);
+    const std::string out = root + "/out_" + c.name;
+    std::vector<std::string> argv = {
+        scenario::BinPath("hbmpc"), "run", scenario, "--out", out, "--quiet"};
+    argv.insert(argv.end(), c.extra_args.begin(), c.extra_args.end());
+    const std::string log = root + "/" + c.name + ".log";
+    scenario::Process hbmpc(argv, log);
+    EXPECT_EQ(hbmpc.Wait(60).value_or(-1), 2) << Slurp(log);
+    const std::string message = Slurp(log);
+    for (const std::string& part : c.message_parts) {
+      EXPECT_NE(message.find(WithDir(part, root)), std::string::npos)
+          << "missing '" << WithDir(part, root) << "' in:\n"
+          << message;
+    }
+    EXPECT_FALSE(std::filesystem::exists(out)) << "a rejected scenario created its output folder";
+    EXPECT_TRUE(NothingLeftBehind(out));
+  }
+}
+
+}  // namespace
+}  // namespace hbmpc

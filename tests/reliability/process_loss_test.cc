@@ -1,0 +1,283 @@
+// Scenarios 1 and 5 of issue 8: the planner killed and restarted mid-Stand, and sim_server killed
+// mid-episode, with real processes on a private bus.
+//
+// Realtime runs here are slowed (--realtime-rate): on the shared 2-core CI machine one iLQG
+// iteration takes ~0.2 s of wall time, too slow for Stand at full speed even without an outage.
+// Outages are measured in sim time, which is what the robot experiences.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/types.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bus/bus.h"
+#include "bus/clock.h"
+#include "hbmpc_msgs/heartbeat_t.hpp"
+#include "hbmpc_msgs/robot_state_t.hpp"
+#include "tests/reliability/run_dir.h"
+#include "tests/scenario_support/bus_wait.h"
+#include "tests/scenario_support/process.h"
+
+namespace hbmpc {
+namespace {
+
+using hbmpc_msgs::heartbeat_t;
+using hbmpc_msgs::robot_state_t;
+using reliability::FreshDir;
+using reliability::NothingLeftBehind;
+using reliability::Slurp;
+using scenario::BinPath;
+using scenario::HandleUntil;
+using scenario::Process;
+
+constexpr double kSimHeartbeatS = 0.1;  // short, so that a brief fallback shows in a heartbeat
+
+int64_t Counter(const heartbeat_t& h, const std::string& name) {
+  for (int i = 0; i < h.num_counters; ++i) {
+    if (h.counter_names[i] == name) return h.counter_values[i];
+  }
+  return 0;
+}
+
+// sim_server (realtime), a planner and task_manager for one Stand episode, started by hand as the
+// launcher would, and a test bus watching them.
+class StandSystem {
+ public:
+  StandSystem(int port, const std::string& dir, double rate, double episode_seconds,
+              const std::string& planner = "mpc_server")
+      : url_(scenario::TestBusUrl(port)), dir_(dir), planner_name_(planner), bus_(url_) {
+    bus_.Subscribe<robot_state_t>(
+        "HBMPC_STATE", "state",
+        [this](const robot_state_t& s) {
+          if (s.episode_id == 1) sim_time_ = s.time;
+        },
+        10000);
+    bus_.Subscribe<heartbeat_t>(
+        "HBMPC_HEARTBEAT", "heartbeat",
+        [this](const heartbeat_t& h) {
+          heartbeats_[h.process] = h;
+          if (h.process == "sim_server" && h.state == heartbeat_t::DEGRADED) ++sim_degraded_beats_;
+        },
+        1000);
+    sim_ = std::make_unique<Process>(
+        std::vector<std::string>{BinPath("sim_server"), "--lcm-url", url_, "--clock", "realtime",
+                                 "--realtime-rate", std::to_string(rate), "--publish-every", "10",
+                                 "--heartbeat-period", std::to_string(kSimHeartbeatS)},
+        dir + "/sim_server.log");
+    StartPlanner();
+    manager_ = std::make_unique<Process>(
+        std::vector<std::string>{BinPath("task_manager"), "--lcm-url", url_, "--task", "stand",
+                                 "--episode-seconds", std::to_string(episode_seconds), "--clock",
+                                 "realtime", "--wait-for", "sim_server," + planner_name_,
+                                 "--summary-json", dir + "/summary.json"},
+        dir + "/task_manager.log");
+  }
+
+  // The planner's command line never changes: a supervisor restarts it as it was, and the
+  // episode comes from the bus.
+  void StartPlanner() {
+    ++planner_starts_;
+    const std::string log =
+        dir_ + "/" + planner_name_ + "_" + std::to_string(planner_starts_) + ".log";
+    if (planner_name_ == "scripted_planner") {
+      planner_ = std::make_unique<Process>(
+          std::vector<std::string>{BinPath("scripted_planner"), "--lcm-url", url_}, log);
+    } else {
+      planner_ = std::make_unique<Process>(
+          std::vector<std::string>{BinPath("mpc_server"), "--lcm-url", url_, "--planner", "ilqg",
+                                   "--mode", "realtime", "--task", "stand", "--cost", "shaped",
+                                   "--threads", "2"},
+          log);
+    }
+  }
+
+  // Fallback heartbeats from here on count; those of the start-up (no plan yet) do not.
+  void KillPlanner() {
+    sim_degraded_beats_ = 0;
+    planner_->Signal(SIGKILL);
+    planner_->Wait(5.0);
+    heartbeats_.erase(planner_name_);
+  }
+
+  bool WaitForSimTime(double t, double timeout_s) {
+    return HandleUntil(
+        bus_, [&] { return sim_time_ >= t - 1e-9; }, timeout_s);
+  }
+  // Handles messages until the task manager exits; returns its exit status.
+  std::optional<int> WaitForManager(double timeout_s) {
+    HandleUntil(
+        bus_, [&] { return !manager_->Running(); }, timeout_s);
+    return manager_->Wait(0.0);
+  }
+  // Waits for a heartbeat of process published after now; returns it.
+  std::optional<heartbeat_t> FreshHeartbeat(const std::string& process, double timeout_s) {
+    const int64_t after = bus::WallMicros();
+    const bool ok = HandleUntil(
+        bus_, [&] { return heartbeats_.count(process) && heartbeats_[process].utime > after; },
+        timeout_s);
+    return ok ? std::optional(heartbeats_[process]) : std::nullopt;
+  }
+
+  nlohmann::json Summary() const {
+    std::ifstream in(dir_ + "/summary.json");
+    return nlohmann::json::parse(in);
+  }
+
+  double sim_time() const { return sim_time_; }
+  int sim_degraded_beats() const { return sim_degraded_beats_; }
+  Process& sim() { return *sim_; }
+  Process& planner() { return *planner_; }
+  Process& manager() { return *manager_; }
+
+ private:
+  std::string url_, dir_, planner_name_;
+  bus::Bus bus_;
+  double sim_time_ = -1;
+  int sim_degraded_beats_ = 0;
+  int planner_starts_ = 0;
+  std::map<std::string, heartbeat_t> heartbeats_;
+  std::unique_ptr<Process> sim_, planner_, manager_;
+};
+
+TEST(PlannerLoss, AShortOutageMidStandIsRiddenOutOnTheFallbackAndPlansResume) {
+  const std::string dir = FreshDir("short_outage");
+  constexpr double kRate = 0.25, kKillAt = 2.0, kOutage = 0.3;
+  StandSystem system(7901, dir, kRate, 4.0);
+  ASSERT_TRUE(system.WaitForSimTime(kKillAt, 30.0)) << Slurp(dir + "/task_manager.log");
+  const heartbeat_t before = *system.FreshHeartbeat("sim_server", 2.0);
+  ASSERT_GT(Counter(before, "plan_accepted"), 5) << "no plans before the outage";
+  system.KillPlanner();
+  const double killed_at = system.sim_time();
+  ASSERT_TRUE(system.WaitForSimTime(killed_at + kOutage, 10.0));
+  system.StartPlanner();
+  const heartbeat_t at_restart = *system.FreshHeartbeat("sim_server", 2.0);
+
+  ASSERT_EQ(system.WaitForManager(60.0), std::optional<int>(0)) << Slurp(dir + "/task_manager.log");
+  const nlohmann::json summary = system.Summary();
+  EXPECT_EQ(summary["terminated_by"], "time_limit");
+  EXPECT_EQ(summary["fell"], false);
+  EXPECT_EQ(summary["env_steps"], 200);
+  // The sim ran out the last plan, then held its fallback until the new planner's first plan, and
+  // said so.
+  EXPECT_GT(system.sim_degraded_beats(), 0);
+  // The new planner joined the running episode from the state stream and its plans were used.
+  const auto planner = system.FreshHeartbeat("mpc_server", 3.0);
+  ASSERT_TRUE(planner);
+  EXPECT_EQ(planner->pid, system.planner().pid());
+  EXPECT_EQ(Counter(*planner, "episode_joined"), 1);
+  EXPECT_GT(Counter(*planner, "plans_published"), 5);
+  const heartbeat_t after = *system.FreshHeartbeat("sim_server", 2.0);
+  EXPECT_GT(Counter(after, "plan_accepted"), Counter(at_restart, "plan_accepted") + 5);
+  EXPECT_GT(Counter(after, "fallback_steps"), Counter(before, "fallback_steps"));
+  std::cout << "short outage (" << kOutage << " s from t = " << killed_at << " s): fallback steps "
+            << Counter(after, "fallback_steps") - Counter(before, "fallback_steps")
+            << ", degraded heartbeats " << system.sim_degraded_beats() << ", score "
+            << summary["score"] << "\n";
+  EXPECT_TRUE(system.sim().Running());
+  EXPECT_EQ(system.planner().Stop(), 0);
+  EXPECT_EQ(system.sim().Stop(), 0);
+}
+
+TEST(PlannerLoss, AnOutageLongEnoughToFallIsRecordedAndNothingCrashes) {
+  const std::string dir = FreshDir("long_outage");
+  constexpr double kRate = 0.5, kKillAt = 1.0, kOutage = 4.0, kEpisode = 6.0;
+  StandSystem system(7902, dir, kRate, kEpisode);
+  ASSERT_TRUE(system.WaitForSimTime(kKillAt, 30.0)) << Slurp(dir + "/task_manager.log");
+  system.KillPlanner();
+  const double killed_at = system.sim_time();
+  // The episode may end (a fall) before the outage does; the sim then idles, still alive.
+  system.WaitForSimTime(killed_at + kOutage, kOutage / kRate + 5.0);
+  system.StartPlanner();
+  ASSERT_TRUE(system.FreshHeartbeat("mpc_server", 10.0)) << "the restarted planner never reported";
+
+  ASSERT_EQ(system.WaitForManager(60.0), std::optional<int>(0)) << Slurp(dir + "/task_manager.log");
+  const nlohmann::json summary = system.Summary();
+  EXPECT_GT(system.sim_degraded_beats(), 0);
+  if (summary["fell"] == true) {
+    EXPECT_EQ(summary["terminated_by"], "fell");
+    EXPECT_GE(summary["fall_time"].get<double>(), killed_at) << "fell before the planner was lost";
+  } else {
+    EXPECT_EQ(summary["terminated_by"], "time_limit");
+  }
+  std::cout << "long outage (" << kOutage << " s from t = " << killed_at << " s): fell "
+            << summary["fell"] << ", fall_time " << summary["fall_time"] << ", terminated_by "
+            << summary["terminated_by"] << ", score " << summary["score"] << "\n";
+  EXPECT_TRUE(system.sim().Running());
+  EXPECT_TRUE(system.planner().Running());
+  EXPECT_EQ(system.planner().Stop(), 0);
+  EXPECT_EQ(system.sim().Stop(), 0);
+}
+
+TEST(SimLoss, TheTaskManagerAbortsWithinThreeHeartbeatPeriods) {
+  const std::string dir = FreshDir("sim_killed");
+  StandSystem system(7903, dir, 1.0, 30.0, "scripted_planner");
+  ASSERT_TRUE(system.WaitForSimTime(1.0, 30.0)) << Slurp(dir + "/task_manager.log");
+  system.sim().Signal(SIGKILL);
+  const double killed = bus::MonotonicSeconds();
+  const std::optional<int> status = system.WaitForManager(10.0);
+  const double noticed = bus::MonotonicSeconds() - killed;
+  ASSERT_EQ(status, std::optional<int>(1)) << Slurp(dir + "/task_manager.log");
+  // Silent for 3 periods is the rule; one more period covers the phase of the last heartbeat
+  // and the task manager's 50 ms loop.
+  EXPECT_LE(noticed, 4 * kSimHeartbeatS + 0.2);
+  const nlohmann::json summary = system.Summary();
+  EXPECT_EQ(summary["terminated_by"], "aborted");
+  EXPECT_NE(summary["reason"].get<std::string>().find("sim_server went silent"), std::string::npos)
+      << summary["reason"];
+  std::cout << "task_manager noticed the lost sim after " << noticed << " s\n";
+  EXPECT_TRUE(system.planner().Running());
+  EXPECT_EQ(system.planner().Stop(), 0);
+}
+
+// Children of pid whose executable is named name.
+std::vector<pid_t> ChildrenNamed(pid_t parent, const std::string& name) {
+  std::vector<pid_t> found;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string status = Slurp(entry.path().string() + "/status");
+    if (status.find("Name:\t" + name + "\n") == std::string::npos) continue;
+    if (status.find("PPid:\t" + std::to_string(parent) + "\n") == std::string::npos) continue;
+    found.push_back(static_cast<pid_t>(std::stoi(entry.path().filename().string())));
+  }
+  return found;
+}
+
+TEST(SimLoss, UnderHbmpcRunTheLauncherExitsOneNamingSimServerAndLeavesNothingBehind) {
+  const std::string dir = FreshDir("sim_killed_run");
+  std::ofstream(dir + "/stand.yaml") << "task: stand\nplanner: scripted\nclock: realtime\n"
+                                        "episode_seconds: 30\ntimeout_seconds: 60\n";
+  Process hbmpc({BinPath("hbmpc"), "run", dir + "/stand.yaml", "--out", dir + "/out", "--quiet"},
+                dir + "/hbmpc.log");
+  // Once the task manager logged the start, the sim is stepping.
+  const double deadline = bus::MonotonicSeconds() + 30.0;
+  while (Slurp(dir + "/out/logs/task_manager.log").find("started") == std::string::npos &&
+         bus::MonotonicSeconds() < deadline && hbmpc.Running()) {
+    usleep(50000);
+  }
+  const std::vector<pid_t> sims = ChildrenNamed(hbmpc.pid(), "sim_server");
+  ASSERT_EQ(sims.size(), 1u) << Slurp(dir + "/hbmpc.log");
+  std::vector<pid_t> children;
+  for (const char* name : {"scripted_planne", "task_manager", "logger"}) {  // comm is 15 chars
+    for (pid_t p : ChildrenNamed(hbmpc.pid(), name)) children.push_back(p);
+  }
+  kill(sims[0], SIGKILL);
+  EXPECT_EQ(hbmpc.Wait(30.0).value_or(-1), 1);
+  const std::string out = Slurp(dir + "/hbmpc.log");
+  EXPECT_NE(out.find("sim_server exited early; see " + dir + "/out/logs/sim_server.log"),
+            std::string::npos)
+      << out;
+  for (pid_t p : children) EXPECT_NE(kill(p, 0), 0) << "process " << p << " was left behind";
+  EXPECT_TRUE(NothingLeftBehind(dir));
+}
+
+}  // namespace
+}  // namespace hbmpc
