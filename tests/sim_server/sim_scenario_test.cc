@@ -126,10 +126,12 @@ class System {
   std::unique_ptr<Process> sim_;
 };
 
-std::vector<robot_state_t> AwaitingStates(const std::vector<Received>& all) {
+// The states that awaited a plan up to physics step last_step. (The sim may take a few more steps
+// before the STOP that ends a run arrives; those are not part of the comparison.)
+std::vector<robot_state_t> AwaitingStates(const std::vector<Received>& all, int64_t last_step) {
   std::vector<robot_state_t> out;
   for (const auto& r : all) {
-    if (r.state.awaiting_plan) out.push_back(r.state);
+    if (r.state.awaiting_plan && r.state.physics_step <= last_step) out.push_back(r.state);
   }
   return out;
 }
@@ -143,11 +145,11 @@ TEST(SimServerScenario, LockstepRerunWithTheSameSeedIsBitIdentical) {
   for (int64_t seed : {7, 7, 8}) {
     System system(7701, "lockstep", {"--plan-every", "10", "--publish-every", "10"});
     system.RunEpisode(1, seed, 1.0, 60.0);
-    runs.push_back(AwaitingStates(system.states()));
+    runs.push_back(AwaitingStates(system.states(), 500));
     EXPECT_EQ(system.StopAll(), 0);
   }
-  ASSERT_GE(runs[0].size(), 50u);
-  ASSERT_EQ(runs[0].size(), runs[1].size());
+  ASSERT_EQ(runs[0].size(), 51u);  // physics steps 0, 10, ..., 500
+  ASSERT_EQ(runs[1].size(), 51u);
   for (size_t i = 0; i < runs[0].size(); ++i) {
     const auto& a = runs[0][i];
     const auto& b = runs[1][i];
