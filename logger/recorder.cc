@@ -154,9 +154,15 @@ void Recorder::Run(const std::function<bool()>& stop) {
                            config_.heartbeat_period_s, 0);
   hbmpc_msgs::run_metadata_t published = metadata_;
   publisher_.Publish(config_.channels.run_metadata, &published);
-  heartbeat.Publish(hbmpc_msgs::heartbeat_t::READY, "recording " + config_.path);
+  // Recording starts now: one state from the first heartbeat on (a READY beat followed at once by a
+  // RUNNING one was a burst nobody needs).
+  heartbeat.Publish(hbmpc_msgs::heartbeat_t::RUNNING, "recording " + config_.path);
   while (!stop()) {
-    lcm_.handleTimeout(50);
+    // Drain everything waiting before the next heartbeat check: handle() takes one message.
+    if (lcm_.handleTimeout(50) > 0) {
+      while (lcm_.handleTimeout(0) > 0) {
+      }
+    }
     heartbeat.Tick(hbmpc_msgs::heartbeat_t::RUNNING, "recording " + config_.path);
   }
   // Whatever LCM already holds was received before the stop: it belongs in the log.

@@ -93,10 +93,13 @@ class StandSystem {
       planner_ = std::make_unique<Process>(
           std::vector<std::string>{BinPath("scripted_planner"), "--lcm-url", url_}, log);
     } else {
+      // A 0.2 s horizon (iLQG Stand holds with it: 965.7 per 1000 steps over 4 s) so that the last
+      // plan surely runs out inside a 0.3 s outage: the test is about the fallback, and with the
+      // default 0.35 s the outcome would depend on timing.
       planner_ = std::make_unique<Process>(
           std::vector<std::string>{BinPath("mpc_server"), "--lcm-url", url_, "--planner", "ilqg",
                                    "--mode", "realtime", "--task", "stand", "--cost", "shaped",
-                                   "--threads", "2"},
+                                   "--threads", "2", "--setting", "horizon=0.2"},
           log);
     }
   }
