@@ -97,6 +97,9 @@ std::string Collect(const DecodedLog& log, LoggedEpisode* ep) {
   // before the first step. Only plans the sim actually stepped under must be replayed.
   for (int64_t seq : off_boundary) ep->off_boundary_plans += applied.count(seq) ? 1 : 0;
   ep->plan_every = MinPositiveStep(awaiting_steps, 10);
+  // States after the last boundary (the step the sim may take before its STOP arrives, published
+  // when it stops) say nothing about the publishing cadence.
+  std::erase_if(all_steps, [&](int64_t step) { return step > ep->last_step; });
   ep->publish_every = MinPositiveStep(all_steps, ep->plan_every);
   return "";
 }
