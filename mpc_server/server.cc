@@ -13,7 +13,7 @@
 #include "model/fingerprint.h"
 #include "mpc_server/state_message.h"
 #include "plan/plan_message.h"
-#include "state/state_check.h"
+#include "state/accept_state.h"
 
 namespace hbmpc::planners {
 namespace {
@@ -60,13 +60,7 @@ void MpcServer::UseCost(const std::string& task, const std::string& variant) {
 }
 
 void MpcServer::OnState(const hbmpc_msgs::robot_state_t& msg) {
-  const state::StateCheck check = state::CheckState(msg, model_, fingerprint_);
-  if (!check.ok()) {
-    const std::string reason = state::RejectionName(check.rejection);
-    bus_->counters().Increment("state_rejected_" + reason);
-    log_.Warn("state_" + reason, "rejected a state (" + reason + "): " + check.detail);
-    return;
-  }
+  if (!state::AcceptState(msg, model_, fingerprint_, &bus_->counters(), &log_)) return;
   if (msg.episode_id != episode_id_) {
     // A planner started (or restarted) mid-episode picks the episode up from the state stream.
     episode_id_ = msg.episode_id;

@@ -9,7 +9,7 @@
 #include "hbmpc_msgs/episode_command_t.hpp"
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "model/fingerprint.h"
-#include "state/state_check.h"
+#include "state/accept_state.h"
 #include "tasks/humanoidbench/factor_list.h"
 
 namespace hbmpc::task_manager {
@@ -118,13 +118,7 @@ void TaskManager::PublishStatus(int64_t state_seq, int64_t state_utime) {
 
 void TaskManager::OnState(const hbmpc_msgs::robot_state_t& msg) {
   if (msg.episode_id != config_.episode_id) return;
-  const state::StateCheck check = state::CheckState(msg, model_, fingerprint_);
-  if (!check.ok()) {
-    const std::string reason = state::RejectionName(check.rejection);
-    bus_->counters().Increment("state_rejected_" + reason);
-    log_.Warn("state_" + reason, "rejected a state (" + reason + "): " + check.detail);
-    return;
-  }
+  if (!state::AcceptState(msg, model_, fingerprint_, &bus_->counters(), &log_)) return;
   reset_seen_ = true;
   if (!started_ || episode_.ended()) return;
   if (msg.seq == last_state_seq_) {  // a lockstep re-send: acknowledge again
