@@ -13,8 +13,8 @@ t0=$(date +%s.%N)
 $B/sim_server --lcm-url $U --scene stand --clock free --publish-every 1 --autostart --max-sim-seconds 20 > $D/sim.json 2>$D/sim.log
 t1=$(date +%s.%N)
 kill -TERM $P; sleep 0.3; kill -TERM $L; wait $L || true
-echo "wall $(echo "$t1 - $t0" | bc)"
+python3 -c "print('wall', $t1 - $t0)"
 python3 -c "
 import json;s=json.load(open('$D/stats.json'));print({k:s[k] for k in ['events_written','bytes_written','dropped','sequence_gaps','queue_high_water']})"
 ls -la $D/run.lcmlog
-/usr/bin/time -f "check %e s" $B/logger check $D/run.lcmlog
+time $B/logger check $D/run.lcmlog
