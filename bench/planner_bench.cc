@@ -22,6 +22,7 @@
 #include "model/mujoco_log.h"
 #include "model/reset.h"
 #include "mpc_server/planner_factory.h"
+#include "mpc_server/rollout/rollout.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/plan.h"
 #include "tasks/costs/task_cost.h"
@@ -80,6 +81,9 @@ double FloorMs(const mjModel* planning_model, const planners::PlannerState& star
     dd[t].resize(m->nsensordata * m->nu);
   }
   auto set_state = [&](mjData* d, int knot) {
+    // As the planner prepares a knot: a zero solver warm start, so that the floor's constraint
+    // solver does the same number of iterations as the planner's (a stale warm start costs more).
+    rollout::ResetStepInputs(m, d);
     const int k = std::min(knot, plan.num_feedback_knots - 1);
     if (k >= 0) {
       std::copy_n(plan.QposRef(k), m->nq, d->qpos);
@@ -105,6 +109,7 @@ double FloorMs(const mjModel* planning_model, const planners::PlannerState& star
   });
   pool->ParallelFor(rollouts, [&](int, int thread) {
     mjData* d = datas[thread].get();
+    rollout::ResetStepInputs(m, d);
     std::copy(start.qpos.begin(), start.qpos.end(), d->qpos);
     std::copy(start.qvel.begin(), start.qvel.end(), d->qvel);
     d->time = start.time;
@@ -209,6 +214,26 @@ int main(int argc, char** argv) {
       median_ms[threads] = Median(total);
       spdlog::info("{} with {} thread(s): {:.1f} ms per iteration, floor {:.1f} ms", c.name, threads,
                    Median(total), Median(floor));
+    }
+    if (c.planner == "ilqg") {
+      // What derivative skipping buys (1 thread): FD at every (skip + 1)-th knot, the rest
+      // interpolated. The main rows above use no skipping.
+      for (int skip : {1, 2}) {
+        auto settings = c.settings;
+        settings["derivative_skip"] = skip;
+        auto planner = planners::MakePlanner(c.planner, model.get(), settings);
+        auto cost = tasks::costs::MakeTaskCost(model.get(), c.task, "shaped");
+        planner->SetCost(cost.get());
+        const planners::PlannerState state = StandingState(model.get());
+        planners::ThreadPool pool(1);
+        std::vector<double> total;
+        for (int i = 0; i < iterations + 3; ++i) {
+          planner->SetState(state);
+          planner->Iterate(&pool);
+          if (i >= 3) total.push_back(planner->stats().total_ms);
+        }
+        row["derivative_skip_" + std::to_string(skip) + "_1_thread_ms_median"] = Median(total);
+      }
     }
     if (threads_all > 1 && !skip_scaling) {
       const double speedup = median_ms[1] / median_ms[threads_all];
