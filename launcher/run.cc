@@ -121,6 +121,9 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   for (const auto& [name, value] : s.cost_parameters) {
     tm_cmd.insert(tm_cmd.end(), {"--cost-param", name + "=" + Num(value)});
   }
+  if (!s.walk_schedule.empty()) {
+    tm_cmd.insert(tm_cmd.end(), {"--walk-schedule", task_manager::FormatWalkSchedule(s.walk_schedule)});
+  }
 
   bus::Bus bus(o.lcm_url);
   Progress progress;

@@ -95,6 +95,46 @@ Key NumberMap(std::map<std::string, double> Scenario::*field) {
           }};
 }
 
+Key Schedule(std::vector<task_manager::WalkGoal> Scenario::*field) {
+  const std::string allowed =
+      "a list of {at: s, speed: m/s, direction: degrees}, or the text \"0:1:0,8:0.6:30\"";
+  return {allowed, [field, allowed](Scenario* s, const YAML::Node& n, const std::string& prefix,
+                                    const std::string& key) {
+            const std::string where = Where(prefix, key);
+            std::vector<task_manager::WalkGoal> schedule;
+            try {
+              if (n.IsScalar()) {
+                schedule = task_manager::ParseWalkSchedule(n.as<std::string>());
+              } else if (n.IsSequence()) {
+                for (size_t i = 0; i < n.size(); ++i) {
+                  const YAML::Node& e = n[i];
+                  const std::string at = Where(prefix, key + "[" + std::to_string(i) + "]");
+                  if (!e.IsMap()) Fail(at, "expected {at: s, speed: m/s, direction: degrees}");
+                  for (const auto& field_node : e) {
+                    const std::string name = field_node.first.as<std::string>();
+                    if (name != "at" && name != "speed" && name != "direction") {
+                      Fail(at, "unknown field '" + name + "' (allowed: at, speed, direction)");
+                    }
+                  }
+                  if (!e["at"] || !e["speed"]) Fail(at, "needs at least 'at' and 'speed'");
+                  task_manager::WalkGoal g;
+                  g.from_time = Number(e["at"], at + ".at");
+                  g.speed = Number(e["speed"], at + ".speed");
+                  if (e["direction"]) g.direction_deg = Number(e["direction"], at + ".direction");
+                  schedule.push_back(g);
+                }
+                // An empty list is no schedule (what ToYaml writes for one).
+                if (!schedule.empty()) task_manager::ValidateWalkSchedule(schedule);
+              } else {
+                Fail(where, "expected " + allowed);
+              }
+            } catch (const std::invalid_argument& e) {
+              Fail(where, e.what());
+            }
+            s->*field = schedule;
+          }};
+}
+
 const std::map<std::string, Key>& Keys() {
   static const std::map<std::string, Key> keys = {
       {"task", Choice(&Scenario::task, {"stand", "walk", "push"})},
@@ -115,6 +155,7 @@ const std::map<std::string, Key>& Keys() {
       {"seed", Ranged(&Scenario::seed, 0, 9e15, "[0, 9e15]")},
       {"reset_noise", Ranged(&Scenario::reset_noise, 0, 1, "[0, 1]")},
       {"walk_speed", Ranged(&Scenario::walk_speed, 1e-3, 10, "(0, 10] m/s")},
+      {"walk_schedule", Schedule(&Scenario::walk_schedule)},
       {"timeout_seconds", Ranged(&Scenario::timeout_seconds, 0, 1e7, "[0, 1e7] s (0: none)")},
   };
   return keys;
@@ -172,6 +213,20 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
   if (s.task.empty()) throw ScenarioError(path + ": key 'task' is required (stand | walk | push)");
   if (s.scene.empty()) s.scene = s.task;
+  if (!s.walk_schedule.empty()) {
+    const std::string where = path + ": key 'walk_schedule'";
+    if (s.task != "walk") Fail(where, "only task walk has walk goals (task is " + s.task + ")");
+    if (s.protocol != "extended") {
+      Fail(where, "goals that change need protocol: extended (HumanoidBench's Walk has one goal)");
+    }
+    for (const char* owned : {"goal.speed", "goal.direction"}) {
+      if (s.cost_parameters.count(owned)) {
+        Fail(where, std::string("the schedule sets the planner's ") + owned +
+                        "; remove cost_parameters." + owned +
+                        " (goal.speed_offset aims above the scheduled speed)");
+      }
+    }
+  }
   return s;
 }
 
@@ -195,6 +250,13 @@ std::string ToYaml(const Scenario& s) {
   out << YAML::Key << "seed" << YAML::Value << s.seed;
   out << YAML::Key << "reset_noise" << YAML::Value << s.reset_noise;
   out << YAML::Key << "walk_speed" << YAML::Value << s.walk_speed;
+  out << YAML::Key << "walk_schedule" << YAML::Value << YAML::BeginSeq;
+  for (const task_manager::WalkGoal& g : s.walk_schedule) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "at" << YAML::Value << g.from_time
+        << YAML::Key << "speed" << YAML::Value << g.speed << YAML::Key << "direction"
+        << YAML::Value << g.direction_deg << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
   out << YAML::Key << "timeout_seconds" << YAML::Value << s.timeout_seconds;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

@@ -19,6 +19,10 @@
 //   seed: 0
 //   reset_noise: 0.01
 //   walk_speed: 1.0
+//   walk_schedule:             # extended Walk: goals from each time on (s, m/s, degrees)
+//     - {at: 0, speed: 1.0, direction: 0}
+//     - {at: 8, speed: 0.6, direction: 30}
+//                              # or, e.g. with --set, the text form "0:1:0,8:0.6:30"
 //   timeout_seconds: 0         # wall-clock limit of the run (0: none)
 //
 // `--set key=value` overrides any key; map entries as `planner_settings.horizon=0.5`.
@@ -27,6 +31,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "task_manager/walk_schedule.h"
 
 namespace hbmpc::launcher {
 
@@ -49,6 +55,9 @@ struct Scenario {
   int64_t seed = 0;
   double reset_noise = 0.01;
   double walk_speed = 1.0;
+  // Empty: walk_speed along world x throughout. Needs task walk and protocol extended; the
+  // schedule then owns the planner's goal.speed and goal.direction (use goal.speed_offset).
+  std::vector<task_manager::WalkGoal> walk_schedule;
   double timeout_seconds = 0;
 };
 

@@ -60,6 +60,8 @@ void Fill(Row* r, const hbmpc_msgs::episode_status_t& m) {
   for (int i = 0; i < m.num_factors; ++i) r->Set("factor_" + m.factor_names[i], m.factor_values[i]);
   r->SetArray("target", m.target, 3);
   r->Set("targets_reached", int64_t{m.targets_reached});
+  r->Set("walk_speed", m.walk_speed);
+  r->Set("walk_direction", m.walk_direction);
   r->Set("fell", int64_t{m.fell});
   r->Set("fall_time", m.fall_time);
   r->Set("reason", m.reason);
@@ -81,6 +83,7 @@ void Fill(Row* r, const hbmpc_msgs::planner_status_t& m) {
   r->Set("regularization", m.regularization);
   r->Set("step_size", m.step_size);
   r->Set("diverged_rollouts", int64_t{m.diverged_rollouts});
+  for (int i = 0; i < m.num_goals; ++i) r->Set(m.goal_names[i], m.goal_values[i]);
 }
 
 void Fill(Row* r, const hbmpc_msgs::episode_command_t& m) {

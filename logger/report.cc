@@ -60,6 +60,7 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
   config.clock = scenario.clock;
   config.episode.seed = static_cast<uint64_t>(reset->seed);
   config.episode.walk_speed = reset->walk_speed;
+  config.episode.walk_schedule = scenario.walk_schedule;
   const std::string task = first_status ? first_status->task : reset->task;
   const std::string protocol = first_status ? first_status->protocol : scenario.protocol;
   const std::string variant = first_status ? first_status->reward_variant : scenario.reward_variant;

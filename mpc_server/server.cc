@@ -92,14 +92,19 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
       UseCost(msg.task.empty() ? task_ : msg.task, msg.cost.empty() ? variant_ : msg.cost);
       episode_id_ = msg.episode_id;
       pending_.reset();
+      next_walk_goal_.reset();
       last_planned_seq_ = -1;
       planner_->Reset();
     }
     // The Push target is not taken from commands: each plan uses the marker position of the state
     // it answers, so lockstep runs do not depend on when a command arrived.
     if (task_ == "walk" && msg.walk_speed > 0) {
-      cost_->SetParameter("goal.speed", msg.walk_speed);
-      cost_->SetParameter("goal.direction", msg.walk_direction * 180.0 / M_PI);  // degrees
+      if (!std::isfinite(msg.walk_speed) || !std::isfinite(msg.walk_direction) ||
+          !std::isfinite(msg.goal_time)) {
+        return reject("bad_value", "walk_speed, walk_direction and goal_time must be finite");
+      }
+      next_walk_goal_ = WalkGoal{msg.walk_speed, msg.walk_direction, msg.goal_time};
+      if (reset) ApplyWalkGoal();
     }
     // Named parameters last, so that an explicit "goal.speed" overrides the episode's walk speed.
     for (int i = 0; i < msg.num_params; ++i) {
@@ -111,7 +116,14 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
   }
 }
 
+void MpcServer::ApplyWalkGoal() {
+  cost_->SetParameter("goal.speed", next_walk_goal_->speed);
+  cost_->SetParameter("goal.direction", next_walk_goal_->direction * 180.0 / M_PI);  // degrees
+  next_walk_goal_.reset();
+}
+
 void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int iterations) {
+  if (next_walk_goal_ && state.time > next_walk_goal_->time) ApplyWalkGoal();
   if (task_ == "push" && state.nmocap > 0) cost_->SetTarget(state.mocap_pos[0].data());
   FromStateMessage(state, &planner_state_);
   planner_->SetState(planner_state_);
@@ -157,6 +169,11 @@ void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int itera
   status.regularization = last.regularization;
   status.step_size = last.step_size;
   status.diverged_rollouts = sum.diverged_rollouts;
+  for (const auto& [name, value] : cost_->GoalValues()) {
+    status.goal_names.push_back(name);
+    status.goal_values.push_back(value);
+  }
+  status.num_goals = static_cast<int32_t>(status.goal_names.size());
   bus_->Publish(channels_.planner_status, &status);
   bus_->counters().Increment("plans_published");
 }

@@ -58,6 +58,7 @@ class MpcServer {
   void OnCommand(const hbmpc_msgs::episode_command_t& msg);
   void UseCost(const std::string& task, const std::string& variant);
   void PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int iterations);
+  void ApplyWalkGoal();
   void Beat();
 
   MpcServerConfig config_;
@@ -76,6 +77,11 @@ class MpcServer {
   int64_t episode_id_ = -1;
   // Lockstep: the newest state awaiting a plan; realtime: the newest state.
   std::optional<hbmpc_msgs::robot_state_t> pending_;
+  // Walk goals announced for states later than `time` (episode_command_t::goal_time).
+  struct WalkGoal {
+    double speed = 0, direction = 0, time = 0;
+  };
+  std::optional<WalkGoal> next_walk_goal_;
   int64_t last_planned_seq_ = -1;
   PlannerState planner_state_;
 };

@@ -134,6 +134,8 @@ void SimServer::OnCommand(const hbmpc_msgs::episode_command_t& msg) {
       running_ = false;
       break;
     case hbmpc_msgs::episode_command_t::SET_TARGET:
+      // All NaN: the command moves only goals the sim does not hold (Walk's speed and direction).
+      if (std::all_of(msg.target, msg.target + 3, [](double v) { return std::isnan(v); })) break;
       if (!sim_->has_target()) return reject("no_target", "this scene has no target marker");
       if (!std::all_of(msg.target, msg.target + 3, Finite)) {
         return reject("bad_value", "target must be finite");

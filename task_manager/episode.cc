@@ -40,7 +40,15 @@ std::array<double, 3> DrawPushTarget(uint64_t seed, int64_t draw) {
 
 Episode::Episode(const mjModel* m, EpisodeConfig config)
     : config_(config), reward_(m, config.task, config.reward_variant) {
-  goals_.walk_speed = config_.walk_speed;
+  if (!config_.walk_schedule.empty() && config_.task != TaskKind::kWalk) {
+    throw std::invalid_argument("a walk schedule needs the walk task");
+  }
+  walk_schedule_ = config_.walk_schedule.empty()
+                       ? std::vector<WalkGoal>{WalkGoal{0.0, config_.walk_speed, 0.0}}
+                       : config_.walk_schedule;
+  ValidateWalkSchedule(walk_schedule_);
+  goals_.walk_speed = walk_schedule_[0].speed;
+  goals_.walk_direction = walk_schedule_[0].direction_rad();
   if (config_.task == TaskKind::kPush) goals_.push_target = DrawPushTarget(config_.seed, target_draws_++);
   // The robot's hinges: every hinge joint of the model (the Push box is a free joint).
   for (int j = 0; j < m->njnt; ++j) {
@@ -78,6 +86,15 @@ Episode::Update Episode::OnState(int64_t physics_step, double time, std::span<co
   env_step_ = step;
   update.scored = true;
 
+  // The sim's clock adds dt step by step, so 8 s may read 7.999999999999998: a goal starts at the
+  // first state within a microsecond of its time or past it.
+  const int walk_goal = WalkGoalIndexAt(walk_schedule_, time + 1e-6);
+  if (walk_goal != walk_goal_index_) {
+    walk_goal_index_ = walk_goal;
+    goals_.walk_speed = walk_schedule_[walk_goal].speed;
+    goals_.walk_direction = walk_schedule_[walk_goal].direction_rad();
+    update.new_walk_goal = walk_schedule_[walk_goal];
+  }
   last_ = reward_.Compute(sensordata, ctrl, goals_);
   score_ += last_.reward;
   rewards_.push_back(last_.reward);

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "task_manager/protocol.h"
+#include "task_manager/walk_schedule.h"
 #include "tasks/humanoidbench/reward.h"
 
 namespace hbmpc::task_manager {
@@ -31,6 +32,8 @@ struct EpisodeConfig {
   Protocol protocol;
   uint64_t seed = 0;
   double walk_speed = tasks::humanoidbench::kWalkSpeed;
+  // Walk goals over time (extended protocol); empty: walk_speed along world x throughout.
+  std::vector<WalkGoal> walk_schedule;
 };
 
 // Matches episode_status_t's ENDED_* constants.
@@ -50,16 +53,21 @@ std::array<double, 3> DrawPushTarget(uint64_t seed, int64_t draw);
 
 class Episode {
  public:
+  // Throws std::invalid_argument for a bad protocol, or a walk schedule that is invalid or given
+  // to a task other than Walk.
   Episode(const mjModel* m, EpisodeConfig config);
 
   const EpisodeConfig& config() const { return config_; }
   // The Push goal now in force (drawn at construction, re-drawn at each re-spawn); NaN otherwise.
   const std::array<double, 3>& target() const { return goals_.push_target; }
+  // The Walk goal now in force (the schedule's entry for the last scored state; the first before).
+  const WalkGoal& walk_goal() const { return walk_schedule_[walk_goal_index_]; }
 
   struct Update {
     bool scored = false;                          // this state was a protocol step
     bool ended = false;                           // the episode ended at it
     std::optional<std::array<double, 3>> respawned_target;  // command the sim to move the marker
+    std::optional<WalkGoal> new_walk_goal;  // the schedule moved on: tell the planner
   };
   // Feeds the next state of the episode (states must come in physics-step order; states between
   // protocol steps are ignored, states after the end too).
@@ -93,6 +101,8 @@ class Episode {
   EpisodeConfig config_;
   tasks::humanoidbench::Reward reward_;
   tasks::humanoidbench::Goals goals_;
+  std::vector<WalkGoal> walk_schedule_;
+  int walk_goal_index_ = 0;
   std::vector<int> robot_hinge_dofs_;
   int64_t env_step_ = 0;
   int64_t missed_ = 0;

@@ -50,6 +50,10 @@ int main(int argc, char** argv) {
   app.add_option("--cost-param", cost_params, "cost parameter name=value sent with the reset");
   app.add_option("--walk-speed", config.episode.walk_speed, "Walk target speed (m/s)")
       ->capture_default_str();
+  std::string walk_schedule;
+  app.add_option("--walk-schedule", walk_schedule,
+                 "Walk goals over time, TIME:SPEED:DIRECTION,... (s, m/s, degrees), e.g. "
+                 "0:1:0,8:0.6:30 (extended protocol; overrides --walk-speed)");
   app.add_option("--clock", config.clock, "the sim's clock, for the report")->capture_default_str();
   app.add_option("--wait-for", wait_for, "comma-separated processes that must be up first")
       ->capture_default_str();
@@ -65,6 +69,12 @@ int main(int argc, char** argv) {
     config.episode.task = hb::ParseTaskKind(task);
     config.episode.reward_variant = hb::ParseRewardVariant(reward_variant);
     config.episode.seed = static_cast<uint64_t>(seed);
+    if (!walk_schedule.empty()) {
+      config.episode.walk_schedule = task_manager::ParseWalkSchedule(walk_schedule);
+      if (protocol != "extended") {
+        throw std::invalid_argument("--walk-schedule needs --protocol extended");
+      }
+    }
     for (const std::string& arg : cost_params) {
       const size_t eq = arg.find('=');
       if (eq == std::string::npos) throw std::invalid_argument("--cost-param " + arg + ": expected name=value");

@@ -62,7 +62,8 @@ void TaskManager::OnPlannerStatus(const hbmpc_msgs::planner_status_t& msg) {
   report_.AddPlannerStatus(msg);
 }
 
-void TaskManager::SendCommand(int8_t command, const std::array<double, 3>* target) {
+void TaskManager::SendCommand(int8_t command, const std::array<double, 3>* target,
+                              double goal_time) {
   episode_command_t c{};
   c.utime = bus::WallMicros();
   c.episode_id = config_.episode_id;
@@ -74,8 +75,9 @@ void TaskManager::SendCommand(int8_t command, const std::array<double, 3>* targe
   c.reset_noise = config_.reset_noise;
   const std::array<double, 3> t = target ? *target : episode_.target();
   std::copy(t.begin(), t.end(), c.target);
-  c.walk_speed = config_.episode.walk_speed;
-  c.walk_direction = 0;
+  c.walk_speed = episode_.walk_goal().speed;
+  c.walk_direction = episode_.walk_goal().direction_rad();
+  c.goal_time = goal_time;
   if (command == episode_command_t::RESET) {
     for (const auto& [name, value] : config_.cost_parameters) {
       c.param_names.push_back(name);
@@ -105,6 +107,8 @@ void TaskManager::PublishStatus(int64_t state_seq, int64_t state_utime) {
   s.num_env_steps = config_.episode.protocol.num_rewards;
   s.reward = episode_.last().reward;
   s.score = episode_.score();
+  s.walk_speed = episode_.walk_goal().speed;
+  s.walk_direction = episode_.walk_goal().direction_rad();
   const auto factors = tasks::humanoidbench::ListFactors(config_.episode.task, episode_.last());
   s.num_factors = static_cast<int32_t>(factors.names.size());
   s.factor_names = factors.names;
@@ -145,6 +149,13 @@ void TaskManager::OnState(const hbmpc_msgs::robot_state_t& msg) {
       spdlog::info("target reached ({} so far); next target ({:.3f}, {:.3f}, {:.3f})",
                    episode_.targets_reached(), (*update.respawned_target)[0],
                    (*update.respawned_target)[1], (*update.respawned_target)[2]);
+    }
+    if (update.new_walk_goal) {
+      // Before the status: in lockstep the sim steps on only after the status, so the planner has
+      // the new goal before the next state, the first it plans for with it (goal_time).
+      SendCommand(episode_command_t::SET_TARGET, nullptr, msg.time);
+      spdlog::info("walk goal from t = {:.3f} s: {:.3f} m/s at {:.1f} deg", msg.time,
+                   update.new_walk_goal->speed, update.new_walk_goal->direction_deg);
     }
     if (update.scored || msg.awaiting_plan) PublishStatus(msg.seq, msg.utime);
     if (episode_.reward_steps_missed() > 0) {

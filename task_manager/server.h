@@ -71,7 +71,9 @@ class TaskManager {
   void OnState(const hbmpc_msgs::robot_state_t& msg);
   void OnHeartbeat(const hbmpc_msgs::heartbeat_t& msg);
   void OnPlannerStatus(const hbmpc_msgs::planner_status_t& msg);
-  void SendCommand(int8_t command, const std::array<double, 3>* target = nullptr);
+  // goal_time: the sim time of the state that changed the goals (SET_TARGET).
+  void SendCommand(int8_t command, const std::array<double, 3>* target = nullptr,
+                   double goal_time = 0);
   void PublishStatus(int64_t state_seq, int64_t state_utime);
   bool WaitForProcesses();
   bool SimSilent() const;

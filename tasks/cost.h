@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tasks/norms.h"
@@ -63,6 +64,8 @@ class Cost {
   // Every name SetParameter accepts, terms in order. Implementations with goals override it and
   // append theirs to Cost::ParameterNames(), so that error messages list them too.
   virtual std::vector<std::string> ParameterNames() const;
+  // The task goals now in force, name and value (e.g. {"goal.speed", 1.0}); none by default.
+  virtual std::vector<std::pair<std::string, double>> GoalValues() const { return {}; }
   // Task target (the Push goal, world frame, m). Default: the cost has no target (throws).
   virtual void SetTarget(const double target[3]);
 

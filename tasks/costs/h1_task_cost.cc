@@ -119,6 +119,12 @@ double H1TaskCost::GoalValue(std::string_view name) const {
   throw std::invalid_argument("no task goal '" + std::string(name) + "'");
 }
 
+std::vector<std::pair<std::string, double>> H1TaskCost::GoalValues() const {
+  std::vector<std::pair<std::string, double>> values;
+  for (const NamedGoal& goal : goals_) values.emplace_back(goal.name, goal.value);
+  return values;
+}
+
 double* H1TaskCost::AppendHb(const ResidualInputs& in, const humanoidbench::Goals& goals,
                              double* r) const {
   const humanoidbench::RewardResult result =

@@ -22,6 +22,7 @@ WalkCost::WalkCost(const mjModel* m, CostVariant variant)
   torso_height_ = DeclareGoal("goal.torso_height", 1.25);
   speed_ = DeclareGoal("goal.speed", humanoidbench::kWalkSpeed);
   direction_ = DeclareGoal("goal.direction", 0.0);
+  speed_offset_ = DeclareGoal("goal.speed_offset", 0.0);
   DeclareTerms({
       {"hb", 1, {NormType::kSmoothAbs, 0.01}, 0.0},
       {"height", 1, {NormType::kSmoothAbs2, 0.1, 4.0}, 5.0},
@@ -37,6 +38,10 @@ WalkCost::WalkCost(const mjModel* m, CostVariant variant)
 }
 
 void WalkCost::ValidateGoal(const std::string& name, double value) const {
+  if (name == "goal.speed_offset" && std::abs(value) > 1.0) {
+    throw std::invalid_argument("cost parameter 'goal.speed_offset' must lie in [-1, 1] m/s (got " +
+                                std::to_string(value) + ")");
+  }
   if (name == "goal.speed" && value <= 0.0) {
     throw std::invalid_argument("cost parameter 'goal.speed' must be > 0 (got " +
                                 std::to_string(value) + "): HumanoidBench's walk reward needs it");
@@ -57,6 +62,7 @@ void WalkCost::Residual(const mjModel* /*m*/, const ResidualInputs& in, double* 
   double* r = residual;
   humanoidbench::Goals hb_goals;
   hb_goals.walk_speed = goal(speed_);
+  hb_goals.walk_direction = direction;
   r = AppendHb(in, hb_goals, r);
   *r++ = torso_height - goal(torso_height_);
   *r++ = MeanFeetHeight(s) - s.pelvis_pos[2] - kPelvisFeetOffset;
@@ -67,7 +73,8 @@ void WalkCost::Residual(const mjModel* /*m*/, const ResidualInputs& in, double* 
   r = AppendPosture(in, r);
   *r++ = (heading[0] - std::cos(direction)) * standing;
   *r++ = (heading[1] - std::sin(direction)) * standing;
-  *r++ = standing * (com_velocity[0] * heading[0] + com_velocity[1] * heading[1] - goal(speed_));
+  *r++ = standing * (com_velocity[0] * heading[0] + com_velocity[1] * heading[1] -
+                     (goal(speed_) + goal(speed_offset_)));
   MoveFeetResidual(s, com_velocity, standing, r);
   r += 2;
   r = AppendControl(in, r);

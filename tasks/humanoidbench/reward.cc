@@ -138,8 +138,17 @@ RewardResult Reward::Compute(std::span<const double> sensordata, std::span<const
         "humanoidbench walk reward: walk speed must be finite and > 0 (got " +
         std::to_string(speed) + ")");
   }
+  const double direction = goals.walk_direction;
+  if (!std::isfinite(direction)) {
+    throw std::invalid_argument("humanoidbench walk reward: walk direction must be finite");
+  }
+  // HumanoidBench's forward speed is world x; the extended protocol's goal direction turns it.
+  // Direction 0 takes vx itself, so HumanoidBench's own numbers stay bit for bit.
+  const double forward_speed =
+      direction == 0.0 ? com_velocity[0]
+                       : com_velocity[0] * std::cos(direction) + com_velocity[1] * std::sin(direction);
   const double move =
-      (5.0 * Tolerance(com_velocity[0], speed, kInf, speed, Sigmoid::kLinear, 0.0) + 1.0) / 6.0;
+      (5.0 * Tolerance(forward_speed, speed, kInf, speed, Sigmoid::kLinear, 0.0) + 1.0) / 6.0;
   Set(&result, Factor::kMove, move);
   result.reward = small_control * stand_reward * move;
   return result;

@@ -11,7 +11,8 @@
 //   small_control = (4 + mean_i tolerance(f_i, (0, 0), margin 10, quadratic, v)) / 5
 //   Stand: dont_move = mean over (vx, vy) of tolerance(com_vel, (0, 0), margin 2)
 //          r = small_control · stand_reward · dont_move
-//   Walk:  move = (5 · tolerance(vx, (v*, ∞), margin v*, linear, 0) + 1) / 6
+//   Walk:  move = (5 · tolerance(v∥, (v*, ∞), margin v*, linear, 0) + 1) / 6, v∥ the COM
+//          velocity along the goal direction (HumanoidBench: world x, v∥ = vx)
 //          r = small_control · stand_reward · move
 //   Push:  goal_dist = ‖box − target‖, hand_dist = ‖left_hand − box‖ (left hand only)
 //          success = [goal_dist < 0.05];  r = −0.1 · hand_dist − goal_dist + 1000 · success
@@ -81,6 +82,9 @@ double MaxReward(TaskKind kind);
 struct Goals {
   // Walk's target forward speed v* (m/s); must be > 0. kRunSpeed gives h1-run.
   double walk_speed = kWalkSpeed;
+  // Walk's goal direction (rad, counter-clockwise from world x). HumanoidBench has only 0; the
+  // extended protocol's schedule turns it, and the move factor then reads the speed along it.
+  double walk_direction = 0.0;
   // Push goal (world, m). NaN until the task draws one; Compute refuses a NaN target.
   std::array<double, 3> push_target = {std::numeric_limits<double>::quiet_NaN(),
                                        std::numeric_limits<double>::quiet_NaN(),

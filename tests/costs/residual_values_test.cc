@@ -239,6 +239,18 @@ TEST_F(WalkResidual, AtRestTheWalkTermIsMinusStandingTimesSpeed) {
   EXPECT_NEAR(r[walk], standing_ * (1.0 - 2.5), 1e-12);
 }
 
+// goal.speed_offset moves only the walk term's aim; the hb term keeps the commanded speed v*.
+TEST_F(WalkResidual, SpeedOffsetRaisesTheWalkAimButNotTheRewardsSpeed) {
+  const int walk = TermOffset(*cost_, "walk");
+  const int hb = TermOffset(*cost_, "hb");
+  const std::vector<double> before = ResidualAt(*cost_, scene_.m.get(), scene_.Inputs());
+  cost_->SetParameter("goal.speed_offset", 0.15);
+  const std::vector<double> after = ResidualAt(*cost_, scene_.m.get(), scene_.Inputs());
+  EXPECT_NEAR(after[walk], -standing_ * 1.15, 1e-12);
+  EXPECT_EQ(after[hb], before[hb]);
+  EXPECT_THROW(cost_->SetParameter("goal.speed_offset", 1.5), std::invalid_argument);
+}
+
 TEST_F(WalkResidual, FaceForwardIsZeroWhenFacingTheGoalDirection) {
   const int face = TermOffset(*cost_, "face_forward");
   std::vector<double> r = ResidualAt(*cost_, scene_.m.get(), scene_.Inputs());

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <thread>
 #include <vector>
 
@@ -202,6 +203,33 @@ TEST_F(StandWalkRewardTest, WalkIgnoresSidewaysVelocityAndHonoursTheSpeedGoal) {
   Goals standing_still;
   standing_still.walk_speed = 0;
   EXPECT_THROW(Score(walk_, standing_still), std::invalid_argument);
+}
+
+// The extended protocol's goal direction: the move factor reads the COM speed along it. At 90° a
+// robot walking 0.5 m/s along y gets HumanoidBench's 0.5 m/s value (7/12), and along x nothing; at
+// 60° the speed along the goal of (vx, vy) = (1, 0) is cos 60° = 0.5 → 7/12 again.
+TEST_F(StandWalkRewardTest, WalkReadsTheSpeedAlongTheGoalDirection) {
+  Goals north;
+  north.walk_direction = std::numbers::pi / 2;
+  scene_.d->qvel[1] = 0.5;
+  scene_.Forward();
+  EXPECT_NEAR(Score(walk_, north)[Factor::kMove], 7.0 / 12.0, kTol);
+  scene_.d->qvel[1] = 0;
+  scene_.d->qvel[0] = 0.5;
+  scene_.Forward();
+  EXPECT_NEAR(Score(walk_, north)[Factor::kMove], 1.0 / 6.0, kTol);
+  scene_.d->qvel[0] = 1.0;
+  scene_.Forward();
+  Goals sixty;
+  sixty.walk_direction = std::numbers::pi / 3;
+  EXPECT_NEAR(Score(walk_, sixty)[Factor::kMove], 7.0 / 12.0, kTol);
+  // Direction 0 is HumanoidBench's formula bit for bit.
+  Goals zero;
+  zero.walk_direction = 0.0;
+  EXPECT_EQ(Score(walk_, zero).reward, Score(walk_).reward);
+  Goals bad;
+  bad.walk_direction = NAN;
+  EXPECT_THROW(Score(walk_, bad), std::invalid_argument);
 }
 
 // mjpc_port: small_control from ctrl with v 0.1, i.e. per actuator 1 − 0.9·(ctrl/10)². At home

@@ -114,6 +114,38 @@ TEST(Scenario, ErrorsNameTheFileTheKeyAndWhatIsAllowed) {
   }
 }
 
+TEST(Scenario, WalkScheduleAsAListOrAsTextAndRefusedWhereItCannotApply) {
+  const std::string base = "task: walk\nprotocol: extended\nepisode_seconds: 20\n";
+  const Scenario list = LoadScenario(
+      Write(base + "walk_schedule:\n  - {at: 0, speed: 1.0}\n  - {at: 8, speed: 0.6, direction: 30}\n"));
+  ASSERT_EQ(list.walk_schedule.size(), 2u);
+  EXPECT_EQ(list.walk_schedule[1].from_time, 8.0);
+  EXPECT_EQ(list.walk_schedule[1].speed, 0.6);
+  EXPECT_EQ(list.walk_schedule[1].direction_deg, 30.0);
+  EXPECT_EQ(list.walk_schedule[0].direction_deg, 0.0);
+  const Scenario text = LoadScenario(Write(base), {"walk_schedule=0:1:0,8:0.6:30"});
+  EXPECT_EQ(task_manager::FormatWalkSchedule(text.walk_schedule),
+            task_manager::FormatWalkSchedule(list.walk_schedule));
+  // The resolved YAML loads back to the same schedule.
+  const Scenario again = LoadScenario(Write(ToYaml(list)));
+  EXPECT_EQ(task_manager::FormatWalkSchedule(again.walk_schedule), "0:1:0,8:0.6:30");
+
+  const std::string where = "key 'walk_schedule'";
+  const std::string late = ErrorOf(base + "walk_schedule: [{at: 2, speed: 1}]\n");
+  EXPECT_NE(late.find(where), std::string::npos) << late;
+  EXPECT_NE(late.find("start at time 0"), std::string::npos) << late;
+  const std::string field = ErrorOf(base + "walk_schedule: [{at: 0, speed: 1, heading: 9}]\n");
+  EXPECT_NE(field.find("key 'walk_schedule[0]': unknown field 'heading'"), std::string::npos) << field;
+  const std::string stand =
+      ErrorOf("task: stand\nprotocol: extended\nepisode_seconds: 2\nwalk_schedule: '0:1:0'\n");
+  EXPECT_NE(stand.find("only task walk"), std::string::npos) << stand;
+  const std::string hb = ErrorOf("task: walk\nwalk_schedule: '0:1:0'\n");
+  EXPECT_NE(hb.find("protocol: extended"), std::string::npos) << hb;
+  const std::string owned =
+      ErrorOf(base + "walk_schedule: '0:1:0'\ncost_parameters: {goal.speed: 1.15}\n");
+  EXPECT_NE(owned.find("goal.speed_offset"), std::string::npos) << owned;
+}
+
 TEST(Scenario, ShippedScenariosLoad) {
   for (const auto& entry : std::filesystem::directory_iterator(HBMPC_SCENARIOS_DIR)) {
     if (entry.path().extension() != ".yaml") continue;

@@ -106,6 +106,7 @@ public final class JavaDecodeCheck {
     m.target = new double[] {1.0, -0.5, 0.75};
     m.walk_speed = 1.0;
     m.walk_direction = 0.5;
+    m.goal_time = 8.0;
     m.num_params = 2;
     m.param_names = new String[] {"weight.posture", "weight.height"};
     m.param_values = new double[] {0.25, 4.0};
@@ -135,6 +136,8 @@ public final class JavaDecodeCheck {
     m.factor_values = new double[] {1.0, 0.5, 0.75};
     m.target = new double[] {0.0, 0.0, 0.0};
     m.targets_reached = 0;
+    m.walk_speed = 1.0;
+    m.walk_direction = 0.5;
     m.fell = true;
     m.fall_time = 4.98;
     return m;
@@ -157,6 +160,9 @@ public final class JavaDecodeCheck {
     m.regularization = 1e-6;
     m.step_size = 0.5;
     m.diverged_rollouts = 1;
+    m.num_goals = 2;
+    m.goal_names = new String[] {"goal.speed", "goal.direction"};
+    m.goal_values = new double[] {0.6, 30.0};
     return m;
   }
 

@@ -15,7 +15,7 @@ constexpr int64_t kModelFingerprint = 0x0123456789abcdefLL;
 }  // namespace
 
 hbmpc_msgs::robot_state_t KnownRobotState() {
-  hbmpc_msgs::robot_state_t m;
+  hbmpc_msgs::robot_state_t m{};
   m.utime = 1234567;
   m.seq = 42;
   m.publish_wall_utime = 1700000000123456LL;
@@ -43,7 +43,7 @@ hbmpc_msgs::robot_state_t KnownRobotState() {
 }
 
 hbmpc_msgs::plan_t KnownPlan() {
-  hbmpc_msgs::plan_t m;
+  hbmpc_msgs::plan_t m{};
   m.utime = 20000;
   m.seq = 3;
   m.answers_state_seq = 41;
@@ -75,7 +75,7 @@ hbmpc_msgs::plan_t KnownPlan() {
 }
 
 hbmpc_msgs::episode_command_t KnownEpisodeCommand() {
-  hbmpc_msgs::episode_command_t m;
+  hbmpc_msgs::episode_command_t m{};
   m.utime = 1700000000000001LL;
   m.seq = 5;
   m.episode_id = 8;
@@ -90,6 +90,7 @@ hbmpc_msgs::episode_command_t KnownEpisodeCommand() {
   m.target[2] = 0.75;
   m.walk_speed = 1.0;
   m.walk_direction = 0.5;
+  m.goal_time = 8.0;
   m.num_params = 2;
   m.param_names = {"weight.posture", "weight.height"};
   m.param_values = {0.25, 4.0};
@@ -97,7 +98,7 @@ hbmpc_msgs::episode_command_t KnownEpisodeCommand() {
 }
 
 hbmpc_msgs::episode_status_t KnownEpisodeStatus() {
-  hbmpc_msgs::episode_status_t m;
+  hbmpc_msgs::episode_status_t m{};
   m.utime = 5000000;
   m.seq = 250;
   m.episode_id = 8;
@@ -121,13 +122,15 @@ hbmpc_msgs::episode_status_t KnownEpisodeStatus() {
   m.target[1] = 0.0;
   m.target[2] = 0.0;
   m.targets_reached = 0;
+  m.walk_speed = 1.0;
+  m.walk_direction = 0.5;
   m.fell = 1;
   m.fall_time = 4.98;
   return m;
 }
 
 hbmpc_msgs::planner_status_t KnownPlannerStatus() {
-  hbmpc_msgs::planner_status_t m;
+  hbmpc_msgs::planner_status_t m{};
   m.utime = 20000;
   m.seq = 3;
   m.answers_state_seq = 41;
@@ -143,11 +146,14 @@ hbmpc_msgs::planner_status_t KnownPlannerStatus() {
   m.regularization = 1e-6;
   m.step_size = 0.5;
   m.diverged_rollouts = 1;
+  m.num_goals = 2;
+  m.goal_names = {"goal.speed", "goal.direction"};
+  m.goal_values = {0.6, 30.0};
   return m;
 }
 
 hbmpc_msgs::heartbeat_t KnownHeartbeat() {
-  hbmpc_msgs::heartbeat_t m;
+  hbmpc_msgs::heartbeat_t m{};
   m.utime = 1700000000000002LL;
   m.seq = 99;
   m.process = "sim_server";
@@ -163,7 +169,7 @@ hbmpc_msgs::heartbeat_t KnownHeartbeat() {
 }
 
 hbmpc_msgs::run_metadata_t KnownRunMetadata() {
-  hbmpc_msgs::run_metadata_t m;
+  hbmpc_msgs::run_metadata_t m{};
   m.utime = 1700000000000003LL;
   m.seq = 0;
   m.run_id = "run-2024-01-01-000";

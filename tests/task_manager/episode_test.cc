@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
 #include <vector>
 
 #include "model/model.h"
@@ -189,6 +190,59 @@ TEST(Episode, ExtendedPushRespawnsTargetsAndCountsEachOnce) {
   EXPECT_EQ(*u.respawned_target, DrawPushTarget(7, 2));
   // Same seed, same targets.
   EXPECT_EQ(twin.target(), first);
+}
+
+// A scheduled goal change: each protocol step is scored against the goal in force at its state's
+// time, and the change is announced once, at the first state at or past its time. Standing still
+// at home, Walk's move factor is 1/6 whatever the goal, so the reward cannot tell; the announced
+// goals and walk_goal() can, and a robot moving along the new direction scores the full move.
+TEST(Episode, WalkScheduleAnnouncesEachGoalOnceAndScoresAgainstIt) {
+  Scene s("walk");
+  EpisodeConfig c = Config(TaskKind::kWalk, ProtocolKind::kExtended, 1.0);
+  c.walk_schedule = ParseWalkSchedule("0:1:0,0.3:0.5:90,0.61:0.8:0");
+  Episode e(s.model.get(), c);
+  EXPECT_EQ(e.walk_goal().speed, 1.0);
+  std::vector<std::pair<int64_t, WalkGoal>> announced;
+  for (int64_t step = 10; step <= 500; step += 10) {
+    const double time = 0.002 * step;
+    const auto u = e.OnState(step, time, s.qpos(), s.qvel(), s.sensors(), s.ctrl());
+    if (u.new_walk_goal) announced.emplace_back(step, *u.new_walk_goal);
+    EXPECT_EQ(e.walk_goal().speed, time < 0.3 - 1e-12 ? 1.0 : (time < 0.61 ? 0.5 : 0.8)) << step;
+  }
+  ASSERT_EQ(announced.size(), 2u);
+  EXPECT_EQ(announced[0].first, 150);  // t = 0.30 s
+  EXPECT_EQ(announced[0].second.direction_deg, 90.0);
+  EXPECT_EQ(announced[1].first, 310);  // t = 0.62 s, the first state past 0.61 s
+  EXPECT_EQ(announced[1].second.speed, 0.8);
+
+  // Moving 0.5 m/s along world y: the full move factor only while the goal is 0.5 m/s at 90°.
+  Scene moving("walk");
+  moving.data->qvel[1] = 0.5;
+  mj_forward(moving.model.get(), moving.data.get());
+  Episode m(moving.model.get(), c);
+  using tasks::humanoidbench::Factor;
+  m.OnState(10, 0.02, moving.qpos(), moving.qvel(), moving.sensors(), moving.ctrl());
+  EXPECT_NEAR(m.last()[Factor::kMove], 1.0 / 6.0, 1e-9);
+  m.OnState(150, 0.30, moving.qpos(), moving.qvel(), moving.sensors(), moving.ctrl());
+  EXPECT_NEAR(m.last()[Factor::kMove], 1.0, 1e-9);
+
+  // Only Walk has walk goals.
+  EpisodeConfig stand = Config(TaskKind::kStand, ProtocolKind::kExtended, 1.0);
+  stand.walk_schedule = c.walk_schedule;
+  EXPECT_THROW(Episode(s.model.get(), stand), std::invalid_argument);
+}
+
+TEST(Episode, WithoutAScheduleTheWalkGoalNeverChanges) {
+  Scene s("walk");
+  EpisodeConfig c = Config(TaskKind::kWalk, ProtocolKind::kHumanoidBench);
+  c.walk_speed = 1.5;
+  Episode e(s.model.get(), c);
+  for (int64_t step = 10; step <= 10000; step += 10) {
+    EXPECT_FALSE(e.OnState(step, 0.002 * step, s.qpos(), s.qvel(), s.sensors(), s.ctrl())
+                     .new_walk_goal);
+  }
+  EXPECT_EQ(e.walk_goal().speed, 1.5);
+  EXPECT_EQ(e.walk_goal().direction_deg, 0.0);
 }
 
 TEST(Episode, SmoothnessIsTheMeanSquaredHingeVelocity) {

@@ -1,0 +1,15 @@
+# HumanoidBench's reward as the whole cost (`hb`, issue 4), beside the shaped runs of
+# campaigns/benchmark.yaml: same protocol, planners, cadence and seeds, only the cost differs.
+#
+#   build/bin/hbmpc eval campaigns/hb_cost.yaml --out out/hb_cost
+name: hb_cost
+base: ../scenarios/stand.yaml
+axes:
+  task: [stand, walk, push]
+  seed: [0, 1, 2, 3, 4, 5]
+set:
+  cost: hb
+per_task:
+  push:
+    planner: sampling
+    iterations: 5
