@@ -19,6 +19,7 @@
 #include "hbmpc_msgs/planner_status_t.hpp"
 #include "launcher/child_process.h"
 #include "model/model.h"
+#include "mpc_server/planner_factory.h"
 #include "task_manager/protocol.h"
 #include "tasks/costs/task_cost.h"
 #include "tasks/humanoidbench/task_kind.h"
@@ -58,6 +59,14 @@ void CheckFitsTheTask(const Scenario& s, const mjModel* model) {
     } catch (const std::exception& e) {
       throw ScenarioError(s.source + ": key 'cost_parameters." + name + "': " + e.what());
     }
+  }
+  if (s.planner == "scripted") return;
+  // The planner refuses bad settings only once it has started; build it here to say so first.
+  try {
+    planners::MakePlanner(s.planner, model, s.planner_settings);
+  } catch (const std::exception& e) {
+    throw ScenarioError(s.source + ": key 'planner_settings' (planner " + s.planner + "): " +
+                        e.what());
   }
 }
 

@@ -81,14 +81,22 @@ TEST(HbmpcRun, ABadScenarioIsAClearErrorWithExitCodeTwoAndStartsNothing) {
   EXPECT_TRUE(NothingLeftBehind(dir));
 }
 
-TEST(HbmpcRun, AProcessThatCannotStartFailsTheRunWithItsLog) {
+// Settings the planner refuses are a configuration error like any other: found before anything
+// starts (exit 2), not after mpc_server has come up and died. (A process that dies during a run is
+// exit 1: tests/reliability/process_loss_test.cc.)
+TEST(HbmpcRun, PlannerSettingsThePlannerRefusesAreAConfigurationError) {
   const std::string dir = TempDir("broken");
   std::ofstream(dir + "/broken.yaml") << "task: stand\nplanner: ilqg\nplanner_settings: {horizon: -1}\n"
                                           "episode_seconds: 1\ntimeout_seconds: 60\n";
-  EXPECT_EQ(Hbmpc({dir + "/broken.yaml", "--out", dir + "/out", "--quiet"}, dir), 1);
+  EXPECT_EQ(Hbmpc({dir + "/broken.yaml", "--out", dir + "/out", "--quiet"}, dir), 2);
   const std::string out = Slurp(dir + "/hbmpc.log");
-  EXPECT_NE(out.find("mpc_server exited early; see"), std::string::npos) << out;
-  EXPECT_NE(Slurp(dir + "/out/logs/mpc_server.log").find("horizon"), std::string::npos);
+  EXPECT_NE(out.find("broken.yaml: key 'planner_settings' (planner ilqg)"), std::string::npos) << out;
+  EXPECT_NE(out.find("horizon"), std::string::npos) << out;
+  std::ofstream(dir + "/unknown.yaml") << "task: stand\nplanner: sampling\n"
+                                           "planner_settings: {num_candidate: 8}\n";
+  EXPECT_EQ(Hbmpc({dir + "/unknown.yaml", "--out", dir + "/out2", "--quiet"}, dir), 2);
+  EXPECT_NE(Slurp(dir + "/hbmpc.log").find("num_candidate"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/out/summary.json"));
   EXPECT_TRUE(NothingLeftBehind(dir));
 }
 
