@@ -119,6 +119,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
                                       std::to_string(s.plan_every), "--publish-every",
                                       std::to_string(protocol.physics_steps_per_reward)};
   if (lockstep) sim_cmd.push_back("--wait-for-episode-status");
+  if (!lockstep) sim_cmd.insert(sim_cmd.end(), {"--realtime-rate", Num(s.realtime_rate)});
   std::vector<std::string> tm_cmd = {
       bin("task_manager"), "--lcm-url", o.lcm_url, "--task", s.task, "--scene", s.scene,
       "--protocol", s.protocol, "--episode-seconds", Num(s.episode_seconds),

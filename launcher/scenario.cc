@@ -149,6 +149,7 @@ const std::map<std::string, Key>& Keys() {
       {"cost", Choice(&Scenario::cost, {"shaped", "hb"})},
       {"cost_parameters", NumberMap(&Scenario::cost_parameters)},
       {"clock", Choice(&Scenario::clock, {"lockstep", "realtime"})},
+      {"realtime_rate", Ranged(&Scenario::realtime_rate, 1e-3, 100, "[0.001, 100] sim s per wall s")},
       {"plan_every", Ranged(&Scenario::plan_every, 1, 1e6, "[1, 1e6] physics steps")},
       {"iterations", Ranged(&Scenario::iterations, 1, 1e4, "[1, 10000]")},
       {"threads", Ranged(&Scenario::threads, 0, 1024, "[0, 1024] (0: all hardware threads)")},
@@ -244,6 +245,7 @@ std::string ToYaml(const Scenario& s) {
   out << YAML::Key << "cost" << YAML::Value << s.cost;
   out << YAML::Key << "cost_parameters" << YAML::Value << YAML::Flow << s.cost_parameters;
   out << YAML::Key << "clock" << YAML::Value << s.clock;
+  out << YAML::Key << "realtime_rate" << YAML::Value << s.realtime_rate;
   out << YAML::Key << "plan_every" << YAML::Value << s.plan_every;
   out << YAML::Key << "iterations" << YAML::Value << s.iterations;
   out << YAML::Key << "threads" << YAML::Value << s.threads;

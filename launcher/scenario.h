@@ -13,6 +13,7 @@
 //   cost: shaped               # shaped | hb
 //   cost_parameters: {weight.posture: 0.025}                       # name: number
 //   clock: lockstep            # lockstep | realtime
+//   realtime_rate: 1.0         # realtime: sim seconds per wall second (e.g. 0.25 on a slow machine)
 //   plan_every: 10             # physics steps between plans (lockstep)
 //   iterations: 1              # planner iterations per plan (lockstep)
 //   threads: 0                 # planner threads (0: all hardware threads)
@@ -49,6 +50,7 @@ struct Scenario {
   std::string cost = "shaped";
   std::map<std::string, double> cost_parameters;
   std::string clock = "lockstep";
+  double realtime_rate = 1.0;
   int plan_every = 10;
   int iterations = 1;
   int threads = 0;

@@ -146,6 +146,14 @@ TEST(Scenario, WalkScheduleAsAListOrAsTextAndRefusedWhereItCannotApply) {
   EXPECT_NE(owned.find("goal.speed_offset"), std::string::npos) << owned;
 }
 
+TEST(Scenario, RealtimeRateSlowsTheClockWithinItsRange) {
+  EXPECT_EQ(LoadScenario(Write("task: stand\n")).realtime_rate, 1.0);
+  EXPECT_EQ(LoadScenario(Write("task: stand\n"), {"realtime_rate=0.25"}).realtime_rate, 0.25);
+  const std::string zero = ErrorOf("task: stand\nrealtime_rate: 0\n");
+  EXPECT_NE(zero.find("key 'realtime_rate'"), std::string::npos) << zero;
+  EXPECT_NE(zero.find("[0.001, 100]"), std::string::npos) << zero;
+}
+
 TEST(Scenario, ShippedScenariosLoad) {
   for (const auto& entry : std::filesystem::directory_iterator(HBMPC_SCENARIOS_DIR)) {
     if (entry.path().extension() != ".yaml") continue;
