@@ -9,3 +9,11 @@ add_executable(planner_bench planner_bench.cc)
 target_link_libraries(planner_bench PRIVATE hbmpc_mpc_server hbmpc_task_costs hbmpc_model
                                             nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
 hbmpc_strict(planner_bench)
+
+# Run inside scripts/private-bus: scripts/private-bus build/bin/logger_bench [--sim-seconds 60]
+add_executable(logger_bench logger_bench.cc)
+target_link_libraries(logger_bench PRIVATE hbmpc_logger hbmpc_bus hbmpc_scenario_support
+                                           nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
+target_compile_definitions(logger_bench PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(logger_bench logger hbmpc sim_server task_manager scripted_planner)
+hbmpc_strict(logger_bench)

@@ -7,3 +7,10 @@ hbmpc_scenario_test(logger_scenario_test SOURCES ${dir}/logger_scenario_test.cc
                     LIBS hbmpc_logger hbmpc_scenario_support TIMEOUT 300)
 target_compile_definitions(logger_scenario_test PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(logger_scenario_test logger hbmpc sim_server task_manager scripted_planner)
+
+hbmpc_scenario_test(logger_replay_scenario_test SOURCES ${dir}/replay_scenario_test.cc
+                    LIBS hbmpc_logger hbmpc_scenario_support TIMEOUT 120)
+add_dependencies(logger_replay_scenario_test logger sim_server scripted_planner)
+hbmpc_scenario_test(logger_flush_scenario_test SOURCES ${dir}/flush_scenario_test.cc
+                    LIBS hbmpc_logger hbmpc_scenario_support TIMEOUT 120)
+add_dependencies(logger_flush_scenario_test logger)

@@ -15,6 +15,7 @@
 #include "bus/clock.h"
 #include "logger/decoded_log.h"
 #include "logger/report.h"
+#include "tests/logger/recording_support.h"
 #include "tests/scenario_support/bus_wait.h"
 #include "tests/scenario_support/process.h"
 
@@ -22,27 +23,11 @@ namespace hbmpc::logger {
 namespace {
 
 namespace fs = std::filesystem;
+using recording::ReadText;
+using recording::RunToEnd;
+using recording::TestDir;
 using scenario::BinPath;
 using scenario::Process;
-
-fs::path TestDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("logger_scenario_" + std::to_string(getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-int RunToEnd(std::vector<std::string> argv, const std::string& log, double timeout_s = 120) {
-  Process p(std::move(argv), log);
-  const auto status = p.Wait(timeout_s);
-  return status ? *status : -1;
-}
-
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 class RecordedRun : public ::testing::Test {
  protected:
