@@ -106,11 +106,18 @@ TEST_F(RecordedRun, CheckPassesAndLcmLogplayerDeliversEveryEvent) {
   const int64_t want_states = log.per_channel.at("HBMPC_STATE");
   const int64_t want_plans = log.per_channel.at("HBMPC_PLAN");
   const int64_t want_statuses = log.per_channel.at("HBMPC_EPISODE_STATUS");
+  // The player keeps the recording's own pace, and a loaded machine records a lockstep run slowly:
+  // wait for the log's whole span, plus slack.
+  const double span_s =
+      log.events.empty() ? 0.0
+                         : 1e-6 * static_cast<double>(log.events.back().timestamp -
+                                                      log.events.front().timestamp);
   scenario::HandleUntil(
       bus,
       [&] { return states == want_states && plans == want_plans && statuses == want_statuses; },
-      30);
+      30 + span_s);
   EXPECT_EQ(player.Wait(10), 0);
+  EXPECT_GT(span_s, 0.0);
   EXPECT_EQ(states, want_states);
   EXPECT_EQ(plans, want_plans);
   EXPECT_EQ(statuses, want_statuses);
