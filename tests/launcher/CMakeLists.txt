@@ -15,3 +15,9 @@ add_dependencies(eval_test hbmpc hbmpc_eval mpc_server sim_server task_manager s
 hbmpc_scenario_test(walk_schedule_scenario_test SOURCES walk_schedule_scenario_test.cc
                     LIBS hbmpc_scenario_support hbmpc_logger nlohmann_json::nlohmann_json TIMEOUT 300)
 add_dependencies(walk_schedule_scenario_test hbmpc mpc_server sim_server task_manager logger)
+
+hbmpc_scenario_test(system_scenario_test SOURCES system_scenario_test.cc
+                    LIBS hbmpc_scenario_support hbmpc_logger hbmpc_model nlohmann_json::nlohmann_json
+                    TIMEOUT 600)
+add_dependencies(system_scenario_test hbmpc mpc_server sim_server task_manager scripted_planner
+                 logger)
