@@ -91,6 +91,10 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   const std::string logs = (fs::path(o.out_dir) / "logs").string();
   const std::string summary_path = (fs::path(o.out_dir) / "summary.json").string();
   fs::remove(summary_path);
+  // The task manager's progress, so that it can be restarted by hand mid-episode with the command
+  // line in logs/task_manager.log; removed first, or a rerun into the same folder would resume.
+  const std::string checkpoint_path = (fs::path(o.out_dir) / "checkpoint.json").string();
+  fs::remove(checkpoint_path);
 
   // The protocol decides how often the sim must publish states for the task manager.
   const auto protocol = task_manager::MakeProtocol(
@@ -127,7 +131,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
       "--reward-variant", s.reward_variant, "--seed", std::to_string(s.seed), "--reset-noise",
       Num(s.reset_noise), "--cost", s.cost, "--walk-speed", Num(s.walk_speed), "--clock", s.clock,
       "--wait-for", "sim_server," + planner_process, "--summary-json", summary_path,
-      "--git-commit", o.git_commit};
+      "--checkpoint", checkpoint_path, "--git-commit", o.git_commit};
   for (const auto& [name, value] : s.cost_parameters) {
     tm_cmd.insert(tm_cmd.end(), {"--cost-param", name + "=" + Num(value)});
   }

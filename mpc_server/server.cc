@@ -88,8 +88,12 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
   }
   if (msg.command == episode_command_t::START || msg.command == episode_command_t::STOP) return;
   try {
-    if (reset) {
+    // SET_TARGET names the episode's task and cost too: a planner started mid-episode with other
+    // flags takes them from the task manager's re-announcement (UseCost keeps a cost it has).
+    if (reset || msg.command == episode_command_t::SET_TARGET) {
       UseCost(msg.task.empty() ? task_ : msg.task, msg.cost.empty() ? variant_ : msg.cost);
+    }
+    if (reset) {
       episode_id_ = msg.episode_id;
       pending_.reset();
       next_walk_goal_.reset();
@@ -109,6 +113,11 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
     // Named parameters last, so that an explicit "goal.speed" overrides the episode's walk speed.
     for (int i = 0; i < msg.num_params; ++i) {
       cost_->SetParameter(msg.param_names[i], msg.param_values[i]);
+      bus_->counters().Increment("cost_parameters_set");
+    }
+    if (msg.num_params > 0) {
+      spdlog::info("{} cost parameters from the episode command ({})", msg.num_params,
+                   reset ? "reset" : "re-announced");
     }
     bus_->counters().Increment("command_accepted");
   } catch (const std::exception& e) {

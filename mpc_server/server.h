@@ -4,7 +4,11 @@
 //              answers that state;
 //   realtime — iterate continuously on the freshest state, publishing after every iteration.
 // The episode (task, cost variant, target, parameters) follows the episode commands; a RESET for a
-// new episode forgets the warm start.
+// new episode forgets the warm start. A planner started mid-episode joins it from the state stream
+// and gets the cost parameters (which only commands carry) from the task manager, which re-sends
+// the episode definition as a SET_TARGET when it sees the planner's first heartbeat; until that
+// arrives (one planner loop) it plans with the cost's defaults. The heartbeat counter
+// cost_parameters_set counts the parameters applied.
 
 #include <mujoco/mujoco.h>
 

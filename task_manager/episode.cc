@@ -47,9 +47,8 @@ Episode::Episode(const mjModel* m, EpisodeConfig config)
                        ? std::vector<WalkGoal>{WalkGoal{0.0, config_.walk_speed, 0.0}}
                        : config_.walk_schedule;
   ValidateWalkSchedule(walk_schedule_);
-  goals_.walk_speed = walk_schedule_[0].speed;
-  goals_.walk_direction = walk_schedule_[0].direction_rad();
-  if (config_.task == TaskKind::kPush) goals_.push_target = DrawPushTarget(config_.seed, target_draws_++);
+  if (config_.task == TaskKind::kPush) p_.target_draws = 1;
+  SetGoalsFromProgress();
   // The robot's hinges: every hinge joint of the model (the Push box is a free joint).
   for (int j = 0; j < m->njnt; ++j) {
     if (m->jnt_type[j] == mjJNT_HINGE) robot_hinge_dofs_.push_back(m->jnt_dofadr[j]);
@@ -59,18 +58,56 @@ Episode::Episode(const mjModel* m, EpisodeConfig config)
   }
 }
 
+void Episode::SetGoalsFromProgress() {
+  const WalkGoal& walk = walk_schedule_[p_.walk_goal_index];
+  goals_.walk_speed = walk.speed;
+  goals_.walk_direction = walk.direction_rad();
+  if (config_.task == TaskKind::kPush) {
+    goals_.push_target = DrawPushTarget(config_.seed, p_.target_draws - 1);
+  }
+}
+
+void Episode::Restore(EpisodeProgress progress) {
+  auto bad = [](const std::string& what) {
+    throw std::invalid_argument("episode progress: " + what);
+  };
+  if (progress.env_step < 0 || progress.env_step > config_.protocol.num_rewards) {
+    bad("env_step " + std::to_string(progress.env_step) + " is outside [0, " +
+        std::to_string(config_.protocol.num_rewards) + "], the protocol's length");
+  }
+  if (progress.missed < 0 ||
+      static_cast<int64_t>(progress.rewards.size()) + progress.missed != progress.env_step) {
+    bad("rewards (" + std::to_string(progress.rewards.size()) + ") plus missed steps (" +
+        std::to_string(progress.missed) + ") must equal env_step (" +
+        std::to_string(progress.env_step) + ")");
+  }
+  if (progress.walk_goal_index < 0 ||
+      progress.walk_goal_index >= static_cast<int>(walk_schedule_.size())) {
+    bad("walk_goal_index " + std::to_string(progress.walk_goal_index) + " is not an entry of the " +
+        std::to_string(walk_schedule_.size()) + "-entry walk schedule");
+  }
+  const bool push = config_.task == TaskKind::kPush;
+  if (push ? progress.target_draws < 1 : progress.target_draws != 0) {
+    bad("target_draws " + std::to_string(progress.target_draws) +
+        (push ? " must be >= 1 for Push" : " must be 0 for a task without targets"));
+  }
+  if (progress.targets_reached < 0) bad("targets_reached must be >= 0");
+  p_ = std::move(progress);
+  SetGoalsFromProgress();
+}
+
 double Episode::score_per_1000() const {
-  return env_step_ == 0 ? 0 : score_ * 1000.0 / static_cast<double>(env_step_);
+  return p_.env_step == 0 ? 0 : p_.score * 1000.0 / static_cast<double>(p_.env_step);
 }
 
 double Episode::smoothness() const {
-  return env_step_ == 0 ? 0 : squared_velocity_sum_ / static_cast<double>(env_step_);
+  return p_.env_step == 0 ? 0 : p_.squared_velocity_sum / static_cast<double>(p_.env_step);
 }
 
 void Episode::End(EndedBy why, const std::string& reason) {
   if (ended()) return;
-  ended_by_ = why;
-  reason_ = reason;
+  p_.ended_by = why;
+  p_.reason = reason;
 }
 
 Episode::Update Episode::OnState(int64_t physics_step, double time, std::span<const double> qpos,
@@ -81,43 +118,43 @@ Episode::Update Episode::OnState(int64_t physics_step, double time, std::span<co
   const int cadence = config_.protocol.physics_steps_per_reward;
   if (ended() || physics_step <= 0 || physics_step % cadence != 0) return update;
   const int64_t step = physics_step / cadence;
-  if (step <= env_step_) return update;  // a repeat
-  missed_ += step - env_step_ - 1;       // protocol steps whose state never arrived
-  env_step_ = step;
+  if (step <= p_.env_step) return update;  // a repeat
+  p_.missed += step - p_.env_step - 1;     // protocol steps whose state never arrived
+  p_.env_step = step;
   update.scored = true;
 
   // The sim's clock adds dt step by step, so 8 s may read 7.999999999999998: a goal starts at the
   // first state within a microsecond of its time or past it.
   const int walk_goal = WalkGoalIndexAt(walk_schedule_, time + 1e-6);
-  if (walk_goal != walk_goal_index_) {
-    walk_goal_index_ = walk_goal;
-    goals_.walk_speed = walk_schedule_[walk_goal].speed;
-    goals_.walk_direction = walk_schedule_[walk_goal].direction_rad();
+  if (walk_goal != p_.walk_goal_index) {
+    p_.walk_goal_index = walk_goal;
+    SetGoalsFromProgress();
     update.new_walk_goal = walk_schedule_[walk_goal];
   }
-  last_ = reward_.Compute(sensordata, ctrl, goals_);
-  score_ += last_.reward;
-  rewards_.push_back(last_.reward);
+  p_.last = reward_.Compute(sensordata, ctrl, goals_);
+  p_.score += p_.last.reward;
+  p_.rewards.push_back(p_.last.reward);
   double squared = 0;
   for (int dof : robot_hinge_dofs_) squared += qvel[dof] * qvel[dof];
-  squared_velocity_sum_ += squared / static_cast<double>(robot_hinge_dofs_.size());
+  p_.squared_velocity_sum += squared / static_cast<double>(robot_hinge_dofs_.size());
 
-  min_pelvis_height_ = std::min(min_pelvis_height_, qpos[2]);
-  if (fall_time_ < 0 && Fell(qpos)) fall_time_ = time;
+  p_.min_pelvis_height = std::min(p_.min_pelvis_height, qpos[2]);
+  if (p_.fall_time < 0 && Fell(qpos)) p_.fall_time = time;
   const bool push = config_.task == TaskKind::kPush;
-  if (push && last_.success()) {
-    ++targets_reached_;
+  if (push && p_.last.success()) {
+    ++p_.targets_reached;
     if (config_.protocol.end_on_success) {
       End(EndedBy::kSuccess, "the box reached the target");
     } else if (config_.protocol.respawn_targets) {
-      goals_.push_target = DrawPushTarget(config_.seed, target_draws_++);
+      ++p_.target_draws;
+      SetGoalsFromProgress();
       update.respawned_target = goals_.push_target;
     }
   }
   if (!push && fell() && config_.protocol.end_on_fall) {
     End(EndedBy::kFell, "the pelvis fell below 0.2 m");
   }
-  if (!ended() && env_step_ >= config_.protocol.num_rewards) {
+  if (!ended() && p_.env_step >= config_.protocol.num_rewards) {
     End(EndedBy::kTimeLimit, "episode length reached");
   }
   update.ended = ended();

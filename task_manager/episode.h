@@ -48,6 +48,25 @@ enum class EndedBy : int8_t {
 };
 const char* EndedByName(EndedBy e);
 
+// Everything an Episode accumulates from its states. With the EpisodeConfig it is enough to go on
+// exactly where the episode was: the task manager checkpoints it (checkpoint.h) so that a restarted
+// task manager continues the same episode with the same rewards.
+struct EpisodeProgress {
+  int64_t env_step = 0;      // protocol steps passed, scored or missed
+  int64_t missed = 0;        // protocol steps whose state never arrived
+  int64_t target_draws = 0;  // Push targets drawn; the one in force is draw target_draws − 1
+  int walk_goal_index = 0;   // the Walk goal in force (index into the schedule)
+  double score = 0;
+  double squared_velocity_sum = 0;  // Σ over scored steps of the mean squared hinge velocity
+  double fall_time = -1;
+  double min_pelvis_height = std::numeric_limits<double>::infinity();
+  int targets_reached = 0;
+  tasks::humanoidbench::RewardResult last;
+  std::vector<double> rewards;  // one per scored step
+  EndedBy ended_by = EndedBy::kNotEnded;
+  std::string reason;
+};
+
 // Push goals: x ~ U(0.7, 1.0), y ~ U(−0.5, 0.5), z = 1.0, draw k from its own seeded stream.
 std::array<double, 3> DrawPushTarget(uint64_t seed, int64_t draw);
 
@@ -61,7 +80,7 @@ class Episode {
   // The Push goal now in force (drawn at construction, re-drawn at each re-spawn); NaN otherwise.
   const std::array<double, 3>& target() const { return goals_.push_target; }
   // The Walk goal now in force (the schedule's entry for the last scored state; the first before).
-  const WalkGoal& walk_goal() const { return walk_schedule_[walk_goal_index_]; }
+  const WalkGoal& walk_goal() const { return walk_schedule_[p_.walk_goal_index]; }
 
   struct Update {
     bool scored = false;                          // this state was a protocol step
@@ -78,44 +97,41 @@ class Episode {
   // Ends the episode from outside (operator stop, a process failure, a diverged sim).
   void End(EndedBy why, const std::string& reason);
 
-  bool ended() const { return ended_by_ != EndedBy::kNotEnded; }
-  EndedBy ended_by() const { return ended_by_; }
-  const std::string& reason() const { return reason_; }
-  int64_t env_step() const { return env_step_; }
-  double score() const { return score_; }
+  // The episode so far, and going on from a saved one: after Restore(progress()) of an episode
+  // with the same config, the same states give bit-identical results. Restore throws
+  // std::invalid_argument naming the field when the progress cannot belong to this config.
+  const EpisodeProgress& progress() const { return p_; }
+  void Restore(EpisodeProgress progress);
+
+  bool ended() const { return p_.ended_by != EndedBy::kNotEnded; }
+  EndedBy ended_by() const { return p_.ended_by; }
+  const std::string& reason() const { return p_.reason; }
+  int64_t env_step() const { return p_.env_step; }
+  double score() const { return p_.score; }
   double score_per_1000() const;
-  const tasks::humanoidbench::RewardResult& last() const { return last_; }
-  const std::vector<double>& rewards() const { return rewards_; }  // one per protocol step
-  bool fell() const { return fall_time_ >= 0; }
+  const tasks::humanoidbench::RewardResult& last() const { return p_.last; }
+  const std::vector<double>& rewards() const { return p_.rewards; }  // one per protocol step
+  bool fell() const { return p_.fall_time >= 0; }
   // Lowest pelvis height (qpos[2], m) over the protocol steps: a robot sitting on the floor stays
   // above HumanoidBench's 0.2 m fall line, so fell() alone does not say it stayed up.
-  double min_pelvis_height() const { return min_pelvis_height_; }
-  double fall_time() const { return fall_time_; }
-  int targets_reached() const { return targets_reached_; }
-  int64_t reward_steps_missed() const { return missed_; }
+  double min_pelvis_height() const { return p_.min_pelvis_height; }
+  double fall_time() const { return p_.fall_time; }
+  int targets_reached() const { return p_.targets_reached; }
+  int64_t reward_steps_missed() const { return p_.missed; }
   // Mean over protocol steps of the mean squared hinge-joint velocity of the robot (rad²/s²).
   double smoothness() const;
-  bool success() const { return targets_reached_ > 0; }
+  bool success() const { return p_.targets_reached > 0; }
 
  private:
+  // The goals in force follow from the progress (the walk goal index, the Push draws).
+  void SetGoalsFromProgress();
+
   EpisodeConfig config_;
   tasks::humanoidbench::Reward reward_;
   tasks::humanoidbench::Goals goals_;
   std::vector<WalkGoal> walk_schedule_;
-  int walk_goal_index_ = 0;
   std::vector<int> robot_hinge_dofs_;
-  int64_t env_step_ = 0;
-  int64_t missed_ = 0;
-  int64_t target_draws_ = 0;
-  double score_ = 0;
-  double squared_velocity_sum_ = 0;
-  double fall_time_ = -1;
-  double min_pelvis_height_ = std::numeric_limits<double>::infinity();
-  int targets_reached_ = 0;
-  tasks::humanoidbench::RewardResult last_;
-  std::vector<double> rewards_;
-  EndedBy ended_by_ = EndedBy::kNotEnded;
-  std::string reason_;
+  EpisodeProgress p_;  // all the episode's mutable state, so that a checkpoint misses none
 };
 
 }  // namespace hbmpc::task_manager

@@ -59,11 +59,23 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--ready-timeout", config.ready_timeout_s)->capture_default_str();
   app.add_option("--summary-json", summary_path, "write the episode summary here");
+  app.add_option("--checkpoint", config.checkpoint_path,
+                 "save the episode's progress here after every protocol step; started again with "
+                 "the same flags, the task manager resumes the episode from it");
   app.add_option("--git-commit", git_commit, "recorded in the summary");
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("task_manager");
   model::RouteMuJoCoMessagesToLog();
+  // Logged so that an operator can restart the task manager as it was (see --checkpoint).
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    constexpr const char* kShellSpecial = " \t'\"$?*&;|<>()[]{}!#~";
+    const bool quote = arg.empty() || arg.find_first_of(kShellSpecial) != std::string::npos;
+    command_line += (i ? " " : "") + (quote ? "'" + arg + "'" : arg);
+  }
+  spdlog::info("command line: {}", command_line);
 
   try {
     config.episode.task = hb::ParseTaskKind(task);

@@ -3,6 +3,10 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
 
 #include "bus/clock.h"
 #include "bus/stop_signal.h"
@@ -10,6 +14,7 @@
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "model/fingerprint.h"
 #include "state/accept_state.h"
+#include "task_manager/checkpoint.h"
 #include "tasks/humanoidbench/factor_list.h"
 
 namespace hbmpc::task_manager {
@@ -40,11 +45,72 @@ TaskManager::TaskManager(TaskManagerConfig config, bus::Channels channels, bus::
   bus_->Subscribe<hbmpc_msgs::planner_status_t>(
       channels_.planner_status, "planner_status",
       [this](const auto& msg) { OnPlannerStatus(msg); }, 1000);
+  LoadCheckpoint();
+}
+
+void TaskManager::LoadCheckpoint() {
+  if (config_.checkpoint_path.empty()) return;
+  const std::optional<Checkpoint> saved = ReadCheckpoint(config_.checkpoint_path);
+  if (!saved) return;
+  if (saved->episode_id != config_.episode_id) {
+    spdlog::info("checkpoint {} is of episode {}, not {}: starting afresh (it will be overwritten)",
+                 config_.checkpoint_path, saved->episode_id, config_.episode_id);
+    return;
+  }
+  CheckSameEpisode(*saved, config_, config_.checkpoint_path);
+  try {
+    episode_.Restore(saved->episode);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("checkpoint " + config_.checkpoint_path + ": " + e.what() +
+                                " (remove it to start the episode afresh)");
+  }
+  report_ = saved->report;
+  last_state_seq_ = saved->last_state_seq;
+  first_state_time_ = saved->first_state_time;
+  last_state_time_ = saved->last_state_time;
+  resumed_wall_seconds_ = saved->wall_seconds;
+  resumed_ = true;
+  spdlog::info(
+      "resuming episode {} from checkpoint {}: protocol step {}, score {:.3f}, last state {}",
+      config_.episode_id, config_.checkpoint_path, episode_.env_step(), episode_.score(),
+      last_state_seq_);
+}
+
+void TaskManager::SaveCheckpoint() {
+  if (config_.checkpoint_path.empty()) return;
+  Checkpoint c = CheckpointOf(config_);
+  c.episode = episode_.progress();
+  c.report = report_;
+  c.last_state_seq = last_state_seq_;
+  c.first_state_time = first_state_time_;
+  c.last_state_time = last_state_time_;
+  c.wall_seconds = started_ ? bus::MonotonicSeconds() - started_wall_s_ : 0;
+  WriteCheckpoint(config_.checkpoint_path, c);
+}
+
+bool TaskManager::IsPlanner(const std::string& process) const {
+  return process != "sim_server" && std::find(config_.wait_for.begin(), config_.wait_for.end(),
+                                              process) != config_.wait_for.end();
+}
+
+void TaskManager::AnnounceEpisode() {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  const std::array<double, 3> no_target = {kNaN, kNaN, kNaN};
+  // The walk goal in force, for states after the last one scored: what a planner that never
+  // missed a command plans for next.
+  SendCommand(episode_command_t::SET_TARGET, &no_target, last_state_time_, true);
 }
 
 void TaskManager::OnHeartbeat(const hbmpc_msgs::heartbeat_t& msg) {
+  const auto known = heartbeats_.find(msg.process);
+  const bool new_process = known == heartbeats_.end() || known->second.pid != msg.pid;
   heartbeats_[msg.process] = msg;
   heartbeat_seen_s_[msg.process] = bus::MonotonicSeconds();
+  if (new_process && defined_ && IsPlanner(msg.process)) {
+    spdlog::info("{} (pid {}) came up mid-episode: sending it the episode definition", msg.process,
+                 msg.pid);
+    AnnounceEpisode();
+  }
 }
 
 void TaskManagerReport::AddPlannerStatus(const hbmpc_msgs::planner_status_t& msg) {
@@ -62,8 +128,8 @@ void TaskManager::OnPlannerStatus(const hbmpc_msgs::planner_status_t& msg) {
   report_.AddPlannerStatus(msg);
 }
 
-void TaskManager::SendCommand(int8_t command, const std::array<double, 3>* target,
-                              double goal_time) {
+void TaskManager::SendCommand(int8_t command, const std::array<double, 3>* target, double goal_time,
+                              bool with_parameters) {
   episode_command_t c{};
   c.utime = bus::WallMicros();
   c.episode_id = config_.episode_id;
@@ -78,7 +144,7 @@ void TaskManager::SendCommand(int8_t command, const std::array<double, 3>* targe
   c.walk_speed = episode_.walk_goal().speed;
   c.walk_direction = episode_.walk_goal().direction_rad();
   c.goal_time = goal_time;
-  if (command == episode_command_t::RESET) {
+  if (command == episode_command_t::RESET || with_parameters) {
     for (const auto& [name, value] : config_.cost_parameters) {
       c.param_names.push_back(name);
       c.param_values.push_back(value);
@@ -157,6 +223,9 @@ void TaskManager::OnState(const hbmpc_msgs::robot_state_t& msg) {
       spdlog::info("walk goal from t = {:.3f} s: {:.3f} m/s at {:.1f} deg", msg.time,
                    update.new_walk_goal->speed, update.new_walk_goal->direction_deg);
     }
+    // Saved after the commands and before the status: a restarted task manager never leaves out a
+    // command of a state that the sim has been allowed to step past.
+    if (update.scored || episode_.ended()) SaveCheckpoint();
     if (update.scored || msg.awaiting_plan) PublishStatus(msg.seq, msg.utime);
     if (episode_.reward_steps_missed() > 0) {
       log_.Warn("missed", std::to_string(episode_.reward_steps_missed()) +
@@ -165,6 +234,7 @@ void TaskManager::OnState(const hbmpc_msgs::robot_state_t& msg) {
                               " physics steps)");
     }
   }
+  if (msg.diverged) SaveCheckpoint();
   if (episode_.ended()) SendCommand(episode_command_t::STOP);
 }
 
@@ -201,27 +271,44 @@ int TaskManager::Run() {
     spdlog::error("{}", report_.reason);
     return 1;
   }
-  // Reset, and repeat the reset until the sim shows a state of the new episode.
-  double sent = -1e300;
-  const double deadline = bus::MonotonicSeconds() + config_.ready_timeout_s;
-  while (!reset_seen_) {
-    if (bus::StopRequested() || bus::MonotonicSeconds() > deadline) {
-      report_.reason = "sim_server did not answer the reset";
-      spdlog::error("{}", report_.reason);
-      return 1;
+  if (resumed_) {
+    started_ = true;
+    defined_ = true;
+    started_wall_s_ = bus::MonotonicSeconds() - resumed_wall_seconds_;
+    // A planner restarted while this process was down has not heard of the cost parameters.
+    AnnounceEpisode();
+    if (episode_.ended()) {
+      SendCommand(episode_command_t::STOP);
+    } else {
+      SendCommand(episode_command_t::START);  // a no-op for a running sim; resumes a stopped one
     }
-    if (bus::MonotonicSeconds() - sent > 1.0) {
-      SendCommand(episode_command_t::RESET);
-      sent = bus::MonotonicSeconds();
+    spdlog::info("episode {} resumed at protocol step {} of {}", config_.episode_id,
+                 episode_.env_step(), config_.episode.protocol.num_rewards);
+  } else {
+    // Reset, and repeat the reset until the sim shows a state of the new episode.
+    double sent = -1e300;
+    const double deadline = bus::MonotonicSeconds() + config_.ready_timeout_s;
+    while (!reset_seen_) {
+      if (bus::StopRequested() || bus::MonotonicSeconds() > deadline) {
+        report_.reason = "sim_server did not answer the reset";
+        spdlog::error("{}", report_.reason);
+        return 1;
+      }
+      if (bus::MonotonicSeconds() - sent > 1.0) {
+        SendCommand(episode_command_t::RESET);
+        defined_ = true;
+        sent = bus::MonotonicSeconds();
+      }
+      bus_->HandleFor(0.05);
     }
-    bus_->HandleFor(0.05);
+    started_ = true;
+    started_wall_s_ = bus::MonotonicSeconds();
+    SaveCheckpoint();  // a restart from here on must not reset the sim again
+    SendCommand(episode_command_t::START);
+    spdlog::info("episode {} started: {} / {} protocol, {} steps", config_.episode_id,
+                 tasks::humanoidbench::TaskKindName(config_.episode.task),
+                 ProtocolName(config_.episode.protocol.kind), config_.episode.protocol.num_rewards);
   }
-  started_ = true;
-  started_wall_s_ = bus::MonotonicSeconds();
-  SendCommand(episode_command_t::START);
-  spdlog::info("episode {} started: {} / {} protocol, {} steps", config_.episode_id,
-               tasks::humanoidbench::TaskKindName(config_.episode.task),
-               ProtocolName(config_.episode.protocol.kind), config_.episode.protocol.num_rewards);
 
   while (!episode_.ended()) {
     if (bus::StopRequested()) {

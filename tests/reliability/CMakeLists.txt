@@ -7,3 +7,11 @@ add_dependencies(process_loss_test hbmpc sim_server mpc_server task_manager scri
 hbmpc_scenario_test(bad_config_test SOURCES bad_config_test.cc
                     LIBS hbmpc_scenario_support TIMEOUT 120)
 add_dependencies(bad_config_test hbmpc sim_server mpc_server task_manager scripted_planner)
+
+hbmpc_scenario_test(task_manager_restart_test SOURCES task_manager_restart_test.cc
+                    LIBS hbmpc_bus hbmpc_scenario_support nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(task_manager_restart_test sim_server task_manager mpc_server)
+
+hbmpc_scenario_test(planner_swap_test SOURCES planner_swap_test.cc
+                    LIBS hbmpc_logger hbmpc_scenario_support nlohmann_json::nlohmann_json TIMEOUT 240)
+add_dependencies(planner_swap_test logger sim_server mpc_server task_manager)
