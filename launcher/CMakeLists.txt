@@ -18,7 +18,7 @@ add_dependencies(hbmpc sim_server mpc_server task_manager logger scripted_planne
 
 # Evaluation campaigns: hbmpc_campaign is the library, hbmpc_eval the program that `hbmpc eval`
 # hands its arguments to.
-add_library(hbmpc_campaign campaign.cc eval.cc eval_report.cc)
+add_library(hbmpc_campaign campaign.cc eval.cc eval_report.cc eval_filmstrips.cc)
 target_link_libraries(hbmpc_campaign PUBLIC hbmpc_launcher)
 hbmpc_strict(hbmpc_campaign)
 
@@ -26,4 +26,4 @@ add_executable(hbmpc_eval eval_main.cc)
 target_link_libraries(hbmpc_eval PRIVATE hbmpc_campaign CLI11::CLI11)
 target_compile_definitions(hbmpc_eval PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hbmpc_strict(hbmpc_eval)
-add_dependencies(hbmpc_eval hbmpc)
+add_dependencies(hbmpc_eval hbmpc viewer)

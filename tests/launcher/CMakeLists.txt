@@ -10,7 +10,8 @@ hbmpc_unit_test(eval_report_test SOURCES eval_report_test.cc LIBS hbmpc_campaign
 hbmpc_scenario_test(eval_test SOURCES eval_test.cc LIBS hbmpc_scenario_support hbmpc_campaign
                     TIMEOUT 900)
 target_compile_definitions(eval_test PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(eval_test hbmpc hbmpc_eval mpc_server sim_server task_manager scripted_planner)
+add_dependencies(eval_test hbmpc hbmpc_eval mpc_server sim_server task_manager scripted_planner
+                 viewer)
 
 hbmpc_scenario_test(walk_schedule_scenario_test SOURCES walk_schedule_scenario_test.cc
                     LIBS hbmpc_scenario_support hbmpc_logger nlohmann_json::nlohmann_json TIMEOUT 300)

@@ -79,6 +79,14 @@ TEST_F(HbmpcEval, RunsEveryRunAndWritesTheReport) {
   EXPECT_NE(report.find("| stand | scripted/hb | 2 |"), std::string::npos) << report;
   EXPECT_NE(report.find("## Table 1"), std::string::npos);
   EXPECT_TRUE(fs::exists(Root() / "single/report_data.json"));
+  // One filmstrip per method, from its lowest seed.
+  EXPECT_NE(report.find("## Filmstrips"), std::string::npos) << report;
+  for (const char* png : {"filmstrip_stand_scripted_shaped_humanoidbench.png",
+                          "filmstrip_stand_scripted_hb_humanoidbench.png"}) {
+    EXPECT_TRUE(fs::exists(Root() / "single" / png)) << png << "\n" << report;
+    EXPECT_NE(report.find(std::string("](") + png + ")"), std::string::npos) << report;
+  }
+  EXPECT_NE(report.find("seed 0 (t = 0,"), std::string::npos) << report;
 }
 
 TEST_F(HbmpcEval, ResumingSkipsDoneRunsAndRedoesOnlyMissingOnes) {
