@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <vector>
 
 #include "bus/channels.h"
 #include "bus/clock.h"
@@ -79,9 +80,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   record->add_option("--stats-json", stats_path, "write the recording's counts here on exit");
 
-  auto* report = app.add_subcommand("report", "recompute the episode summary from LOG");
+  auto* report = app.add_subcommand(
+      "report", "recompute the episode summary from LOG (several: one run's files, in order)");
   std::string report_out;
-  report->add_option("LOG", log_path)->required();
+  std::vector<std::string> report_logs;
+  report->add_option("LOG", report_logs)->required();
   report->add_option("--out", report_out, "write the JSON here instead of stdout");
   report->add_flag("--allow-truncated", allow_truncated, "use a cut-off log up to its last event");
 
@@ -139,10 +142,16 @@ int main(int argc, char** argv) {
       if (check_json) std::cout << r.details.dump(2) << "\n";
       return r.ok ? 0 : 1;
     }
-    const auto log = LoadUsable(log_path, channels, allow_truncated);
-    if (!log) return 1;
     if (*report) {
-      const nlohmann::json out = logger::ReportFromLog(*log);
+      // A logger restarted mid-run leaves its run in several files; each must be usable alone.
+      std::vector<logger::DecodedLog> logs;
+      for (const std::string& path : report_logs) {
+        auto log = LoadUsable(path, channels, allow_truncated);
+        if (!log) return 1;
+        logs.push_back(std::move(*log));
+      }
+      const nlohmann::json out = logs.size() == 1 ? logger::ReportFromLog(logs.front())
+                                                  : logger::ReportFromLogs(std::move(logs));
       if (report_out.empty()) {
         std::cout << out.dump(2) << std::endl;
       } else {
@@ -150,6 +159,8 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    const auto log = LoadUsable(log_path, channels, allow_truncated);
+    if (!log) return 1;
     if (*export_cmd) {
       for (const auto& [file, rows] :
            logger::WriteCsvFiles(logger::ExportTables(*log), export_dir)) {

@@ -147,4 +147,46 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
   return out;
 }
 
+DecodedLog ConcatenateLogs(std::vector<DecodedLog> logs) {
+  if (logs.empty()) throw ReportError("no log given");
+  DecodedLog all;
+  all.file = logs.front().file;
+  all.file.truncated_tail_bytes = 0;
+  for (size_t f = 0; f < logs.size(); ++f) {
+    DecodedLog& log = logs[f];
+    all.file.truncated_tail_bytes += log.file.truncated_tail_bytes;
+    all.timestamps_backwards += log.timestamps_backwards;
+    all.eventnum_gaps += log.eventnum_gaps;
+    for (const auto& [channel, count] : log.unknown) all.unknown[channel] += count;
+    for (const auto& [channel, u] : log.undecodable) {
+      Undecodable& into = all.undecodable[channel];
+      if (into.count == 0) into.first_reason = u.first_reason;
+      into.count += u.count;
+    }
+    for (DecodedEvent& e : log.events) {
+      const bool later_metadata =
+          f > 0 && std::holds_alternative<hbmpc_msgs::run_metadata_t>(e.message);
+      if (later_metadata) continue;
+      ++all.per_channel[e.channel];
+      if (!std::holds_alternative<std::monostate>(e.message)) {
+        const SequenceKey key = SequenceOf(e.channel, e.message);
+        all.sequences.Add(key.stream, key.seq);
+      }
+      all.events.push_back(std::move(e));
+    }
+  }
+  return all;
+}
+
+nlohmann::json ReportFromLogs(std::vector<DecodedLog> logs) {
+  nlohmann::json files = nlohmann::json::array();
+  for (const DecodedLog& log : logs) {
+    files.push_back(
+        {{"events", log.events.size()}, {"truncated_tail_bytes", log.file.truncated_tail_bytes}});
+  }
+  nlohmann::json out = ReportFromLog(ConcatenateLogs(std::move(logs)));
+  out["log"]["files"] = files;
+  return out;
+}
+
 }  // namespace hbmpc::logger

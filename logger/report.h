@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "logger/decoded_log.h"
 
@@ -28,5 +29,15 @@ struct ReportError : std::runtime_error {
 // The summary fields, plus "last_factors" (the last scored reward's factors), "log" (events per
 // channel, sequence gaps, unknown and undecodable events) and "not_recomputable".
 nlohmann::json ReportFromLog(const DecodedLog& log);
+
+// Several logs of one run in recording order (a logger restarted mid-run writes a new file) as one:
+// the events concatenated, the later files' run_metadata_t left out (the first file's describes
+// the run; each file opens with one), per-channel counts summed, and the publishers' sequence
+// numbers counted afresh across the boundaries, so that what was published while no logger ran
+// shows as sequence gaps. file is the first log's verdict with the cut-off tails summed.
+DecodedLog ConcatenateLogs(std::vector<DecodedLog> logs);
+
+// ReportFromLog over ConcatenateLogs(logs), with "log" giving per file its events and cut-off tail.
+nlohmann::json ReportFromLogs(std::vector<DecodedLog> logs);
 
 }  // namespace hbmpc::logger

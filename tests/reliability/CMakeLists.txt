@@ -15,3 +15,13 @@ add_dependencies(task_manager_restart_test sim_server task_manager mpc_server)
 hbmpc_scenario_test(planner_swap_test SOURCES planner_swap_test.cc
                     LIBS hbmpc_logger hbmpc_scenario_support nlohmann_json::nlohmann_json TIMEOUT 240)
 add_dependencies(planner_swap_test logger sim_server mpc_server task_manager)
+
+hbmpc_scenario_test(divergence_test SOURCES divergence_test.cc
+                    LIBS hbmpc_logger hbmpc_model hbmpc_scenario_support nlohmann_json::nlohmann_json
+                    TIMEOUT 180)
+add_dependencies(divergence_test hbmpc logger sim_server task_manager scripted_planner)
+
+hbmpc_scenario_test(logger_restart_test SOURCES logger_restart_test.cc
+                    LIBS hbmpc_logger hbmpc_scenario_support nlohmann_json::nlohmann_json
+                    TIMEOUT 180)
+add_dependencies(logger_restart_test logger sim_server task_manager scripted_planner)
