@@ -212,7 +212,10 @@ void SimServer::Beat() {
 }
 
 bool SimServer::Finished() const {
-  return config_.max_sim_seconds > 0 && sim_->time() >= config_.max_sim_seconds - 1e-9;
+  // A bounded run (benchmarks, scripts) has nothing left to simulate once it diverged; an open-ended
+  // one waits for a RESET from whoever owns the episode.
+  return config_.max_sim_seconds > 0 &&
+         (sim_->diverged() || sim_->time() >= config_.max_sim_seconds - 1e-9);
 }
 
 void SimServer::RunLockstep() {
@@ -314,7 +317,9 @@ int SimServer::Run() {
   if (running_) summary_.wall_seconds += bus::MonotonicSeconds() - run_started_s_;
   running_ = false;
   heartbeat_.Publish(hbmpc_msgs::heartbeat_t::STOPPING, "exiting");
-  return 0;
+  // A bounded run that diverged did not do what it was asked; an open-ended one reports the
+  // divergence in its states and heartbeats and is stopped by whoever owns the episode.
+  return config_.max_sim_seconds > 0 && sim_->diverged() ? 1 : 0;
 }
 
 ServerSummary SimServer::Summary() const {

@@ -60,7 +60,8 @@ class SimServer {
  public:
   SimServer(ServerConfig config, bus::Channels channels, bus::Bus* bus, Simulation* sim);
 
-  // Runs until SIGINT/SIGTERM or max_sim_seconds. Returns the process exit code.
+  // Runs until SIGINT/SIGTERM or max_sim_seconds (or, with max_sim_seconds, a divergence). Returns
+  // the process exit code: 1 when a bounded run diverged, else 0.
   int Run();
   ServerSummary Summary() const;
 

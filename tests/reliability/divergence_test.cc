@@ -28,6 +28,7 @@
 #include "logger/report.h"
 #include "model/model.h"
 #include "tests/reliability/run_dir.h"
+#include "tests/scenario_support/bus_wait.h"
 #include "tests/scenario_support/process.h"
 
 namespace hbmpc {
@@ -145,6 +146,20 @@ TEST(Divergence, AnUnstableTimestepEndsTheEpisodeDivergedAndHbmpcRunReportsIt) {
             << " s; " << r.summary["env_steps"] << " protocol steps scored, score "
             << r.summary["score"] << "; reason: " << r.summary["reason"] << "\n";
   EXPECT_TRUE(NothingLeftBehind(dir));
+}
+
+// A bounded sim_server run (--max-sim-seconds, as benchmarks and scripts use it) that diverges
+// cannot reach its end: it stops there and exits 1 instead of waiting for a RESET forever.
+TEST(Divergence, ABoundedSimRunEndsAtTheDivergenceWithExitOne) {
+  const std::string dir = FreshDir("divergence_bounded");
+  Process sim({BinPath("sim_server"), "--lcm-url", scenario::TestBusUrl(7893), "--scene",
+               StandSceneWithTimestep(dir, "0.1"), "--clock", "free", "--autostart",
+               "--max-sim-seconds", "3"},
+              dir + "/sim.log");
+  const std::optional<int> status = sim.Wait(30.0);
+  if (!status) sim.Stop();
+  EXPECT_EQ(status, std::optional<int>(1)) << Slurp(dir + "/sim.log");
+  EXPECT_NE(Slurp(dir + "/sim.log").find("diverged"), std::string::npos) << Slurp(dir + "/sim.log");
 }
 
 }  // namespace
