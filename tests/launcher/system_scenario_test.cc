@@ -237,7 +237,7 @@ TEST(SystemScenario, PushReachesARespawnedTargetAndTheSimMovesTheMarkerToIt) {
 // A realtime run with the scripted planner, 3 s. The scripted planner (an open-loop posture) falls
 // after 1.4-1.8 s in every Stand and Walk seed 0-5 (measured, lockstep), and a fall ends those
 // tasks; a Push episode goes on after a fall, so it keeps the realtime clock running for all 3 s.
-// The launcher has no realtime-rate key, so sim_server runs at its default --realtime-rate of 1.
+// realtime_rate is left at its default of 1.
 // The test measures the factor itself from the logger's receive times of the states (the logger's
 // clock, not the task manager's).
 TEST(SystemScenario, ARealtimeRunReportsTheRealtimeFactorItKeeps) {
@@ -273,6 +273,34 @@ TEST(SystemScenario, ARealtimeRunReportsTheRealtimeFactorItKeeps) {
   EXPECT_NEAR(reported, 1.0, 0.10) << "sim_server's --realtime-rate is 1";
   // And from outside the whole system: the run cannot have been faster than its sim time.
   EXPECT_GT(outside_wall, 0.9 * sim_seconds);
+  RemoveUnlessFailed(dir);
+}
+
+// The same for a realtime Walk with the real iLQG planner, at the slowed clock a 2-core machine can
+// plan for (realtime_rate 0.25: 20 ms of sim per 80 ms of wall time). The factor is the subject,
+// not the gait: a fall (which ends Walk) only shortens the span measured.
+TEST(SystemScenario, ARealtimeWalkWithIlqgKeepsTheSlowedClockItReports) {
+  const fs::path dir = Root() / "realtime_walk";
+  ASSERT_EQ(RunToEnd(dir,
+                     "task: walk\nplanner: ilqg\nclock: realtime\nrealtime_rate: 0.25\n"
+                     "episode_seconds: 2\nseed: 0\n"),
+            0)
+      << Slurp(dir / "hbmpc.log");
+  EXPECT_TRUE(NothingLeftBehind(dir));
+  const nlohmann::json summary = Summary(dir);
+  const std::string ended = summary["terminated_by"];
+  EXPECT_TRUE(ended == "time_limit" || ended == "fell") << ended;
+  const double reported = summary["realtime_factor"].get<double>();
+  const Span span = RunningSpan(Log(dir));
+  ASSERT_FALSE(std::isnan(span.first_sim));
+  const double sim_elapsed = span.last_sim - span.first_sim;
+  ASSERT_GT(sim_elapsed, 0.5);
+  const double measured = sim_elapsed / (1e-6 * static_cast<double>(span.last_us - span.first_us));
+  std::printf("realtime Walk (iLQG, rate 0.25): reported %.4f, measured %.4f over %.2f s, %s\n",
+              reported, measured, sim_elapsed, ended.c_str());
+  EXPECT_NEAR(reported / measured, 1.0, 0.10);
+  EXPECT_NEAR(reported, 0.25, 0.025);
+  EXPECT_GT(summary["planner_iterations"].get<int64_t>(), 10);
   RemoveUnlessFailed(dir);
 }
 
