@@ -31,6 +31,7 @@
 #include "logger/decoded_log.h"
 #include "tests/reliability/run_dir.h"
 #include "tests/scenario_support/bus_wait.h"
+#include "tests/scenario_support/heartbeat_counter.h"
 #include "tests/scenario_support/process.h"
 
 namespace hbmpc {
@@ -44,6 +45,7 @@ using reliability::FreshDir;
 using reliability::NothingLeftBehind;
 using reliability::Slurp;
 using scenario::BinPath;
+using scenario::Counter;
 using scenario::HandleUntil;
 using scenario::Process;
 
@@ -55,13 +57,6 @@ double Goal(const planner_status_t& s, const std::string& name) {
     if (s.goal_names[i] == name) return s.goal_values[i];
   }
   return NAN;
-}
-
-int64_t Counter(const heartbeat_t& h, const std::string& name) {
-  for (int i = 0; i < h.num_counters; ++i) {
-    if (h.counter_names[i] == name) return h.counter_values[i];
-  }
-  return 0;
 }
 
 // iLQG with the short horizon of process_loss_test (it holds Stand with it and keeps up here);

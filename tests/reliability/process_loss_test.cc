@@ -26,6 +26,7 @@
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "tests/reliability/run_dir.h"
 #include "tests/scenario_support/bus_wait.h"
+#include "tests/scenario_support/heartbeat_counter.h"
 #include "tests/scenario_support/process.h"
 
 namespace hbmpc {
@@ -37,17 +38,11 @@ using reliability::FreshDir;
 using reliability::NothingLeftBehind;
 using reliability::Slurp;
 using scenario::BinPath;
+using scenario::Counter;
 using scenario::HandleUntil;
 using scenario::Process;
 
 constexpr double kSimHeartbeatS = 0.1;  // short, so that a brief fallback shows in a heartbeat
-
-int64_t Counter(const heartbeat_t& h, const std::string& name) {
-  for (int i = 0; i < h.num_counters; ++i) {
-    if (h.counter_names[i] == name) return h.counter_values[i];
-  }
-  return 0;
-}
 
 // sim_server (realtime), a planner and task_manager for one Stand episode, started by hand as the
 // launcher would, and a test bus watching them.
