@@ -25,3 +25,7 @@ hbmpc_scenario_test(logger_restart_test SOURCES logger_restart_test.cc
                     LIBS hbmpc_logger hbmpc_scenario_support nlohmann_json::nlohmann_json
                     TIMEOUT 180)
 add_dependencies(logger_restart_test logger sim_server task_manager scripted_planner)
+
+hbmpc_scenario_test(hostile_input_test SOURCES hostile_input_test.cc
+                    LIBS hbmpc_bus hbmpc_scenario_support TIMEOUT 300)
+add_dependencies(hostile_input_test logger sim_server mpc_server task_manager)
