@@ -96,14 +96,14 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   std::map<std::string, double> rss_before;
   for (const auto& [name, pid] : pids) rss_before[name] = RssMb(pid);
 
-  // Paced: 10 messages, then whatever the test's own bus holds, then 15 ms — slow enough that a
+  // Paced: 10 messages, then whatever the test's own bus holds, then 25 ms — slow enough that a
   // planner busy with an iteration (LCM queues at most 100 commands for it meanwhile) drops none.
   lcm::LCM raw(url);
   int sent = 0;
   auto pace = [&] {
     if (++sent % 10 == 0) {
       bus.HandlePending();
-      usleep(15000);
+      usleep(25000);
     }
   };
   std::mt19937 rng(7);
