@@ -29,3 +29,7 @@ add_dependencies(logger_restart_test logger sim_server task_manager scripted_pla
 hbmpc_scenario_test(hostile_input_test SOURCES hostile_input_test.cc
                     LIBS hbmpc_bus hbmpc_scenario_support TIMEOUT 300)
 add_dependencies(hostile_input_test logger sim_server mpc_server task_manager)
+
+hbmpc_scenario_test(message_loss_test SOURCES message_loss_test.cc
+                    LIBS hbmpc_bus hbmpc_scenario_support nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(message_loss_test lossy_relay sim_server mpc_server task_manager)
