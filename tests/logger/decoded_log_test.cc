@@ -13,19 +13,12 @@
 #include "logger/check.h"
 #include "logger/export_csv.h"
 
+#include "tests/logger/raw_event.h"
+
 namespace hbmpc::logger {
 namespace {
 
-template <class T>
-RawEvent Event(const std::string& channel, const T& m, int64_t eventnum) {
-  RawEvent e;
-  e.eventnum = eventnum;
-  e.timestamp = 1000 + eventnum;
-  e.channel = channel;
-  e.data.resize(static_cast<size_t>(m.getEncodedSize()));
-  m.encode(e.data.data(), 0, static_cast<int>(e.data.size()));
-  return e;
-}
+using testing::Event;
 
 hbmpc_msgs::robot_state_t State(int64_t seq) {
   hbmpc_msgs::robot_state_t s{};
