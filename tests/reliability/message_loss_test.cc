@@ -71,19 +71,23 @@ TEST(MessageLoss, StaleAndDuplicatePlansAreNeverAppliedAndStandHoldsAtFivePercen
       120.0))
       << Slurp(dir + "/task_manager.log");
   ASSERT_EQ(manager.Wait(0.0), std::optional<int>(0)) << Slurp(dir + "/task_manager.log");
-  // Final heartbeats after the episode, then stop: the relay last, so that it saw everything.
-  const int64_t after = bus::WallMicros();
-  HandleUntil(
-      robot_bus,
-      [&] {
-        planner_bus.HandlePending();
-        return robot_beats.count("sim_server") && robot_beats["sim_server"].utime > after &&
-               planner_beats.count("mpc_server") && planner_beats["mpc_server"].utime > after;
-      },
-      10.0);
-  const heartbeat_t sim_beat = robot_beats["sim_server"];
-  const heartbeat_t planner_beat = planner_beats["mpc_server"];
+  // The planner keeps answering the last state after the episode, so its plans still flow: take
+  // its heartbeat, stop it, and only then the sim's, so that every plan the relay forwarded has
+  // been counted by the sim. The relay stops last, so that it saw everything.
+  const auto beat_after = [&](std::map<std::string, heartbeat_t>& beats, const char* process) {
+    const int64_t after = bus::WallMicros();
+    HandleUntil(
+        robot_bus,
+        [&] {
+          planner_bus.HandlePending();
+          return beats.count(process) && beats[process].utime > after;
+        },
+        10.0);
+    return beats[process];
+  };
+  const heartbeat_t planner_beat = beat_after(planner_beats, "mpc_server");
   EXPECT_EQ(planner.Stop(), 0);
+  const heartbeat_t sim_beat = beat_after(robot_beats, "sim_server");
   EXPECT_EQ(sim.Stop(), 0);
   relay.Signal(SIGTERM);
   ASSERT_EQ(relay.Wait(10.0), std::optional<int>(0)) << Slurp(dir + "/relay.log");
