@@ -7,7 +7,9 @@ hbmpc_strict(sim_bench)
 
 add_executable(planner_bench planner_bench.cc)
 target_link_libraries(planner_bench PRIVATE hbmpc_mpc_server hbmpc_task_costs hbmpc_model
-                                            nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
+                                            hbmpc_launcher nlohmann_json::nlohmann_json CLI11::CLI11
+                                            spdlog::spdlog)
+target_compile_definitions(planner_bench PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hbmpc_strict(planner_bench)
 
 # Run inside scripts/private-bus: scripts/private-bus build/bin/logger_bench [--sim-seconds 60]

@@ -2,7 +2,10 @@
 // on Push, from a standing state, with 1 thread and with all threads, against the floor — the
 // MuJoCo calls an iteration cannot avoid (its mjd_transitionFD and mj_step/mj_forward calls), timed
 // alone in the same run on the same states — and a plain compute loop's 1-vs-N-thread scaling, so
-// that thread efficiency is judged against what the machine gives. JSON on stdout (and --out).
+// that thread efficiency is judged against what the machine gives. And, for issue 7, each case
+// with the planner settings of its realtime scenario (scenarios/TASK_realtime.yaml) against the
+// lockstep settings, iterations alternating between the two on all threads, so that the speed-up
+// of the realtime settings is measured side by side in one run. JSON on stdout (and --out).
 
 #include <spdlog/spdlog.h>
 
@@ -13,11 +16,13 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
 
 #include "bus/logging.h"
+#include "launcher/scenario.h"
 #include "model/model.h"
 #include "model/mujoco_log.h"
 #include "model/reset.h"
@@ -159,6 +164,9 @@ int main(int argc, char** argv) {
   app.add_option("--iterations", iterations, "timed iterations per case (median)")->capture_default_str();
   app.add_option("--threads", threads_all, "the 'all threads' count")->capture_default_str();
   app.add_option("--out", out, "write the JSON report here too");
+  std::string scenarios_dir = HBMPC_SOURCE_DIR "/scenarios";
+  app.add_option("--scenarios", scenarios_dir, "where the TASK_realtime.yaml scenarios are")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("planner_bench");
   model::RouteMuJoCoMessagesToLog();
@@ -241,6 +249,56 @@ int main(int argc, char** argv) {
       row["thread_efficiency_vs_machine"] = speedup / report["compute_loop_scaling"].get<double>();
     }
     report["cases"][c.name] = row;
+  }
+  // Realtime settings against lockstep settings, all threads, alternating iteration by iteration.
+  for (const Case& c : cases) {
+    if (!only.empty() && c.name != only) continue;
+    const std::string path = scenarios_dir + "/" + c.task + "_realtime.yaml";
+    std::map<std::string, double> realtime_settings = c.settings;
+    for (const auto& [name, value] : launcher::LoadScenario(path).planner_settings) {
+      realtime_settings[name] = value;
+    }
+    model::ModelPtr model = model::LoadModel(model::ResolveScene(c.task));
+    const planners::PlannerState state = StandingState(model.get());
+    planners::ThreadPool pool(threads_all);
+    struct Side {
+      std::unique_ptr<planners::Planner> planner;
+      std::unique_ptr<tasks::Cost> cost;
+      std::vector<double> total, derivatives, backward, rollouts;
+    };
+    std::map<std::string, Side> sides;
+    for (const auto& [label, settings] :
+         {std::pair{"lockstep", c.settings}, std::pair{"realtime", realtime_settings}}) {
+      Side& side = sides[label];
+      side.planner = planners::MakePlanner(c.planner, model.get(), settings);
+      side.cost = tasks::costs::MakeTaskCost(model.get(), c.task, "shaped");
+      side.planner->SetCost(side.cost.get());
+    }
+    for (int i = 0; i < iterations + 3; ++i) {
+      for (auto& [label, side] : sides) {
+        side.planner->SetState(state);
+        side.planner->Iterate(&pool);
+        if (i < 3) continue;
+        const auto& st = side.planner->stats();
+        side.total.push_back(st.total_ms);
+        side.derivatives.push_back(st.derivatives_ms);
+        side.backward.push_back(st.backward_pass_ms);
+        side.rollouts.push_back(st.rollouts_ms);
+      }
+    }
+    nlohmann::json row = {{"scenario", path}, {"threads", threads_all},
+                          {"realtime_settings", realtime_settings}};
+    for (auto& [label, side] : sides) {
+      row[label] = {{"iteration_ms_median", Median(side.total)},
+                    {"derivatives_ms_median", Median(side.derivatives)},
+                    {"backward_pass_ms_median", Median(side.backward)},
+                    {"rollouts_ms_median", Median(side.rollouts)}};
+    }
+    row["speedup"] = Median(sides["lockstep"].total) / Median(sides["realtime"].total);
+    spdlog::info("{}: realtime settings {:.1f} ms against lockstep settings {:.1f} ms ({} threads)",
+                 c.name, Median(sides["realtime"].total), Median(sides["lockstep"].total),
+                 threads_all);
+    report["realtime_settings"][c.name] = row;
   }
   report["targets"] = {{"ilqg_ratio_to_floor_1_thread", 1.25},
                        {"sampling_ratio_to_floor_1_thread", 1.1},

@@ -101,6 +101,13 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
       task_manager::ParseProtocol(s.protocol), tasks::humanoidbench::ParseTaskKind(s.task),
       model->opt.timestep, s.episode_seconds, s.physics_steps_per_reward);
   const bool lockstep = s.clock == "lockstep";
+  const int cadence = protocol.physics_steps_per_reward;
+  const int publish_every = s.publish_every > 0 ? s.publish_every : (lockstep ? cadence : 1);
+  if (cadence % publish_every != 0) {
+    throw ScenarioError(s.source + ": key 'publish_every': " + std::to_string(publish_every) +
+                        " does not divide the reward cadence of " + std::to_string(cadence) +
+                        " physics steps (the task manager scores every state at a multiple of it)");
+  }
 
   auto bin = [&](const std::string& name) { return (fs::path(o.bin_dir) / name).string(); };
   std::vector<std::string> planner_cmd;
@@ -114,6 +121,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
                    "--planner", s.planner, "--mode", s.clock, "--iterations",
                    std::to_string(s.iterations), "--threads", std::to_string(s.threads),
                    "--task", s.task, "--cost", s.cost};
+    if (s.latency_compensation == "off") planner_cmd.push_back("--no-latency-compensation");
     for (const auto& [name, value] : s.planner_settings) {
       planner_cmd.insert(planner_cmd.end(), {"--setting", name + "=" + Num(value)});
     }
@@ -121,7 +129,9 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   std::vector<std::string> sim_cmd = {bin("sim_server"), "--lcm-url", o.lcm_url, "--scene", s.scene,
                                       "--clock", s.clock, "--plan-every",
                                       std::to_string(s.plan_every), "--publish-every",
-                                      std::to_string(protocol.physics_steps_per_reward)};
+                                      std::to_string(publish_every)};
+  sim_cmd.insert(sim_cmd.end(),
+                 {"--summary-json", (fs::path(o.out_dir) / "sim_summary.json").string()});
   if (lockstep) sim_cmd.push_back("--wait-for-episode-status");
   if (!lockstep) sim_cmd.insert(sim_cmd.end(), {"--realtime-rate", Num(s.realtime_rate)});
   std::vector<std::string> tm_cmd = {

@@ -151,6 +151,9 @@ const std::map<std::string, Key>& Keys() {
       {"clock", Choice(&Scenario::clock, {"lockstep", "realtime"})},
       {"realtime_rate", Ranged(&Scenario::realtime_rate, 1e-3, 100, "[0.001, 100] sim s per wall s")},
       {"plan_every", Ranged(&Scenario::plan_every, 1, 1e6, "[1, 1e6] physics steps")},
+      {"publish_every",
+       Ranged(&Scenario::publish_every, 0, 1e6, "[0, 1e6] physics steps (0: by the clock)")},
+      {"latency_compensation", Choice(&Scenario::latency_compensation, {"on", "off"})},
       {"iterations", Ranged(&Scenario::iterations, 1, 1e4, "[1, 10000]")},
       {"threads", Ranged(&Scenario::threads, 0, 1024, "[0, 1024] (0: all hardware threads)")},
       {"seed", Ranged(&Scenario::seed, 0, 9e15, "[0, 9e15]")},
@@ -176,11 +179,8 @@ void Apply(Scenario* s, const std::string& key, const YAML::Node& value, const s
   it->second.set(s, value, prefix, key);
 }
 
-}  // namespace
-
-Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  Scenario s;
-  s.source = path;
+// Applies a scenario file's keys to *s, its `base` file's first (a path relative to the file).
+void ApplyFile(Scenario* s, const std::string& path, int depth) {
   if (!std::filesystem::exists(path)) {
     throw ScenarioError(path + ": no such scenario file (scenarios/ has stand.yaml, walk.yaml, "
                                "push.yaml, ...)");
@@ -192,10 +192,25 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     throw ScenarioError(path + ": not valid YAML: " + e.what());
   }
   if (!root.IsMap()) throw ScenarioError(path + ": a scenario is a YAML map of key: value");
+  if (const YAML::Node base = root["base"]) {
+    if (!base.IsScalar()) Fail(Where(path, "base"), "expected the path of another scenario file");
+    if (depth >= 8) Fail(Where(path, "base"), "more than 8 levels of base files (a cycle?)");
+    const std::filesystem::path base_path =
+        std::filesystem::path(path).parent_path() / base.as<std::string>();
+    ApplyFile(s, base_path.string(), depth + 1);
+  }
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
-    Apply(&s, key, entry.second, path);
+    if (key != "base") Apply(s, key, entry.second, path);
   }
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  Scenario s;
+  s.source = path;
+  ApplyFile(&s, path, 0);
   for (const std::string& o : overrides) {
     const size_t eq = o.find('=');
     const std::string where = "--set " + o;
@@ -247,7 +262,9 @@ std::string ToYaml(const Scenario& s) {
   out << YAML::Key << "clock" << YAML::Value << s.clock;
   out << YAML::Key << "realtime_rate" << YAML::Value << s.realtime_rate;
   out << YAML::Key << "plan_every" << YAML::Value << s.plan_every;
+  out << YAML::Key << "publish_every" << YAML::Value << s.publish_every;
   out << YAML::Key << "iterations" << YAML::Value << s.iterations;
+  out << YAML::Key << "latency_compensation" << YAML::Value << s.latency_compensation;
   out << YAML::Key << "threads" << YAML::Value << s.threads;
   out << YAML::Key << "seed" << YAML::Value << s.seed;
   out << YAML::Key << "reset_noise" << YAML::Value << s.reset_noise;

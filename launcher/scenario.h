@@ -2,6 +2,7 @@
 // Scenario files: what one `hbmpc run` runs. YAML, every key optional except `task`; unknown keys,
 // wrong types and out-of-range values are errors naming the file, the key and what is allowed.
 //
+//   base: walk.yaml            # start from another scenario file (relative path); keys here win
 //   task: walk                 # stand | walk | push
 //   scene: walk                # a scene name or MJCF path (default: the task's scene)
 //   protocol: humanoidbench    # humanoidbench | paper | extended
@@ -15,7 +16,11 @@
 //   clock: lockstep            # lockstep | realtime
 //   realtime_rate: 1.0         # realtime: sim seconds per wall second (e.g. 0.25 on a slow machine)
 //   plan_every: 10             # physics steps between plans (lockstep)
+//   publish_every: 0           # physics steps between states; divides the reward cadence
+//                              # (0: the reward cadence in lockstep, every step in realtime, so
+//                              # that a realtime planner always starts from a fresh state)
 //   iterations: 1              # planner iterations per plan (lockstep)
+//   latency_compensation: on   # realtime: plan from the state rolled forward by the delay | off
 //   threads: 0                 # planner threads (0: all hardware threads)
 //   seed: 0
 //   reset_noise: 0.01
@@ -52,7 +57,9 @@ struct Scenario {
   std::string clock = "lockstep";
   double realtime_rate = 1.0;
   int plan_every = 10;
+  int publish_every = 0;
   int iterations = 1;
+  std::string latency_compensation = "on";
   int threads = 0;
   int64_t seed = 0;
   double reset_noise = 0.01;

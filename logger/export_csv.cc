@@ -83,6 +83,7 @@ void Fill(Row* r, const hbmpc_msgs::planner_status_t& m) {
   r->Set("regularization", m.regularization);
   r->Set("step_size", m.step_size);
   r->Set("diverged_rollouts", int64_t{m.diverged_rollouts});
+  r->Set("state_prediction_ms", m.state_prediction_ms);
   for (int i = 0; i < m.num_goals; ++i) r->Set(m.goal_names[i], m.goal_values[i]);
 }
 

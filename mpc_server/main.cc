@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
   app.add_option("--cost", config.cost, "cost variant until an episode command names one")
       ->capture_default_str();
   app.add_option("--setting", setting_args, "planner setting name=value (repeatable)");
+  bool no_latency_compensation = false;
+  app.add_flag("--no-latency-compensation", no_latency_compensation,
+               "realtime: plan from the received state, not from it rolled forward by the delay");
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("mpc_server");
@@ -48,6 +51,7 @@ int main(int argc, char** argv) {
 
   try {
     config.mode = planners::ParseMode(mode);
+    config.compensate_latency = !no_latency_compensation;
     std::map<std::string, double> settings;
     for (const std::string& arg : setting_args) {
       const size_t eq = arg.find('=');

@@ -47,6 +47,7 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
         {"derivative_skip", [](S* s, double v) { s->derivative_skip = AsInt("derivative_skip", v); }},
         {"num_step_sizes", [](S* s, double v) { s->num_step_sizes = AsInt("num_step_sizes", v); }},
         {"min_step_size", [](S* s, double v) { s->min_step_size = v; }},
+        {"max_step_size", [](S* s, double v) { s->max_step_size = v; }},
         {"regularization_initial", [](S* s, double v) { s->regularization_initial = v; }},
         {"regularization_factor", [](S* s, double v) { s->regularization_factor = v; }},
         {"regularization_min", [](S* s, double v) { s->regularization_min = v; }},

@@ -42,6 +42,7 @@ MpcServer::MpcServer(MpcServerConfig config, bus::Channels channels, bus::Bus* b
       heartbeat_(bus, channels_.heartbeat, "mpc_server", config_.heartbeat_period_s,
                  fingerprint_) {
   if (config_.iterations < 1) throw std::invalid_argument("iterations must be >= 1");
+  if (config_.mode == Mode::kRealtime && config_.compensate_latency) compensator_.emplace(model);
   UseCost(config_.task, config_.cost);
   bus_->Subscribe<hbmpc_msgs::robot_state_t>(
       channels_.state, "state", [this](const auto& msg) { OnState(msg); }, 1000);
@@ -66,6 +67,7 @@ void MpcServer::OnState(const hbmpc_msgs::robot_state_t& msg) {
     episode_id_ = msg.episode_id;
     planner_->Reset();
     last_planned_seq_ = -1;
+    if (compensator_) compensator_->Reset();
     bus_->counters().Increment("episode_joined");
   }
   if (config_.mode == Mode::kLockstep && !msg.awaiting_plan) return;
@@ -99,6 +101,7 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
       next_walk_goal_.reset();
       last_planned_seq_ = -1;
       planner_->Reset();
+      if (compensator_) compensator_->Reset();
     }
     // The Push target is not taken from commands: each plan uses the marker position of the state
     // it answers, so lockstep runs do not depend on when a command arrived.
@@ -135,6 +138,7 @@ void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int itera
   if (next_walk_goal_ && state.time > next_walk_goal_->time) ApplyWalkGoal();
   if (task_ == "push" && state.nmocap > 0) cost_->SetTarget(state.mocap_pos[0].data());
   FromStateMessage(state, &planner_state_);
+  const int predicted_steps = compensator_ ? compensator_->Predict(&planner_state_) : 0;
   planner_->SetState(planner_state_);
   IterationStats sum;
   for (int i = 0; i < iterations; ++i) {
@@ -147,6 +151,7 @@ void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int itera
     sum.diverged_rollouts += s.diverged_rollouts;
   }
   last_planned_seq_ = state.seq;
+  last_planned_time_ = state.time;
   plan::Plan plan;
   planner_->GetPlan(&plan);
   if (plan.NumKnots() == 0) {
@@ -161,6 +166,7 @@ void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int itera
   msg.episode_id = state.episode_id;
   msg.planner = planner_->name();
   bus_->Publish(channels_.plan, &msg);
+  if (compensator_) compensator_->SetAppliedPlan(plan);
 
   const IterationStats& last = planner_->stats();
   hbmpc_msgs::planner_status_t status{};
@@ -178,6 +184,7 @@ void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int itera
   status.regularization = last.regularization;
   status.step_size = last.step_size;
   status.diverged_rollouts = sum.diverged_rollouts;
+  status.state_prediction_ms = 1e3 * predicted_steps * model_->opt.timestep;
   for (const auto& [name, value] : cost_->GoalValues()) {
     status.goal_names.push_back(name);
     status.goal_values.push_back(value);
@@ -201,7 +208,12 @@ int MpcServer::Run() {
       const hbmpc_msgs::robot_state_t state = *pending_;
       pending_.reset();
       PlanAndPublish(state, config_.mode == Mode::kLockstep ? config_.iterations : 1);
-      if (config_.mode == Mode::kRealtime) pending_ = state;  // keep refining until a newer one
+      if (config_.mode == Mode::kRealtime) {
+        // How far the sim moved on while this plan was made: the freshest state now.
+        bus_->HandlePending();
+        if (compensator_ && pending_) compensator_->ObserveDelay(state.time, pending_->time);
+        if (!pending_) pending_ = state;  // keep refining until a newer one
+      }
     }
     Beat();
   }

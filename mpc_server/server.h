@@ -23,6 +23,7 @@
 #include "bus/heartbeat.h"
 #include "hbmpc_msgs/episode_command_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
+#include "mpc_server/latency_compensator.h"
 #include "mpc_server/planner.h"
 #include "mpc_server/thread_pool.h"
 #include "tasks/cost.h"
@@ -40,6 +41,9 @@ struct MpcServerConfig {
   std::string task = "stand";
   std::string cost = "shaped";
   double heartbeat_period_s = 0.5;
+  // Realtime: plan from the received state rolled forward by the measured planning delay (see
+  // latency_compensator.h). Ignored in lockstep.
+  bool compensate_latency = true;
 };
 
 // Builds the cost for (task, cost variant) on the planner's model; throws std::invalid_argument
@@ -88,6 +92,8 @@ class MpcServer {
   std::optional<WalkGoal> next_walk_goal_;
   int64_t last_planned_seq_ = -1;
   PlannerState planner_state_;
+  std::optional<LatencyCompensator> compensator_;  // realtime with compensate_latency
+  double last_planned_time_ = 0;                   // sim time of the state last planned from
 };
 
 }  // namespace hbmpc::planners

@@ -43,6 +43,10 @@ int main(int argc, char** argv) {
   app.add_option("--realtime-rate", config.realtime_rate, "realtime: sim seconds per wall second")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--stale-plan-age", config.stale_plan_age_s,
+                 "a step under a plan older than this (sim s) counts as a stale-plan step")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--heartbeat-period", config.heartbeat_period_s, "seconds between heartbeats")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

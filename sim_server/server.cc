@@ -177,6 +177,10 @@ void SimServer::StepOnce() {
   ++summary_.physics_steps;
   if (sim_->control_source() == ControlSource::kPlan) {
     ++summary_.plan_steps;
+    const double age = sim_->applied_plan_age();
+    summary_.plan_age_sum_s += age;
+    summary_.plan_age_max_s = std::max(summary_.plan_age_max_s, age);
+    if (age > config_.stale_plan_age_s + 1e-9) ++summary_.stale_plan_steps;
     if (sim_->applied_plan_seq() != last_applied_plan_) {
       last_applied_plan_ = sim_->applied_plan_seq();
       const auto& [seq, at] =

@@ -39,6 +39,9 @@ struct ServerConfig {
   bool wait_for_episode_status = false;
   std::optional<ResetRequest> autostart;  // reset and start without an episode command
   double max_sim_seconds = 0;             // exit after this much sim time (0: run until stopped)
+  // A step under a plan answering a state older than this (sim s) counts as a stale-plan step:
+  // one planning step of the planners' default 0.015 s timestep.
+  double stale_plan_age_s = 0.015;
 };
 
 // What the run did, printed as JSON when sim_server exits.
@@ -52,6 +55,9 @@ struct ServerSummary {
   int64_t plan_steps = 0;
   int64_t fallback_steps = 0;
   std::vector<double> plan_latencies_ms;  // state published → first step under the answering plan
+  int64_t stale_plan_steps = 0;           // plan steps whose plan is older than stale_plan_age_s
+  double plan_age_sum_s = 0;              // over plan_steps: sim time since the answered state
+  double plan_age_max_s = 0;
   bool diverged = false;
   std::string divergence_reason;
 };

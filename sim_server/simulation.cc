@@ -97,6 +97,8 @@ PlanDecision Simulation::OfferPlan(const hbmpc_msgs::plan_t& msg) {
   has_plan_ = true;
   plan_seq_ = msg.seq;
   plan_answers_seq_ = msg.answers_state_seq;
+  // From the answered state, not the first knot: a realtime planner may start its plan later.
+  plan_state_time_ = static_cast<double>(msg.utime) * 1e-6;
   decision.accepted = true;
   return decision;
 }
@@ -109,6 +111,7 @@ bool Simulation::Step() {
   } else if (evaluator_.Evaluate(plan_, d->time, d->qpos, d->qvel, d->act, d->ctrl)) {
     control_source_ = ControlSource::kPlan;
     applied_plan_seq_ = plan_seq_;
+    applied_plan_age_ = d->time - plan_state_time_;
   } else {
     control_source_ = ControlSource::kHoldPlanExpired;
   }

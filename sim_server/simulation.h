@@ -67,6 +67,8 @@ class Simulation {
   ControlSource control_source() const { return control_source_; }
   int64_t applied_plan_seq() const { return applied_plan_seq_; }
   int64_t plan_answers_state_seq() const { return plan_answers_seq_; }
+  // Sim time (s) between the state the applied plan answers and the last step taken under it.
+  double applied_plan_age() const { return applied_plan_age_; }
   bool has_plan() const { return has_plan_; }
   bool diverged() const { return diverged_; }
   const std::string& divergence_reason() const { return divergence_reason_; }
@@ -82,6 +84,8 @@ class Simulation {
   plan::Plan plan_;
   bool has_plan_ = false;
   int64_t applied_plan_seq_ = -1;
+  double applied_plan_age_ = 0;
+  double plan_state_time_ = 0;  // sim time of the state the plan answers
   int64_t plan_seq_ = -1;
   int64_t plan_answers_seq_ = -1;
   int64_t episode_id_ = 0;

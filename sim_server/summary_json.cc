@@ -30,6 +30,14 @@ nlohmann::json SummaryToJson(const ServerSummary& s) {
       {"plans_applied", s.plan_latencies_ms.size()},
       {"plan_latency_ms_median", Percentile(s.plan_latencies_ms, 50)},
       {"plan_latency_ms_p95", Percentile(s.plan_latencies_ms, 95)},
+      {"plan_latency_ms_p99", Percentile(s.plan_latencies_ms, 99)},
+      {"stale_plan_steps", s.stale_plan_steps},
+      {"stale_plan_fraction", s.plan_steps > 0 ? static_cast<double>(s.stale_plan_steps) /
+                                                     static_cast<double>(s.plan_steps)
+                                               : 0.0},
+      {"plan_age_ms_mean",
+       s.plan_steps > 0 ? 1e3 * s.plan_age_sum_s / static_cast<double>(s.plan_steps) : 0.0},
+      {"plan_age_ms_max", 1e3 * s.plan_age_max_s},
       {"diverged", s.diverged},
       {"divergence_reason", s.divergence_reason},
   };

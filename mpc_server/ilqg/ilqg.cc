@@ -71,7 +71,8 @@ Ilqg::Ilqg(const mjModel* model, IlqgSettings settings) : settings_(settings) {
 
   const int n = settings_.num_step_sizes;
   for (int i = 0; i < n; ++i) {
-    step_sizes_.push_back(n == 1 ? 1.0 : std::pow(settings_.min_step_size, double(i) / (n - 1)));
+    const double max = settings_.max_step_size, min = settings_.min_step_size;
+    step_sizes_.push_back(n == 1 ? max : max * std::pow(min / max, double(i) / (n - 1)));
   }
   candidates_.resize(n);
   for (plan::Plan& candidate : candidates_) ReservePlan(model_, steps_, &candidate);

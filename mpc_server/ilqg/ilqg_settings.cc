@@ -26,7 +26,9 @@ void ValidateSettings(const IlqgSettings& s) {
           "finite_difference_eps must be finite and > 0");
   Require(s.derivative_skip >= 0, "derivative_skip must be >= 0");
   Require(s.num_step_sizes >= 1, "num_step_sizes must be >= 1");
-  Require(s.min_step_size > 0 && s.min_step_size <= 1, "min_step_size must be in (0, 1]");
+  Require(s.max_step_size > 0 && s.max_step_size <= 1, "max_step_size must be in (0, 1]");
+  Require(s.min_step_size > 0 && s.min_step_size <= s.max_step_size,
+          "min_step_size must be in (0, max_step_size]");
   Require(s.regularization_min > 0 && s.regularization_min <= s.regularization_max &&
               std::isfinite(s.regularization_max),
           "regularization bounds must satisfy 0 < min <= max < inf");

@@ -12,8 +12,10 @@ struct IlqgSettings {
   // Evaluate the dynamics derivatives at every (derivative_skip + 1)-th knot (and the last) and
   // interpolate A, B and the sensor Jacobians linearly in between.
   int derivative_skip = 0;
-  // Line search: step sizes log-spaced from 1 down to min_step_size, plus the nominal (α = 0).
+  // Line search: step sizes log-spaced from max_step_size down to min_step_size, plus the nominal
+  // (α = 0). A narrower range with fewer sizes trades rollouts for speed (realtime scenarios).
   int num_step_sizes = 10;
+  double max_step_size = 1.0;
   double min_step_size = 1e-3;
   // Control regularisation Q_uu + μI.
   double regularization_initial = 1.0;

@@ -72,6 +72,42 @@ TEST(IlqgSettingsTest, StepsFollowTheHorizon) {
   EXPECT_THROW(ValidateSettings(settings), std::invalid_argument);
 }
 
+TEST(IlqgSettingsTest, StepSizeRangeIsValidated) {
+  IlqgSettings settings;
+  settings.max_step_size = 1.5;
+  EXPECT_THROW(ValidateSettings(settings), std::invalid_argument);
+  settings = {};
+  settings.max_step_size = 0.1;
+  settings.min_step_size = 0.2;
+  EXPECT_THROW(ValidateSettings(settings), std::invalid_argument);
+  settings.min_step_size = 0.1;
+  EXPECT_NO_THROW(ValidateSettings(settings));
+}
+
+TEST(IlqgTest, LineSearchTriesOnlyTheConfiguredStepSizes) {
+  const auto model = testing::SlidingMassModel(1.0);
+  testing::SlidingMassCost cost(kGoalX, kGoalY);
+  IlqgSettings settings = TestSettings();
+  settings.num_step_sizes = 3;
+  settings.max_step_size = 0.5;
+  settings.min_step_size = 0.05;  // 0.5, 0.158, 0.05
+  Ilqg planner(model.get(), settings);
+  planner.SetCost(&cost);
+  planner.SetState(RestAt(0, 0, 0.25));
+  planners::ThreadPool pool(2);
+  int improved = 0;
+  for (int i = 0; i < 10; ++i) {
+    planner.Iterate(&pool);
+    const double alpha = planner.stats().step_size;
+    if (planner.stats().improved) ++improved;
+    const bool allowed = alpha == 0 || std::abs(alpha - 0.5) < 1e-12 ||
+                         std::abs(alpha - 0.5 * std::sqrt(0.1)) < 1e-12 ||
+                         std::abs(alpha - 0.05) < 1e-12;
+    EXPECT_TRUE(allowed) << "iteration " << i << " accepted step " << alpha;
+  }
+  EXPECT_GT(improved, 5);
+}
+
 TEST(IlqgTest, PlanningModelUsesThePlanningTimestep) {
   const auto model = testing::SlidingMassModel(1.0);
   Ilqg planner(model.get(), TestSettings());

@@ -154,6 +154,31 @@ TEST(Scenario, RealtimeRateSlowsTheClockWithinItsRange) {
   EXPECT_NE(zero.find("[0.001, 100]"), std::string::npos) << zero;
 }
 
+TEST(Scenario, BaseFileFirstThenTheFilesOwnKeysWithMapsMerged) {
+  const std::string base = Write(
+      "task: walk\nseed: 4\nplanner_settings: {horizon: 0.5, derivative_skip: 1}\n"
+      "cost_parameters: {weight.walk: 40}\n");
+  const std::string name = std::filesystem::path(base).filename().string();
+  const Scenario s = LoadScenario(
+      Write("base: " + name + "\nclock: realtime\nplanner_settings: {derivative_skip: 3}\n"),
+      {"seed=7"});
+  EXPECT_EQ(s.task, "walk");
+  EXPECT_EQ(s.clock, "realtime");
+  EXPECT_EQ(s.seed, 7);
+  EXPECT_EQ(s.planner_settings, (std::map<std::string, double>{{"derivative_skip", 3},
+                                                               {"horizon", 0.5}}));
+  EXPECT_EQ(s.cost_parameters.at("weight.walk"), 40);
+
+  const std::string missing = ErrorOf("base: no_such_file.yaml\ntask: stand\n");
+  EXPECT_NE(missing.find("no_such_file.yaml: no such scenario file"), std::string::npos) << missing;
+  const std::string looped = Write("task: stand\n");
+  std::ofstream(looped) << "base: " << std::filesystem::path(looped).filename().string() << "\n";
+  const std::string cycle = ErrorOf(std::string("base: ") +
+                                    std::filesystem::path(looped).filename().string() + "\n");
+  EXPECT_NE(cycle.find("key 'base'"), std::string::npos) << cycle;
+  EXPECT_NE(cycle.find("a cycle?"), std::string::npos) << cycle;
+}
+
 TEST(Scenario, ShippedScenariosLoad) {
   for (const auto& entry : std::filesystem::directory_iterator(HBMPC_SCENARIOS_DIR)) {
     if (entry.path().extension() != ".yaml") continue;

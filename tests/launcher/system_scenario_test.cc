@@ -301,6 +301,44 @@ TEST(SystemScenario, ARealtimeWalkWithIlqgKeepsTheSlowedClockItReports) {
   EXPECT_NEAR(reported / measured, 1.0, 0.10);
   EXPECT_NEAR(reported, 0.25, 0.025);
   EXPECT_GT(summary["planner_iterations"].get<int64_t>(), 10);
+
+  // Realtime publishes a state at every physics step, and the planner plans from it rolled
+  // forward by the delay it measured: at rate 0.25 a ~30 ms iteration is ~7.5 ms of sim time.
+  const logger::DecodedLog log = Log(dir);
+  int64_t previous_step = -1, state_pairs = 0, consecutive = 0;
+  std::vector<double> predictions;
+  for (const auto& e : log.events) {
+    if (const auto* st = std::get_if<robot_state_t>(&e.message)) {
+      if (st->episode_id < 1) continue;
+      if (previous_step >= 0) {
+        ++state_pairs;
+        if (st->physics_step == previous_step + 1) ++consecutive;
+      }
+      previous_step = st->physics_step;
+    } else if (const auto* ps = std::get_if<hbmpc_msgs::planner_status_t>(&e.message)) {
+      predictions.push_back(ps->state_prediction_ms);
+    }
+  }
+  ASSERT_GT(state_pairs, 500);
+  EXPECT_GT(static_cast<double>(consecutive) / static_cast<double>(state_pairs), 0.99);
+  ASSERT_GT(predictions.size(), 10u);
+  std::sort(predictions.begin(), predictions.end());
+  const double median_prediction = predictions[predictions.size() / 2];
+  std::printf("latency compensation: median %.1f ms of sim time, max %.1f\n", median_prediction,
+              predictions.back());
+  EXPECT_GE(median_prediction, 2.0);  // at least one physics step
+  EXPECT_LE(predictions.back(), 100.0);
+  // The sim's own account of the plans it applied.
+  std::ifstream sim_file(dir / "out/sim_summary.json");
+  const nlohmann::json sim = nlohmann::json::parse(sim_file);
+  EXPECT_GT(sim["plans_applied"].get<int64_t>(), 10);
+  const double stale = sim["stale_plan_fraction"].get<double>();
+  EXPECT_GE(stale, 0.0);
+  EXPECT_LE(stale, 1.0);
+  EXPECT_GT(sim["plan_latency_ms_p95"].get<double>(), 0.0);
+  EXPECT_GE(sim["plan_latency_ms_p95"].get<double>(), sim["plan_latency_ms_median"].get<double>());
+  // Plans answer states from before the step that uses them: no negative ages.
+  EXPECT_GE(sim["plan_age_ms_mean"].get<double>(), 0.0);
   RemoveUnlessFailed(dir);
 }
 

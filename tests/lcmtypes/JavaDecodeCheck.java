@@ -160,6 +160,7 @@ public final class JavaDecodeCheck {
     m.regularization = 1e-6;
     m.step_size = 0.5;
     m.diverged_rollouts = 1;
+    m.state_prediction_ms = 32.0;
     m.num_goals = 2;
     m.goal_names = new String[] {"goal.speed", "goal.direction"};
     m.goal_values = new double[] {0.6, 30.0};

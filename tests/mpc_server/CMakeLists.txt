@@ -1,3 +1,6 @@
 hbmpc_scenario_test(mpc_scenario_test SOURCES mpc_scenario_test.cc
                     LIBS hbmpc_bus hbmpc_sim hbmpc_scenario_support TIMEOUT 300)
 add_dependencies(mpc_scenario_test mpc_server)
+
+hbmpc_unit_test(latency_compensator_test SOURCES latency_compensator_test.cc
+                LIBS hbmpc_mpc_server hbmpc_sim)

@@ -1,0 +1,60 @@
+#pragma once
+// Realtime planning bridges its own latency. While the planner iterates on a state the robot keeps
+// moving under the plan it already has, so a plan computed from the received state starts that
+// latency in the past and its first knots are never applied. The compensator measures the delay
+// (sim time from the planned-from state to the freshest state when the plan went out), rolls the
+// received state forward by it under the plan last published — what the sim applies meanwhile —
+// on the sim's own model, and the planner plans from that prediction. The plan still answers the
+// received state (answers_state_seq): the sim's latency and staleness figures stay honest.
+//
+// Realtime only: a lockstep sim waits for the plan, so there is no delay to bridge.
+
+#include <mujoco/mujoco.h>
+
+#include "model/model.h"
+#include "mpc_server/planner.h"
+#include "plan/evaluator.h"
+#include "plan/plan.h"
+
+namespace hbmpc::planners {
+
+struct LatencyCompensatorSettings {
+  double smoothing = 0.3;    // weight of each new delay in the running estimate
+  double max_delay_s = 0.1;  // never predict further than this (sim s): a stall is not latency
+};
+
+class LatencyCompensator {
+ public:
+  // `model` is the scene as the sim runs it (its physics timestep); it must outlive this.
+  explicit LatencyCompensator(const mjModel* model, LatencyCompensatorSettings settings = {});
+
+  // A new episode: forgets the delay estimate and the plan.
+  void Reset();
+
+  // A plan went out for a state at `planned_time`; `freshest_time` is the newest state received
+  // once it was published (sim s). Non-positive or implausible delays are ignored.
+  void ObserveDelay(double planned_time, double freshest_time);
+
+  // The plan just published, in sim time (what the sim will apply until the next one).
+  void SetAppliedPlan(const plan::Plan& plan) { applied_ = plan; }
+
+  // Whole physics steps the next prediction will cover.
+  int PredictedSteps() const;
+  double delay_estimate() const { return delay_s_; }
+
+  // Rolls `state` forward by PredictedSteps() under the applied plan, in place (time included).
+  // Leaves it unchanged without a plan, with no delay measured yet, or when the plan runs out.
+  // Returns the steps taken.
+  int Predict(PlannerState* state);
+
+ private:
+  const mjModel* model_;
+  LatencyCompensatorSettings settings_;
+  model::DataPtr data_;
+  plan::PlanEvaluator evaluator_;
+  plan::Plan applied_;
+  double delay_s_ = 0;
+  bool measured_ = false;
+};
+
+}  // namespace hbmpc::planners
