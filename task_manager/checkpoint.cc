@@ -19,7 +19,7 @@ namespace {
 using nlohmann::json;
 namespace hb = tasks::humanoidbench;
 
-constexpr int kFormat = 1;
+constexpr int kFormat = 2;
 
 json Num(double v) {
   if (std::isnan(v)) return "nan";
@@ -27,9 +27,9 @@ json Num(double v) {
   return v;
 }
 
-json Nums(const std::vector<double>& v) {
+json Nums(const std::vector<double>& v, size_t from = 0) {
   json out = json::array();
-  for (double x : v) out.push_back(Num(x));
+  for (size_t i = from; i < v.size(); ++i) out.push_back(Num(v[i]));
   return out;
 }
 
@@ -92,7 +92,7 @@ class Reader {
   std::string path_;
 };
 
-json ProgressToJson(const EpisodeProgress& p) {
+json ProgressToJson(const EpisodeProgress& p, size_t rewards_from) {
   return {
       {"env_step", p.env_step},
       {"missed", p.missed},
@@ -105,7 +105,7 @@ json ProgressToJson(const EpisodeProgress& p) {
       {"targets_reached", p.targets_reached},
       {"last_reward", Num(p.last.reward)},
       {"last_factors", Nums({p.last.factors.begin(), p.last.factors.end()})},
-      {"rewards", Nums(p.rewards)},
+      {"rewards", Nums(p.rewards, rewards_from)},
       {"ended_by", static_cast<int>(p.ended_by)},
       {"reason", p.reason},
   };
@@ -138,9 +138,9 @@ EpisodeProgress ProgressFromJson(const Reader& r) {
   return p;
 }
 
-json ReportToJson(const TaskManagerReport& r) {
+json ReportToJson(const TaskManagerReport& r, size_t planner_ms_from) {
   return {
-      {"planner_ms", Nums(r.planner_ms)},
+      {"planner_ms", Nums(r.planner_ms, planner_ms_from)},
       {"planner_iterations", r.planner_iterations},
       {"planner_seconds", Num(r.planner_seconds)},
       {"planner", r.planner},
@@ -181,9 +181,11 @@ Checkpoint CheckpointOf(const TaskManagerConfig& config) {
   return c;
 }
 
-json CheckpointToJson(const Checkpoint& c) {
+json CheckpointToJson(const Checkpoint& c, size_t rewards_from, size_t planner_ms_from) {
   return {
       {"format", kFormat},
+      {"rewards_from", rewards_from},
+      {"planner_ms_from", planner_ms_from},
       {"episode_id", c.episode_id},
       {"task", c.task},
       {"protocol", c.protocol},
@@ -193,8 +195,8 @@ json CheckpointToJson(const Checkpoint& c) {
       {"num_rewards", c.num_rewards},
       {"walk_speed", Num(c.walk_speed)},
       {"walk_schedule", c.walk_schedule},
-      {"episode", ProgressToJson(c.episode)},
-      {"report", ReportToJson(c.report)},
+      {"episode", ProgressToJson(c.episode, rewards_from)},
+      {"report", ReportToJson(c.report, planner_ms_from)},
       {"last_state_seq", c.last_state_seq},
       {"first_state_time", Num(c.first_state_time)},
       {"last_state_time", Num(c.last_state_time)},
@@ -227,22 +229,37 @@ Checkpoint CheckpointFromJson(const json& j) {
   return c;
 }
 
+void CheckpointWriter::Append(const json& line) {
+  out_ << line.dump() << '\n';
+  out_.flush();
+  if (!out_) {
+    throw std::runtime_error("cannot write the checkpoint " + path_ + ": " + std::strerror(errno) +
+                             " (give --checkpoint a path in a writable folder)");
+  }
+}
+
+void CheckpointWriter::Rewrite(const Checkpoint& c) {
+  if (out_.is_open()) out_.close();
+  out_.clear();
+  out_.open(path_, std::ios::trunc);
+  Append(CheckpointToJson(c));
+  rewards_ = c.episode.rewards.size();
+  planner_ms_ = c.report.planner_ms.size();
+}
+
+void CheckpointWriter::Write(const Checkpoint& c) {
+  // Arrays that did not grow from what the file holds (a new episode) need the file rewritten.
+  if (!out_.is_open() || c.episode.rewards.size() < rewards_ ||
+      c.report.planner_ms.size() < planner_ms_) {
+    return Rewrite(c);
+  }
+  Append(CheckpointToJson(c, rewards_, planner_ms_));
+  rewards_ = c.episode.rewards.size();
+  planner_ms_ = c.report.planner_ms.size();
+}
+
 void WriteCheckpoint(const std::string& path, const Checkpoint& c) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << CheckpointToJson(c).dump() << "\n";
-    out.close();
-    if (!out) {
-      throw std::runtime_error("cannot write the checkpoint " + tmp + ": " + std::strerror(errno) +
-                               " (give --checkpoint a path in a writable folder)");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(tmp, path, error);
-  if (error) {
-    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + error.message());
-  }
+  CheckpointWriter(path).Rewrite(c);
 }
 
 std::optional<Checkpoint> ReadCheckpoint(const std::string& path) {
@@ -250,11 +267,46 @@ std::optional<Checkpoint> ReadCheckpoint(const std::string& path) {
   const std::string fix = " (remove it to start the episode afresh)";
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read the checkpoint " + path + fix);
-  try {
-    return CheckpointFromJson(json::parse(in));
-  } catch (const std::exception& e) {
-    throw std::runtime_error("checkpoint " + path + ": " + e.what() + fix);
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  // getline also returns a last line without its newline: a write cut short, unless it is all
+  // there is (a file written by other means).
+  in.clear();
+  in.seekg(-1, std::ios::end);
+  const bool torn = !lines.empty() && in.get() != '\n';
+  if (torn && lines.size() > 1) lines.pop_back();
+  if (lines.empty()) throw std::runtime_error("checkpoint " + path + " is empty" + fix);
+
+  Checkpoint joined;
+  std::vector<double> rewards, planner_ms;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const std::string where = "checkpoint " + path + " line " + std::to_string(i + 1) + ": ";
+    try {
+      const json j = json::parse(lines[i]);
+      const Reader r(j, "");
+      const auto check_from = [&](const char* key, size_t have) {
+        const int64_t from = r.Int(key);
+        if (from != static_cast<int64_t>(have)) {
+          r.Fail(key, "is " + std::to_string(from) + ", but the lines before hold " +
+                          std::to_string(have) + " entries");
+        }
+      };
+      if (r.Int("format") == kFormat) {
+        check_from("rewards_from", rewards.size());
+        check_from("planner_ms_from", planner_ms.size());
+      }
+      joined = CheckpointFromJson(j);
+      rewards.insert(rewards.end(), joined.episode.rewards.begin(), joined.episode.rewards.end());
+      planner_ms.insert(planner_ms.end(), joined.report.planner_ms.begin(),
+                        joined.report.planner_ms.end());
+    } catch (const std::exception& e) {
+      throw std::runtime_error(where + e.what() + fix);
+    }
   }
+  joined.episode.rewards = std::move(rewards);
+  joined.report.planner_ms = std::move(planner_ms);
+  return joined;
 }
 
 void CheckSameEpisode(const Checkpoint& saved, const TaskManagerConfig& config,

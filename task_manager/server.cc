@@ -48,8 +48,11 @@ TaskManager::TaskManager(TaskManagerConfig config, bus::Channels channels, bus::
   LoadCheckpoint();
 }
 
+TaskManager::~TaskManager() = default;
+
 void TaskManager::LoadCheckpoint() {
   if (config_.checkpoint_path.empty()) return;
+  checkpoint_ = std::make_unique<CheckpointWriter>(config_.checkpoint_path);
   const std::optional<Checkpoint> saved = ReadCheckpoint(config_.checkpoint_path);
   if (!saved) return;
   if (saved->episode_id != config_.episode_id) {
@@ -70,6 +73,7 @@ void TaskManager::LoadCheckpoint() {
   last_state_time_ = saved->last_state_time;
   resumed_wall_seconds_ = saved->wall_seconds;
   resumed_ = true;
+  checkpoint_->Rewrite(*saved);  // continue the file from what was read (without a torn line)
   spdlog::info(
       "resuming episode {} from checkpoint {}: protocol step {}, score {:.3f}, last state {}",
       config_.episode_id, config_.checkpoint_path, episode_.env_step(), episode_.score(),
@@ -85,7 +89,7 @@ void TaskManager::SaveCheckpoint() {
   c.first_state_time = first_state_time_;
   c.last_state_time = last_state_time_;
   c.wall_seconds = started_ ? bus::MonotonicSeconds() - started_wall_s_ : 0;
-  WriteCheckpoint(config_.checkpoint_path, c);
+  checkpoint_->Write(c);
 }
 
 bool TaskManager::IsPlanner(const std::string& process) const {

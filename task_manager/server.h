@@ -40,6 +40,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,8 @@
 #include "task_manager/episode.h"
 
 namespace hbmpc::task_manager {
+
+class CheckpointWriter;  // checkpoint.h
 
 struct TaskManagerConfig {
   EpisodeConfig episode;
@@ -90,6 +93,7 @@ struct TaskManagerReport {
 class TaskManager {
  public:
   TaskManager(TaskManagerConfig config, bus::Channels channels, bus::Bus* bus, const mjModel* m);
+  ~TaskManager();
 
   // Runs one episode. Returns the process exit code: 0 when the episode ran (a fall is a result),
   // 1 when it could not be carried out or was aborted.
@@ -136,6 +140,7 @@ class TaskManager {
   int64_t last_state_seq_ = -1;
   double first_state_time_ = -1, last_state_time_ = -1;
   double started_wall_s_ = 0;
+  std::unique_ptr<CheckpointWriter> checkpoint_;  // with checkpoint_path
 };
 
 }  // namespace hbmpc::task_manager

@@ -17,6 +17,11 @@ PushCost::PushCost(const mjModel* m, CostVariant variant)
   }
   for (int i = 0; i < 3; ++i) target_[i] = m->key_mpos[3 * (home_key() * m->nmocap + mocap) + i];
   head_height_ = DeclareGoal("goal.head_height", humanoidbench::kStandHeight);
+  // 0: the table's hand terms (hands at the box centre). d > 0: at the box centre moved d metres
+  // away from the target in the horizontal plane, i.e. behind the box as seen from the target,
+  // so that a target nearer to the robot than the box is pulled and one to the side pushed from
+  // the other side (docs/research/push.md, idea 4).
+  hand_offset_ = DeclareGoal("goal.hand_offset", 0.0);
   DeclareTerms({
       {"hb", 1, {NormType::kSmoothAbs, 0.01}, 0.0},
       {"height", 1, {NormType::kSmoothAbs, 0.1}, 5.0},
@@ -70,8 +75,17 @@ void PushCost::Residual(const mjModel* /*m*/, const ResidualInputs& in, double* 
   r += 2;
   r = AppendControl(in, r);
   for (int i = 0; i < 3; ++i) *r++ = (s.box_pos[i] - target_[i]) * standing;
-  for (int i = 0; i < 3; ++i) *r++ = s.left_hand_pos[i] - s.box_pos[i];
-  for (int i = 0; i < 3; ++i) *r++ = s.right_hand_pos[i] - s.box_pos[i];
+  double aim[3] = {s.box_pos[0], s.box_pos[1], s.box_pos[2]};
+  if (const double offset = goal(hand_offset_); offset != 0) {
+    // Smoothly normalised (ε = 2 cm), so that the aim stays differentiable at the target, where
+    // the offset fades out.
+    const double dx = target_[0] - s.box_pos[0], dy = target_[1] - s.box_pos[1];
+    const double scale = offset / std::sqrt(dx * dx + dy * dy + kHandOffsetEpsilon2);
+    aim[0] -= scale * dx;
+    aim[1] -= scale * dy;
+  }
+  for (int i = 0; i < 3; ++i) *r++ = s.left_hand_pos[i] - aim[i];
+  for (int i = 0; i < 3; ++i) *r++ = s.right_hand_pos[i] - aim[i];
   assert(r - residual == residual_dim());
   (void)r;
 }

@@ -7,7 +7,8 @@ namespace hbmpc::tasks::costs {
 
 // Terms (mpc-port.md, Push): hb 1, height 1, com_velocity 2, joint_velocity 19, balance 2,
 // upright 8, base_position 7, posture 19, move_feet 2, control 19, goal_distance 3,
-// left_hand_box 3, right_hand_box 3. Goal: "goal.head_height" (1.65 m). The target starts at the
+// left_hand_box 3, right_hand_box 3. Goals: "goal.head_height" (1.65 m) and "goal.hand_offset"
+// (m, 0: the table's hand terms; see Residual). The target starts at the
 // `home` keyframe's position of the mocap body `target` and follows SetTarget.
 class PushCost : public H1TaskCost {
  public:
@@ -20,7 +21,9 @@ class PushCost : public H1TaskCost {
   const double* target() const { return target_; }
 
  private:
+  static constexpr double kHandOffsetEpsilon2 = 0.02 * 0.02;  // m², see Residual
   int head_height_;
+  int hand_offset_;
   double target_[3];
 };
 

@@ -328,6 +328,39 @@ TEST(PushResidual, GoalAndHandDistancesFollowTheTarget) {
               1e-9);
 }
 
+TEST(PushResidual, HandOffsetAimsBehindTheBoxAsSeenFromTheTarget) {
+  H1Scene scene("push");
+  const auto cost = MakeTaskCost(scene.m.get(), "push", "shaped");
+  const double* box = Sensor(scene, "box_pos");
+  const double* left = Sensor(scene, "left_hand_pos");
+  const double* right = Sensor(scene, "right_hand_pos");
+  const int l = TermOffset(*cost, "left_hand_box"), rh = TermOffset(*cost, "right_hand_box");
+  // A target 0.3 m nearer to the robot than the box (and 0.4 m to its left): the hands aim
+  // 0.1 m beyond the box along (box − target), i.e. at its far face, to pull it.
+  const double target[3] = {box[0] - 0.3, box[1] + 0.4, 1.0};
+  cost->SetTarget(target);
+  cost->SetParameter("goal.hand_offset", 0.1);
+  const double scale = 0.1 / std::sqrt(0.3 * 0.3 + 0.4 * 0.4 + 0.02 * 0.02);
+  const double aim[3] = {box[0] + scale * 0.3, box[1] - scale * 0.4, box[2]};
+  std::vector<double> r = ResidualAt(*cost, scene.m.get(), scene.Inputs());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(r[l + i], left[i] - aim[i], 1e-12) << i;
+    EXPECT_NEAR(r[rh + i], right[i] - aim[i], 1e-12) << i;
+  }
+  // 0.1 m from the box centre, almost exactly (the 2 cm smoothing is 0.1 % of 0.5 m).
+  EXPECT_NEAR(std::hypot(aim[0] - box[0], aim[1] - box[1]), 0.1, 1e-4);
+  // At the target the offset fades out instead of flipping direction.
+  const double at_box[3] = {box[0], box[1], box[2]};
+  cost->SetTarget(at_box);
+  r = ResidualAt(*cost, scene.m.get(), scene.Inputs());
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r[l + i], left[i] - box[i], 1e-12) << i;
+  // 0 is the table's term.
+  cost->SetTarget(target);
+  cost->SetParameter("goal.hand_offset", 0.0);
+  r = ResidualAt(*cost, scene.m.get(), scene.Inputs());
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(r[l + i], left[i] - box[i]) << i;
+}
+
 TEST(PushResidual, BasePositionAndRobotOnlyJointVelocity) {
   H1Scene scene("push");
   const auto cost = MakeTaskCost(scene.m.get(), "push", "shaped");

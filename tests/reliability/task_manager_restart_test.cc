@@ -104,9 +104,16 @@ class LockstepStand {
     std::ifstream in(dir_ + "/summary.json");
     return nlohmann::json::parse(in);
   }
+  // The checkpoint's last line: JSON lines, each with the episode's counters as they were then
+  // (task_manager/checkpoint.h).
   nlohmann::json Checkpoint() const {
     std::ifstream in(dir_ + "/checkpoint.json");
-    return nlohmann::json::parse(in);
+    std::string line, last;
+    while (std::getline(in, line)) {
+      if (in.eof()) break;  // a torn last line (no newline)
+      last = line;
+    }
+    return nlohmann::json::parse(last);
   }
   std::string ManagerLog() const {
     return Slurp(dir_ + "/task_manager_" + std::to_string(manager_starts_) + ".log");

@@ -235,6 +235,98 @@ TEST(Checkpoint, AnotherEpisodeUnderTheSameIdIsRefusedNamingTheFields) {
   EXPECT_THROW(CheckSameEpisode(saved, other, "f"), std::invalid_argument);
 }
 
+std::vector<std::string> Lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// A checkpoint after `steps` scored steps (rewards k/10) and as many planner statuses.
+Checkpoint After(const TaskManagerConfig& config, int steps) {
+  Checkpoint c = CheckpointOf(config);
+  for (int k = 0; k < steps; ++k) {
+    c.episode.rewards.push_back(0.1 * k);
+    c.report.planner_ms.push_back(30.0 + k);
+  }
+  c.episode.env_step = steps;
+  c.episode.score = 0.05 * steps * (steps - 1);
+  c.last_state_seq = 10 * steps;
+  return c;
+}
+
+TEST(Checkpoint, EachWriteAppendsOnlyWhatGrewAndReadingJoinsTheLines) {
+  const TaskManagerConfig config = Config(TaskKind::kStand, ProtocolKind::kExtended, 100.0);
+  const std::string path = TempPath("journal.json");
+  CheckpointWriter writer(path);
+  for (int steps = 1; steps <= 2000; ++steps) writer.Write(After(config, steps));
+  const std::vector<std::string> lines = Lines(path);
+  ASSERT_EQ(lines.size(), 2000u);
+  // A write costs one step however long the episode: the last line is about as long as the tenth
+  // (longer numbers only), and a small part of the checkpoint written whole.
+  EXPECT_LT(lines.back().size(), lines[9].size() * 11 / 10);
+  EXPECT_LT(10 * lines.back().size(), CheckpointToJson(After(config, 2000)).dump().size());
+  const nlohmann::json last = nlohmann::json::parse(lines.back());
+  EXPECT_EQ(last["rewards_from"], 1999);
+  EXPECT_EQ(last["episode"]["rewards"].size(), 1u);
+
+  const std::optional<Checkpoint> read = ReadCheckpoint(path);
+  ASSERT_TRUE(read.has_value());
+  const Checkpoint expected = After(config, 2000);
+  EXPECT_EQ(read->episode.rewards, expected.episode.rewards);
+  EXPECT_EQ(read->report.planner_ms, expected.report.planner_ms);
+  EXPECT_EQ(read->episode.env_step, 2000);
+  EXPECT_EQ(read->last_state_seq, 20000);
+  EXPECT_TRUE(SameBits(read->episode.score, expected.episode.score));
+
+  // A new episode's (shorter) arrays start the file afresh.
+  writer.Write(After(config, 3));
+  EXPECT_EQ(Lines(path).size(), 1u);
+  EXPECT_EQ(ReadCheckpoint(path)->episode.rewards.size(), 3u);
+}
+
+TEST(Checkpoint, AWriteCutShortIsIgnoredAndTheResumedWriterDropsIt) {
+  const TaskManagerConfig config = Config(TaskKind::kStand, ProtocolKind::kExtended, 100.0);
+  const std::string path = TempPath("torn.json");
+  {
+    CheckpointWriter writer(path);
+    for (int steps = 1; steps <= 5; ++steps) writer.Write(After(config, steps));
+  }
+  // Killed in the middle of the sixth write.
+  const std::string sixth = CheckpointToJson(After(config, 6), 5, 5).dump();
+  std::ofstream(path, std::ios::app) << sixth.substr(0, sixth.size() / 2);
+  std::optional<Checkpoint> read = ReadCheckpoint(path);
+  ASSERT_TRUE(read.has_value());
+  EXPECT_EQ(read->episode.env_step, 5);
+  EXPECT_EQ(read->episode.rewards.size(), 5u);
+
+  // The restarted task manager continues the file from what it read.
+  CheckpointWriter resumed(path);
+  resumed.Rewrite(*read);
+  resumed.Write(After(config, 6));
+  resumed.Write(After(config, 7));
+  for (const std::string& line : Lines(path)) EXPECT_TRUE(nlohmann::json::accept(line)) << line;
+  read = ReadCheckpoint(path);
+  EXPECT_EQ(read->episode.rewards, After(config, 7).episode.rewards);
+}
+
+TEST(Checkpoint, ALineThatDoesNotContinueTheOneBeforeIsRefusedNamingIt) {
+  const TaskManagerConfig config = Config(TaskKind::kStand, ProtocolKind::kExtended, 100.0);
+  const std::string path = TempPath("gap.json");
+  std::ofstream(path) << CheckpointToJson(After(config, 3)).dump() << "\n"
+                      << CheckpointToJson(After(config, 6), 4, 3).dump() << "\n";
+  try {
+    ReadCheckpoint(path);
+    FAIL() << "a line skipping a reward was read";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("line 2"), std::string::npos) << what;
+    EXPECT_NE(what.find("'rewards_from' is 4, but the lines before hold 3"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("remove it"), std::string::npos) << what;
+  }
+}
+
 TEST(Checkpoint, AMissingFileIsNoCheckpointAndABrokenOneNamesTheField) {
   EXPECT_FALSE(ReadCheckpoint(TempPath("none.json")).has_value());
   const TaskManagerConfig config = Config(TaskKind::kStand, ProtocolKind::kHumanoidBench, 2.0);
