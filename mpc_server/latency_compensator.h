@@ -42,9 +42,10 @@ class LatencyCompensator {
   int PredictedSteps() const;
   double delay_estimate() const { return delay_s_; }
 
-  // Rolls `state` forward by PredictedSteps() under the applied plan, in place (time included).
-  // Leaves it unchanged without a plan, with no delay measured yet, or when the plan runs out.
-  // Returns the steps taken.
+  // Rolls `state` forward by PredictedSteps() under the applied plan, in place (time included),
+  // stopping early where the plan runs out (the sim would fall back there). Leaves it unchanged
+  // without a plan, with no delay measured yet, or when the prediction is not finite. Returns the
+  // steps taken.
   int Predict(PlannerState* state);
 
  private:

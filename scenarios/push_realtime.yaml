@@ -8,3 +8,7 @@
 base: push.yaml
 clock: realtime
 planner_settings: {planning_timestep: 0.03, horizon: 0.75, noise_std: 0.1}
+# The hands aimed at the box centre, as the paper's table (push.yaml aims them 10 cm behind it):
+# in real time the offset made things worse — 1 of 6 seeds against 4 of 6 without it
+# (docs/research/realtime.md, P10).
+cost_parameters: {goal.hand_offset: 0}
