@@ -25,6 +25,7 @@ Push succeeds on ≥ 5 of 6 seeds; plan latency p95 ≤ 15 ms.
 """
 
 import argparse
+import csv
 import json
 import os
 import statistics
@@ -63,7 +64,7 @@ def run(args, task, seed, clock, rate, tag, overrides=()):
     if clock == "realtime":
         with open(os.path.join(out, "sim_summary.json")) as f:
             sim = json.load(f)
-        prediction = planner_prediction_ms(out)
+        prediction = planner_prediction_ms(args.bin, out)
         result.update({
             "realtime_rate": rate,
             "realtime_factor": sim["realtime_factor"],
@@ -82,13 +83,12 @@ def run(args, task, seed, clock, rate, tag, overrides=()):
     return result
 
 
-def planner_prediction_ms(out):
+def planner_prediction_ms(bin_dir, out):
     """Median latency compensation (sim ms) over the run's planner status messages, from its log."""
     csv_dir = os.path.join(out, "csv")
-    subprocess.run([os.path.join(ARGS.bin, "logger"), "export", os.path.join(out, "run.lcmlog"),
+    subprocess.run([os.path.join(bin_dir, "logger"), "export", os.path.join(out, "run.lcmlog"),
                     "--out", csv_dir], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                    check=True)
-    import csv
     with open(os.path.join(csv_dir, "HBMPC_PLANNER_STATUS.csv")) as f:
         values = [float(r["state_prediction_ms"]) for r in csv.DictReader(f)]
     return statistics.median(values) if values else 0.0
@@ -153,7 +153,6 @@ def plot_frontier(frontier, path):
 
 
 def main():
-    global ARGS
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     here = os.path.dirname(os.path.abspath(__file__))
     parser.add_argument("--tasks", default="stand,walk,push")
@@ -174,7 +173,7 @@ def main():
                         help="scenario override for every run (e.g. planner_settings.derivative_skip=1)")
     parser.add_argument("--replot", action="store_true",
                         help="only redraw OUT/frontier.png from OUT/realtime.json")
-    ARGS = args = parser.parse_args()
+    args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     if args.replot:
         with open(os.path.join(args.out, "realtime.json")) as f:

@@ -1,7 +1,8 @@
 #include "mpc_server/latency_compensator.h"
 
-#include <algorithm>
 #include <cmath>
+
+#include "mpc_server/rollout/rollout.h"
 
 namespace hbmpc::planners {
 
@@ -31,30 +32,19 @@ int LatencyCompensator::Predict(PlannerState* state) {
   if (steps == 0 || applied_.NumKnots() == 0) return 0;
   const mjModel* m = model_;
   mjData* d = data_.get();
-  d->time = state->time;
-  std::copy(state->qpos.begin(), state->qpos.end(), d->qpos);
-  std::copy(state->qvel.begin(), state->qvel.end(), d->qvel);
-  std::copy(state->act.begin(), state->act.end(), d->act);
-  std::copy(state->mocap_pos.begin(), state->mocap_pos.end(), d->mocap_pos);
-  std::copy(state->mocap_quat.begin(), state->mocap_quat.end(), d->mocap_quat);
-  std::copy(state->ctrl.begin(), state->ctrl.end(), d->ctrl);
+  // Also clears what the previous prediction left in d (solver warm start, warnings).
+  rollout::SetPlannerState(m, *state, d);
   int taken = 0;
   for (; taken < steps; ++taken) {
     if (!evaluator_.Evaluate(applied_, d->time, d->qpos, d->qvel, d->act, d->ctrl)) break;
     mj_step(m, d);
   }
-  // A prediction that blew up is worse than none.
-  for (int i = 0; i < m->nq; ++i) {
-    if (!std::isfinite(d->qpos[i])) return 0;
-  }
-  for (int i = 0; i < m->nv; ++i) {
-    if (!std::isfinite(d->qvel[i])) return 0;
-  }
+  if (!rollout::StateIsFinite(m, d)) return 0;  // a prediction that blew up is worse than none
   state->time = d->time;
-  std::copy(d->qpos, d->qpos + m->nq, state->qpos.begin());
-  std::copy(d->qvel, d->qvel + m->nv, state->qvel.begin());
-  std::copy(d->act, d->act + m->na, state->act.begin());
-  std::copy(d->ctrl, d->ctrl + m->nu, state->ctrl.begin());
+  state->qpos.assign(d->qpos, d->qpos + m->nq);
+  state->qvel.assign(d->qvel, d->qvel + m->nv);
+  state->act.assign(d->act, d->act + m->na);
+  state->ctrl.assign(d->ctrl, d->ctrl + m->nu);
   return taken;
 }
 

@@ -11,6 +11,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include <utility>
+
 #include "model/model.h"
 #include "mpc_server/planner.h"
 #include "plan/evaluator.h"
@@ -36,7 +38,7 @@ class LatencyCompensator {
   void ObserveDelay(double planned_time, double freshest_time);
 
   // The plan just published, in sim time (what the sim will apply until the next one).
-  void SetAppliedPlan(const plan::Plan& plan) { applied_ = plan; }
+  void SetAppliedPlan(plan::Plan plan) { applied_ = std::move(plan); }
 
   // Whole physics steps the next prediction will cover.
   int PredictedSteps() const;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "bus/clock.h"
 #include "bus/stop_signal.h"
@@ -151,7 +152,6 @@ void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int itera
     sum.diverged_rollouts += s.diverged_rollouts;
   }
   last_planned_seq_ = state.seq;
-  last_planned_time_ = state.time;
   plan::Plan plan;
   planner_->GetPlan(&plan);
   if (plan.NumKnots() == 0) {
@@ -166,7 +166,7 @@ void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int itera
   msg.episode_id = state.episode_id;
   msg.planner = planner_->name();
   bus_->Publish(channels_.plan, &msg);
-  if (compensator_) compensator_->SetAppliedPlan(plan);
+  if (compensator_) compensator_->SetAppliedPlan(std::move(plan));  // not used below
 
   const IterationStats& last = planner_->stats();
   hbmpc_msgs::planner_status_t status{};

@@ -93,7 +93,6 @@ class MpcServer {
   int64_t last_planned_seq_ = -1;
   PlannerState planner_state_;
   std::optional<LatencyCompensator> compensator_;  // realtime with compensate_latency
-  double last_planned_time_ = 0;                   // sim time of the state last planned from
 };
 
 }  // namespace hbmpc::planners

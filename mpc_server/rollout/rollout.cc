@@ -40,8 +40,7 @@ bool RecordState(const mjModel* m, const mjData* d, int t, Trajectory* trajector
   std::copy_n(d->qpos, m->nq, trajectory->mutable_qpos(t));
   std::copy_n(d->qvel, m->nv, trajectory->mutable_qvel(t));
   std::copy_n(d->act, m->na, trajectory->mutable_act(t));
-  return std::isfinite(d->time) && AllFinite(d->qpos, m->nq) && AllFinite(d->qvel, m->nv) &&
-         AllFinite(d->act, m->na);
+  return StateIsFinite(m, d);
 }
 
 // Records u_t, the sensordata d holds for (x_t, u_t), the residual and the stage cost; false when
@@ -94,6 +93,11 @@ void ResetStepInputs(const mjModel* m, mjData* d) {
     std::copy_n(m->body_pos + 3 * b, 3, d->mocap_pos + 3 * id);
     std::copy_n(m->body_quat + 4 * b, 4, d->mocap_quat + 4 * id);
   }
+}
+
+bool StateIsFinite(const mjModel* m, const mjData* d) {
+  return std::isfinite(d->time) && AllFinite(d->qpos, m->nq) && AllFinite(d->qvel, m->nv) &&
+         AllFinite(d->act, m->na);
 }
 
 void SetPlannerState(const mjModel* m, const planners::PlannerState& state, mjData* d) {

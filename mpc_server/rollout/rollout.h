@@ -41,6 +41,9 @@ void SetPlannerState(const mjModel* m, const planners::PlannerState& state, mjDa
 // scenes, 0.1 ms per call, memory-bound so it does not scale over threads).
 void ResetStepInputs(const mjModel* m, mjData* d);
 
+// Whether d's time and state (qpos, qvel, act) are all finite.
+bool StateIsFinite(const mjModel* m, const mjData* d);
+
 // The size checks SetPlannerState makes, for planners that validate a state when it arrives.
 void CheckPlannerState(const mjModel* m, const planners::PlannerState& state);
 
