@@ -13,11 +13,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -26,6 +28,7 @@
 #include "model/model.h"
 #include "model/mujoco_log.h"
 #include "model/reset.h"
+#include "mpc_server/ilqg/ilqg_settings.h"
 #include "mpc_server/planner_factory.h"
 #include "mpc_server/rollout/rollout.h"
 #include "mpc_server/thread_pool.h"
@@ -151,6 +154,27 @@ double ComputeLoopScaling(int threads) {
   return threads * Median(one) / Median(many);
 }
 
+// The 1-minute load average: a noisy machine's numbers should say how noisy it was.
+double LoadAverage() {
+  double one_minute = -1;
+  std::ifstream("/proc/loadavg") >> one_minute;
+  return one_minute;
+}
+
+// `git describe --always --dirty` of the source tree, or "unknown".
+std::string SourceCommit() {
+  std::string commit = "unknown";
+  if (FILE* git = popen("git -C " HBMPC_SOURCE_DIR " describe --always --dirty 2>/dev/null", "r")) {
+    char line[128] = {};
+    if (fgets(line, sizeof line, git) != nullptr) {
+      commit = line;
+      while (!commit.empty() && (commit.back() == '\n' || commit.back() == ' ')) commit.pop_back();
+    }
+    pclose(git);
+  }
+  return commit;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -178,7 +202,8 @@ int main(int argc, char** argv) {
        {{"horizon", 1.0}, {"planning_timestep", 0.015}, {"num_candidates", 10}, {"num_knots", 3},
         {"interpolation", 2}}},
   };
-  nlohmann::json report = {{"benchmark", "planner"}, {"iterations", iterations}};
+  nlohmann::json report = {{"benchmark", "planner"}, {"iterations", iterations},
+                           {"commit", SourceCommit()}, {"load_average_at_start", LoadAverage()}};
   report["compute_loop_scaling"] = skip_scaling ? 0.0 : ComputeLoopScaling(threads_all);
   for (const Case& c : cases) {
     if (!only.empty() && c.name != only) continue;
@@ -209,7 +234,12 @@ int main(int argc, char** argv) {
         const int steps = static_cast<int>(std::floor(c.settings.at("horizon") / planning->opt.timestep + 1));
         const bool ilqg = c.planner == "ilqg";
         const int fd_calls = ilqg ? steps : 0;
-        const int rollout_count = ilqg ? 1 + 10 : static_cast<int>(c.settings.at("num_candidates"));
+        // iLQG: the nominal rollout and one per line-search step size.
+        const int step_sizes = c.settings.count("num_step_sizes")
+                                   ? static_cast<int>(c.settings.at("num_step_sizes"))
+                                   : ilqg::IlqgSettings{}.num_step_sizes;
+        const int rollout_count =
+            ilqg ? 1 + step_sizes : static_cast<int>(c.settings.at("num_candidates"));
         floor.push_back(FloorMs(planning.get(), state, plan, fd_calls, rollout_count, steps, &pool));
       }
       const std::string key = std::to_string(threads) + (threads == 1 ? "_thread" : "_threads");
@@ -300,6 +330,7 @@ int main(int argc, char** argv) {
                  threads_all);
     report["realtime_settings"][c.name] = row;
   }
+  report["load_average_at_end"] = LoadAverage();
   report["targets"] = {{"ilqg_ratio_to_floor_1_thread", 1.25},
                        {"sampling_ratio_to_floor_1_thread", 1.1},
                        {"thread_efficiency_vs_machine", 0.8},

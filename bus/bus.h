@@ -41,7 +41,7 @@ class Bus {
   // Publishes msg again with its seq unchanged (a repeat, not a new message).
   template <class T>
   void Resend(const std::string& channel, const T& msg) {
-    if (lcm_.publish(channel, &msg) != 0) counters_.Increment("publish_failed");
+    EncodeAndPublish(channel, msg);
   }
 
   // Waits up to timeout_s for a message, then handles every message already waiting. Returns the
@@ -59,6 +59,10 @@ class Bus {
     void OnMessage(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) { fn(rbuf); }
   };
   bool WaitReadable(double timeout_s);
+  // Encodes into encode_buffer_ and publishes: LCM's typed publish allocates a buffer per message,
+  // and the realtime planner publishes after every iteration.
+  template <class T>
+  void EncodeAndPublish(const std::string& channel, const T& msg);
 
   std::string url_;
   lcm::LCM lcm_;
@@ -66,6 +70,7 @@ class Bus {
   RateLimitedLog log_;
   std::vector<std::unique_ptr<RawHandler>> handlers_;
   std::unordered_map<std::string, int64_t> next_seq_;
+  std::vector<uint8_t> encode_buffer_;
 };
 
 template <class T>
@@ -92,7 +97,17 @@ void Bus::Subscribe(const std::string& channel, const std::string& counter,
 template <class T>
 void Bus::Publish(const std::string& channel, T* msg) {
   msg->seq = next_seq_[channel]++;
-  if (lcm_.publish(channel, msg) != 0) counters_.Increment("publish_failed");
+  EncodeAndPublish(channel, *msg);
+}
+
+template <class T>
+void Bus::EncodeAndPublish(const std::string& channel, const T& msg) {
+  const int size = msg.getEncodedSize();
+  if (static_cast<int>(encode_buffer_.size()) < size) encode_buffer_.resize(size);
+  if (msg.encode(encode_buffer_.data(), 0, size) != size ||
+      lcm_.publish(channel, encode_buffer_.data(), static_cast<unsigned int>(size)) != 0) {
+    counters_.Increment("publish_failed");
+  }
 }
 
 }  // namespace hbmpc::bus

@@ -37,8 +37,9 @@ class LatencyCompensator {
   // once it was published (sim s). Non-positive or implausible delays are ignored.
   void ObserveDelay(double planned_time, double freshest_time);
 
-  // The plan just published, in sim time (what the sim will apply until the next one).
-  void SetAppliedPlan(plan::Plan plan) { applied_ = std::move(plan); }
+  // The plan just published, in sim time (what the sim will apply until the next one). Copied
+  // into the plan held, whose buffers are reused.
+  void SetAppliedPlan(const plan::Plan& plan) { applied_ = plan; }
 
   // Whole physics steps the next prediction will cover.
   int PredictedSteps() const;

@@ -73,10 +73,11 @@ void MpcServer::OnState(const hbmpc_msgs::robot_state_t& msg) {
   }
   if (config_.mode == Mode::kLockstep && !msg.awaiting_plan) return;
   if (msg.seq <= last_planned_seq_) return;  // a repeat of a state already answered
-  if (config_.mode == Mode::kLockstep && pending_ && pending_->seq != msg.seq) {
+  if (config_.mode == Mode::kLockstep && has_pending_ && pending_.seq != msg.seq) {
     bus_->counters().Increment("state_superseded");  // the sim moved on without this answer
   }
   pending_ = msg;
+  has_pending_ = true;
 }
 
 void MpcServer::OnCommand(const episode_command_t& msg) {
@@ -98,7 +99,7 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
     }
     if (reset) {
       episode_id_ = msg.episode_id;
-      pending_.reset();
+      has_pending_ = false;
       next_walk_goal_.reset();
       last_planned_seq_ = -1;
       planner_->Reset();
@@ -152,24 +153,23 @@ void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int itera
     sum.diverged_rollouts += s.diverged_rollouts;
   }
   last_planned_seq_ = state.seq;
-  plan::Plan plan;
-  planner_->GetPlan(&plan);
-  if (plan.NumKnots() == 0) {
+  planner_->GetPlan(&plan_);
+  if (plan_.NumKnots() == 0) {
     bus_->counters().Increment("plan_empty");
     return;
   }
-  hbmpc_msgs::plan_t msg{};
-  plan::ToMessage(plan, &msg);
+  hbmpc_msgs::plan_t& msg = plan_msg_;
+  plan::ToMessage(plan_, &msg);
   msg.utime = state.utime;
   msg.answers_state_seq = state.seq;
   msg.model_fingerprint = fingerprint_;
   msg.episode_id = state.episode_id;
   msg.planner = planner_->name();
   bus_->Publish(channels_.plan, &msg);
-  if (compensator_) compensator_->SetAppliedPlan(std::move(plan));  // not used below
+  if (compensator_) compensator_->SetAppliedPlan(plan_);
 
   const IterationStats& last = planner_->stats();
-  hbmpc_msgs::planner_status_t status{};
+  hbmpc_msgs::planner_status_t& status = status_msg_;
   status.utime = state.utime;
   status.answers_state_seq = state.seq;
   status.plan_seq = msg.seq;
@@ -185,10 +185,7 @@ void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int itera
   status.step_size = last.step_size;
   status.diverged_rollouts = sum.diverged_rollouts;
   status.state_prediction_ms = 1e3 * predicted_steps * model_->opt.timestep;
-  for (const auto& [name, value] : cost_->GoalValues()) {
-    status.goal_names.push_back(name);
-    status.goal_values.push_back(value);
-  }
+  cost_->GoalValues(&status.goal_names, &status.goal_values);
   status.num_goals = static_cast<int32_t>(status.goal_names.size());
   bus_->Publish(channels_.planner_status, &status);
   bus_->counters().Increment("plans_published");
@@ -203,16 +200,19 @@ void MpcServer::Beat() {
 int MpcServer::Run() {
   heartbeat_.Publish(hbmpc_msgs::heartbeat_t::READY, "waiting for states");
   while (!bus::StopRequested()) {
-    bus_->HandleFor(pending_ ? 0.0 : 0.05);
-    if (pending_) {
-      const hbmpc_msgs::robot_state_t state = *pending_;
-      pending_.reset();
-      PlanAndPublish(state, config_.mode == Mode::kLockstep ? config_.iterations : 1);
+    bus_->HandleFor(has_pending_ ? 0.0 : 0.05);
+    if (has_pending_) {
+      std::swap(planning_, pending_);
+      has_pending_ = false;
+      PlanAndPublish(planning_, config_.mode == Mode::kLockstep ? config_.iterations : 1);
       if (config_.mode == Mode::kRealtime) {
         // How far the sim moved on while this plan was made: the freshest state now.
         bus_->HandlePending();
-        if (compensator_ && pending_) compensator_->ObserveDelay(state.time, pending_->time);
-        if (!pending_) pending_ = state;  // keep refining until a newer one
+        if (compensator_ && has_pending_) compensator_->ObserveDelay(planning_.time, pending_.time);
+        if (!has_pending_) {  // keep refining until a newer one
+          pending_ = planning_;
+          has_pending_ = true;
+        }
       }
     }
     Beat();

@@ -22,10 +22,13 @@
 #include "bus/channels.h"
 #include "bus/heartbeat.h"
 #include "hbmpc_msgs/episode_command_t.hpp"
+#include "hbmpc_msgs/plan_t.hpp"
+#include "hbmpc_msgs/planner_status_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "mpc_server/latency_compensator.h"
 #include "mpc_server/planner.h"
 #include "mpc_server/thread_pool.h"
+#include "plan/plan.h"
 #include "tasks/cost.h"
 
 namespace hbmpc::planners {
@@ -83,8 +86,15 @@ class MpcServer {
   std::unique_ptr<tasks::Cost> cost_;
   std::string task_, variant_;
   int64_t episode_id_ = -1;
-  // Lockstep: the newest state awaiting a plan; realtime: the newest state.
-  std::optional<hbmpc_msgs::robot_state_t> pending_;
+  // Lockstep: the newest state awaiting a plan; realtime: the newest state. Plain members with a
+  // flag, not optionals, so that copying a state in reuses the arrays of the last one: nothing on
+  // the path from a state to its published plan allocates once the first plan has gone out.
+  bool has_pending_ = false;
+  hbmpc_msgs::robot_state_t pending_{};
+  hbmpc_msgs::robot_state_t planning_{};  // the state being answered
+  plan::Plan plan_;
+  hbmpc_msgs::plan_t plan_msg_{};
+  hbmpc_msgs::planner_status_t status_msg_{};
   // Walk goals announced for states later than `time` (episode_command_t::goal_time).
   struct WalkGoal {
     double speed = 0, direction = 0, time = 0;

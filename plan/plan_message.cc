@@ -67,14 +67,15 @@ void AppendRows(const std::vector<std::vector<T>>& rows, std::vector<double>* fl
   for (const std::vector<T>& row : rows) flat->insert(flat->end(), row.begin(), row.end());
 }
 
+// Into the rows the message already has, so that a message reused for every plan (realtime
+// publishes one per iteration) stops allocating once it has held the largest plan.
 template <typename T>
-std::vector<std::vector<T>> ToRows(const double* flat, int num_rows, int num_cols) {
-  std::vector<std::vector<T>> rows(num_rows);
+void FillRows(const double* flat, int num_rows, int num_cols, std::vector<std::vector<T>>* rows) {
+  rows->resize(num_rows);
   for (int r = 0; r < num_rows; ++r) {
     const double* begin = flat + static_cast<std::ptrdiff_t>(r) * num_cols;
-    rows[r].assign(begin, begin + num_cols);
+    (*rows)[r].assign(begin, begin + num_cols);
   }
-  return rows;
 }
 
 }  // namespace
@@ -138,17 +139,17 @@ void ToMessage(const Plan& plan, hbmpc_msgs::plan_t* msg) {
   msg->num_knots = n;
   msg->knot_times = plan.times;
   msg->nu = plan.nu;
-  msg->actions = ToRows<double>(plan.actions.data(), n, plan.nu);
+  FillRows(plan.actions.data(), n, plan.nu, &msg->actions);
   msg->num_feedback_knots = f;
   msg->nq = plan.nq;
   msg->nv = plan.nv;
   msg->na = plan.na;
-  msg->qpos_ref = ToRows<double>(plan.qpos_ref.data(), f, plan.nq);
-  msg->qvel_ref = ToRows<double>(plan.qvel_ref.data(), f, plan.nv);
-  msg->act_ref = ToRows<double>(plan.act_ref.data(), f, plan.na);
+  FillRows(plan.qpos_ref.data(), f, plan.nq, &msg->qpos_ref);
+  FillRows(plan.qvel_ref.data(), f, plan.nv, &msg->qvel_ref);
+  FillRows(plan.act_ref.data(), f, plan.na, &msg->act_ref);
   msg->ndx = ndx;
   msg->gains.resize(f);
-  for (int k = 0; k < f; ++k) msg->gains[k] = ToRows<float>(plan.Gains(k), plan.nu, ndx);
+  for (int k = 0; k < f; ++k) FillRows(plan.Gains(k), plan.nu, ndx, &msg->gains[k]);
 }
 
 }  // namespace hbmpc::plan

@@ -64,8 +64,12 @@ class Cost {
   // Every name SetParameter accepts, terms in order. Implementations with goals override it and
   // append theirs to Cost::ParameterNames(), so that error messages list them too.
   virtual std::vector<std::string> ParameterNames() const;
-  // The task goals now in force, name and value (e.g. {"goal.speed", 1.0}); none by default.
-  virtual std::vector<std::pair<std::string, double>> GoalValues() const { return {}; }
+  // The task goals now in force, names and values side by side (e.g. "goal.speed", 1.0); none by
+  // default. Fills the vectors in place (the planner reports them with every plan).
+  virtual void GoalValues(std::vector<std::string>* names, std::vector<double>* values) const {
+    names->clear();
+    values->clear();
+  }
   // Task target (the Push goal, world frame, m). Default: the cost has no target (throws).
   virtual void SetTarget(const double target[3]);
 

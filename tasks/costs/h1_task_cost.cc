@@ -119,10 +119,14 @@ double H1TaskCost::GoalValue(std::string_view name) const {
   throw std::invalid_argument("no task goal '" + std::string(name) + "'");
 }
 
-std::vector<std::pair<std::string, double>> H1TaskCost::GoalValues() const {
-  std::vector<std::pair<std::string, double>> values;
-  for (const NamedGoal& goal : goals_) values.emplace_back(goal.name, goal.value);
-  return values;
+void H1TaskCost::GoalValues(std::vector<std::string>* names, std::vector<double>* values) const {
+  // resize + assign rather than clear + push_back: the strings keep their buffers.
+  names->resize(goals_.size());
+  values->resize(goals_.size());
+  for (size_t i = 0; i < goals_.size(); ++i) {
+    (*names)[i] = goals_[i].name;
+    (*values)[i] = goals_[i].value;
+  }
 }
 
 double* H1TaskCost::AppendHb(const ResidualInputs& in, const humanoidbench::Goals& goals,

@@ -41,7 +41,7 @@ class H1TaskCost : public Cost {
   // Current value of a goal, e.g. GoalValue("goal.speed"). Throws std::invalid_argument if the task
   // declares no such goal.
   double GoalValue(std::string_view name) const;
-  std::vector<std::pair<std::string, double>> GoalValues() const override;
+  void GoalValues(std::vector<std::string>* names, std::vector<double>* values) const override;
 
   CostVariant variant() const { return variant_; }
 

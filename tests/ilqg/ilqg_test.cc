@@ -313,9 +313,7 @@ TEST(IlqgTest, IterationsDoNotAllocate) {
   {
     hbmpc::testing::CountAllocations allocations;
     planner.Iterate(&pool);
-    planner.SetState(state);
-    fprintf(stderr, "DEBUG after setstate %ld\n",
-            allocations.count());  // same sizes: reuses the storage
+    planner.SetState(state);  // same sizes: reuses the storage
     planner.Iterate(&pool);
     planner.Iterate(&pool);
     EXPECT_EQ(allocations.count(), 0);

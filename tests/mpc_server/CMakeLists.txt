@@ -4,3 +4,6 @@ add_dependencies(mpc_scenario_test mpc_server)
 
 hbmpc_unit_test(latency_compensator_test SOURCES latency_compensator_test.cc
                 LIBS hbmpc_mpc_server hbmpc_sim)
+
+hbmpc_unit_test(hot_path_allocation_test SOURCES hot_path_allocation_test.cc
+                LIBS hbmpc_mpc_server hbmpc_sim hbmpc_allocation_counter)

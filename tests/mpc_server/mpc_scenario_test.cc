@@ -41,15 +41,22 @@ class MpcServerScenario : public ::testing::Test {
         [this](const hbmpc_msgs::planner_status_t& s) { statuses_.push_back(s); });
     bus_.Subscribe<heartbeat_t>("HBMPC_HEARTBEAT", "heartbeat",
                                 [this](const heartbeat_t& h) { heartbeats_[h.process] = h; });
-    // Sampling with few candidates keeps each answer cheap; the checks are about messages.
-    planner_ = std::make_unique<scenario::Process>(std::vector<std::string>{
-        scenario::BinPath("mpc_server"), "--lcm-url", url_, "--scene", "push", "--planner",
-        "sampling", "--task", "push", "--threads", "1", "--setting", "num_candidates=2",
-        "--setting", "horizon=0.2"});
-    EXPECT_TRUE(scenario::HandleUntil(bus_, [&] { return heartbeats_.count("mpc_server") > 0; }, 20));
     sim_.Reset({.episode_id = 1, .seed = 1, .noise = 0.01, .target = std::array{0.8, 0.1, 1.0}});
   }
-  ~MpcServerScenario() override { planner_->Stop(); }
+  void SetUp() override {
+    // Sampling with few candidates keeps each answer cheap; the checks are about messages.
+    std::vector<std::string> args{scenario::BinPath("mpc_server"), "--lcm-url", url_, "--scene",
+                                  "push", "--planner", "sampling", "--task", "push", "--threads",
+                                  "1", "--setting", "num_candidates=2", "--setting", "horizon=0.2"};
+    for (const std::string& arg : ModeArgs()) args.push_back(arg);
+    planner_ = std::make_unique<scenario::Process>(args);
+    ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return heartbeats_.count("mpc_server") > 0; }, 20));
+  }
+  void TearDown() override {
+    if (planner_) planner_->Stop();
+  }
+  // The planner's mode flags (lockstep, 1 iteration per state, by default).
+  virtual std::vector<std::string> ModeArgs() const { return {}; }
 
   robot_state_t State(int64_t seq) {
     robot_state_t s{};
@@ -104,6 +111,59 @@ TEST_F(MpcServerScenario, AnswersEveryAwaitingStateWithAPlanTaggedWithIt) {
   raw.publish("HBMPC_STATE", &quiet);
   scenario::HandleUntil(bus_, [] { return false; }, 0.5);
   EXPECT_EQ(plans_.size(), 5u);
+}
+
+class MpcServerThreeIterations : public MpcServerScenario {
+  std::vector<std::string> ModeArgs() const override { return {"--iterations", "3"}; }
+};
+
+TEST_F(MpcServerThreeIterations, LockstepRunsExactlyTheIterationsAskedPerStateAndAnswersOnce) {
+  lcm::LCM raw(url_);
+  for (int64_t seq = 0; seq < 3; ++seq) {
+    robot_state_t s = State(seq);
+    raw.publish("HBMPC_STATE", &s);
+    ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return statuses_.size() == size_t(seq + 1); }, 10));
+    EXPECT_EQ(statuses_.back().iterations, 3);
+    EXPECT_EQ(statuses_.back().answers_state_seq, seq);
+    sim_.Step();
+  }
+  // Then nothing more until the next state awaits a plan: one plan per state.
+  scenario::HandleUntil(bus_, [] { return false; }, 0.5);
+  EXPECT_EQ(plans_.size(), 3u);
+  EXPECT_EQ(statuses_.size(), 3u);
+}
+
+class MpcServerRealtime : public MpcServerScenario {
+  std::vector<std::string> ModeArgs() const override { return {"--mode", "realtime"}; }
+};
+
+TEST_F(MpcServerRealtime, IteratesOnTheNewestStateAndPublishesAfterEveryIteration) {
+  lcm::LCM raw(url_);
+  robot_state_t first = State(0);
+  first.awaiting_plan = false;  // realtime plans whether or not the sim waits
+  raw.publish("HBMPC_STATE", &first);
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return statuses_.size() >= 5; }, 10));
+  sim_.Step();
+  robot_state_t second = State(1);
+  second.awaiting_plan = false;
+  raw.publish("HBMPC_STATE", &second);
+  ASSERT_TRUE(scenario::HandleUntil(
+      bus_, [&] { return !plans_.empty() && plans_.back().answers_state_seq == 1 &&
+                         statuses_.size() >= 10; },
+      10));
+  scenario::HandleUntil(bus_, [] { return false; }, 0.1);
+  // One iteration per plan, a status for each, and the newest state answered from the moment it
+  // arrived: never an older one after a newer.
+  size_t matched = 0;
+  int64_t newest = -1;
+  for (const auto& status : statuses_) EXPECT_EQ(status.iterations, 1);
+  for (const plan_t& p : plans_) {
+    EXPECT_GE(p.answers_state_seq, newest);
+    newest = std::max(newest, p.answers_state_seq);
+    for (const auto& status : statuses_) matched += status.plan_seq == p.seq ? 1 : 0;
+  }
+  EXPECT_GE(matched + 2, plans_.size());  // the last plans' statuses may still be on the way
+  EXPECT_EQ(newest, 1);
 }
 
 TEST_F(MpcServerScenario, RejectsAndCountsEveryBadMessageAndStillAnswersGoodOnes) {

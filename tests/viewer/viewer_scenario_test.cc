@@ -8,10 +8,16 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <lcm/lcm-cpp.hpp>
+
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string>
+#include <thread>
 
 #include "logger/decoded_log.h"
 #include "tests/scenario_support/bus_wait.h"
@@ -240,21 +246,67 @@ TEST_F(ViewerOnARecordedRun, Mp4NeedsFfmpegAndSaysSo) {
   EXPECT_EQ(mp4.substr(4, 4), "ftyp");
 }
 
-TEST_F(ViewerOnARecordedRun, LiveViewerDrawsAReplayedRunUnderXvfb) {
+// Counts every message on a bus (but LCM's own self-test) from a thread of its own.
+class BusListener {
+ public:
+  explicit BusListener(const std::string& url) : lcm_(url) {
+    lcm_.subscribe(".*", &BusListener::OnMessage, this);
+    thread_ = std::thread([this] {
+      while (!stop_) lcm_.handleTimeout(20);
+    });
+  }
+  ~BusListener() {
+    stop_ = true;
+    thread_.join();
+  }
+  int64_t heard() const { return heard_; }
+
+ private:
+  void OnMessage(const lcm::ReceiveBuffer*, const std::string& channel) {
+    if (channel != "LCM_SELF_TEST") ++heard_;
+  }
+  lcm::LCM lcm_;
+  std::atomic<bool> stop_{false};
+  std::atomic<int64_t> heard_{0};
+  std::thread thread_;
+};
+
+int64_t EventsReplayed(const fs::path& replay_log) {
+  const std::string text = ReadText(replay_log);
+  const size_t at = text.rfind("replayed ");
+  return at == std::string::npos ? -1 : std::stoll(text.substr(at + 9));
+}
+
+// The live viewer draws what it hears and says nothing: while it waits for a first state the bus
+// stays silent, and while a run is replayed the bus carries exactly the replayed events.
+TEST_F(ViewerOnARecordedRun, LiveViewerDrawsAReplayedRunUnderXvfbAndNeverPublishes) {
   if (!OnPath("xvfb-run")) GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb)";
   const fs::path dir = TestDir("live");
   const std::string url = scenario::TestBusUrl(7933);
   const fs::path snapshot = dir / "live.png";
+  BusListener listener(url);
   Process viewer({"/usr/bin/xvfb-run", "-a", "-s", "-screen 0 640x480x24", BinPath("viewer"),
                   "live", "--lcm-url", url, "--width", "320", "--height", "240", "--snapshot",
                   snapshot.string(), "--wait", "120"},
                  (dir / "viewer.log").string());
-  // The viewer may join late (Xvfb, the window, the scene): replay until it has drawn a state.
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // Xvfb, the window, the scene
+  ASSERT_TRUE(viewer.Running()) << ReadText(dir / "viewer.log");
+  EXPECT_EQ(listener.heard(), 0) << "something was published while the viewer waited";
+  // The viewer may join late: replay until it has drawn a state.
+  int64_t replayed = 0;
   for (int i = 0; i < 20 && viewer.Running(); ++i) {
-    RunToEnd({BinPath("logger"), "--lcm-url", url, "replay", log(), "--speed", "1"},
-             dir / "replay.log", 60);
+    const fs::path replay_log = dir / ("replay" + std::to_string(i) + ".log");
+    ASSERT_EQ(RunToEnd({BinPath("logger"), "--lcm-url", url, "replay", log(), "--speed", "1"},
+                       replay_log, 60),
+              0)
+        << ReadText(replay_log);
+    replayed += EventsReplayed(replay_log);
   }
   ASSERT_EQ(viewer.Wait(60).value_or(-1), 0) << ReadText(dir / "viewer.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // Multicast on the loopback may drop under load, never add: at most what was replayed.
+  EXPECT_GT(replayed, 0);
+  EXPECT_LE(listener.heard(), replayed);
   const Image image = ReadPng(snapshot.string());
   EXPECT_EQ(image.width, 320);
   EXPECT_EQ(image.height, 240);
