@@ -1,7 +1,10 @@
 #pragma once
 // `hbmpc run`: one episode with every process on a bus of its own — start them, wait until each
 // reports ready (the task manager waits for the others' heartbeats), run, stop them in order, and
-// leave DIR/summary.json, DIR/scenario.yaml and DIR/logs/.
+// leave DIR/summary.json, DIR/scenario.yaml and DIR/logs/. The logger, started first and stopped
+// last, leaves DIR/run.lcmlog and DIR/logger_stats.json; the summary gets one field of the
+// launcher's own, `recording_complete`: false when the logger exited non-zero (it dropped events or
+// failed a write) or there was no logger, with a warning naming the logger's log.
 
 #include <string>
 
@@ -17,8 +20,9 @@ struct RunOptions {
   bool progress = true;     // a live progress line on stderr
 };
 
-// Returns the exit code: 0 when the episode ran (a fall is a result), 1 when it could not be
-// carried out (a process died or timed out; the message says which and where its log is).
+// Returns the exit code: 0 when the episode ran (a fall is a result; so is an incomplete recording,
+// which `recording_complete` reports), 1 when it could not be carried out (a process died or timed
+// out; the message says which and where its log is).
 // Throws ScenarioError, before creating anything, for a scene that does not compile or a scene,
 // cost or cost parameter that does not fit the task.
 int RunScenario(const Scenario& scenario, const RunOptions& options);

@@ -4,8 +4,9 @@
 // the log itself records (run_metadata_t.config_yaml: the launcher's resolved scenario; the task
 // manager's RESET command: seed, episode id, walk speed; its episode statuses: task, protocol,
 // reward variant), and written with the task manager's own SummaryToJson. So every field equals
-// summary.json except those measured on the task manager's wall clock, which a log cannot hold
-// (kNotRecomputable); they are left out of the report.
+// summary.json except those a log cannot hold (kNotRecomputable), left out of the report: what
+// the task manager measured on its wall clock, and the launcher's verdict on the recording itself
+// (known only from the logger's exit status, after the log is closed).
 
 #include <array>
 #include <nlohmann/json.hpp>
@@ -18,8 +19,8 @@
 
 namespace hbmpc::logger {
 
-inline constexpr std::array<std::string_view, 2> kNotRecomputable = {"wall_seconds",
-                                                                     "realtime_factor"};
+inline constexpr std::array<std::string_view, 3> kNotRecomputable = {
+    "wall_seconds", "realtime_factor", "recording_complete"};
 
 // Thrown when the log lacks what scoring needs (no states, no RESET, no configuration).
 struct ReportError : std::runtime_error {

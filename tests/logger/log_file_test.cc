@@ -7,14 +7,16 @@
 
 #include <filesystem>
 #include <fstream>
-#include <lcm/lcm-cpp.hpp>
-#include <random>
 
 #include "logger/check.h"
 #include "logger/decoded_log.h"
+#include "tests/logger/raw_event.h"
 
 namespace hbmpc::logger {
 namespace {
+
+using testing::ReadBytes;
+using testing::WriteBytes;
 
 std::string TempPath(const std::string& name) {
   return (std::filesystem::temp_directory_path() /
@@ -22,48 +24,26 @@ std::string TempPath(const std::string& name) {
       .string();
 }
 
-std::vector<uint8_t> ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void WriteBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
-  std::ofstream(path, std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()),
-             static_cast<std::streamsize>(bytes.size()));
-}
-
-std::vector<uint8_t> Encode(const hbmpc_msgs::heartbeat_t& m) {
-  std::vector<uint8_t> b(static_cast<size_t>(m.getEncodedSize()));
-  m.encode(b.data(), 0, static_cast<int>(b.size()));
-  return b;
-}
-
-// Three events written by LCM's own writer: the file format under test is LCM's, not ours.
-std::string WriteLcmLog(const std::string& name, std::vector<std::vector<uint8_t>>* payloads) {
+// Three heartbeats written by LCM's own writer.
+std::string WriteHeartbeatLog(const std::string& name,
+                              std::vector<std::vector<uint8_t>>* payloads) {
   const std::string path = TempPath(name);
-  lcm::LogFile file(path, "w");
-  EXPECT_TRUE(file.good());
+  std::vector<RawEvent> events;
   for (int i = 0; i < 3; ++i) {
     hbmpc_msgs::heartbeat_t hb{};
     hb.seq = i;
     hb.process = "proc" + std::to_string(i);
     hb.detail = std::string(static_cast<size_t>(10 * i), 'x');
-    payloads->push_back(Encode(hb));
-    lcm::LogEvent e;
-    e.eventnum = i;
-    e.timestamp = 1000 + i;
-    e.channel = "HBMPC_HEARTBEAT";
-    e.datalen = static_cast<int32_t>(payloads->back().size());
-    e.data = payloads->back().data();
-    EXPECT_EQ(file.writeEvent(&e), 0);
+    events.push_back(testing::Event("HBMPC_HEARTBEAT", hb, i));
+    payloads->push_back(events.back().data);
   }
+  testing::WriteLcmLog(path, events);
   return path;
 }
 
 TEST(LogFile, ReadsWhatLcmWrote) {
   std::vector<std::vector<uint8_t>> payloads;
-  const std::string path = WriteLcmLog("basic", &payloads);
+  const std::string path = WriteHeartbeatLog("basic", &payloads);
   LogFileVerdict verdict;
   const auto events = ReadLogFile(path, &verdict);
   ASSERT_EQ(events.size(), 3u);
@@ -84,7 +64,7 @@ TEST(LogFile, ReadsWhatLcmWrote) {
 
 TEST(LogFile, CutAtEveryByteKeepsTheCompleteEvents) {
   std::vector<std::vector<uint8_t>> payloads;
-  const std::string path = WriteLcmLog("cut", &payloads);
+  const std::string path = WriteHeartbeatLog("cut", &payloads);
   const std::vector<uint8_t> bytes = ReadBytes(path);
   std::vector<size_t> ends;  // file offset after each event
   size_t at = 0;
@@ -121,20 +101,15 @@ TEST(LogGate, EmptyRandomTruncatedAndForeignFilesAreRefusedWithAReason) {
   WriteBytes(empty, {});
   EXPECT_NE(UsableProblem(LoadLog(empty, channels), empty, false).find("empty"), std::string::npos);
 
-  std::mt19937 rng(7);
-  std::vector<uint8_t> noise(100000);
-  for (auto& x : noise) x = static_cast<uint8_t>(rng());
   const std::string random = TempPath("random");
-  WriteBytes(random, noise);
+  WriteBytes(random, testing::RandomBytes(100000, 7));
   EXPECT_NE(UsableProblem(LoadLog(random, channels), random, false).find("not an LCM log"),
             std::string::npos);
 
   std::vector<std::vector<uint8_t>> payloads;
-  const std::string good = WriteLcmLog("good", &payloads);
-  std::vector<uint8_t> bytes = ReadBytes(good);
-  bytes.resize(bytes.size() - 5);
+  const std::string good = WriteHeartbeatLog("good", &payloads);
   const std::string truncated = TempPath("truncated");
-  WriteBytes(truncated, bytes);
+  testing::WriteTruncatedCopy(good, truncated, 5);
   const DecodedLog cut = LoadLog(truncated, channels);
   EXPECT_NE(UsableProblem(cut, truncated, false).find("truncated"), std::string::npos);
   EXPECT_EQ(UsableProblem(cut, truncated, true), "");
@@ -143,19 +118,7 @@ TEST(LogGate, EmptyRandomTruncatedAndForeignFilesAreRefusedWithAReason) {
 
   // Another project's log: valid LCM events whose payloads are no hbmpc type.
   const std::string foreign = TempPath("foreign");
-  {
-    lcm::LogFile file(foreign, "w");
-    std::vector<uint8_t> data = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
-    for (int i = 0; i < 4; ++i) {
-      lcm::LogEvent e;
-      e.eventnum = i;
-      e.timestamp = i;
-      e.channel = "POSE";
-      e.datalen = static_cast<int32_t>(data.size());
-      e.data = data.data();
-      file.writeEvent(&e);
-    }
-  }
+  testing::WriteLcmLog(foreign, testing::ForeignEvents(4));
   const DecodedLog other = LoadLog(foreign, channels);
   EXPECT_EQ(other.unknown_count(), 4);
   EXPECT_NE(UsableProblem(other, foreign, false).find("no hbmpc message"), std::string::npos);
