@@ -12,6 +12,10 @@ hbmpc_strict(hbmpc_sliding_mass_fixture)
 hbmpc_unit_test(ilqg_test SOURCES ilqg_test.cc
                 LIBS hbmpc_ilqg hbmpc_sliding_mass_fixture hbmpc_allocation_counter)
 
+# Diverging rollouts provoked and discarded (issue 8, scenario 9).
+hbmpc_unit_test(ilqg_divergence_test SOURCES ilqg_divergence_test.cc
+                LIBS hbmpc_ilqg hbmpc_sliding_mass_fixture)
+
 # iLQG on the H1 Stand task (needs the task costs).
 hbmpc_unit_test(ilqg_h1_stand_test SOURCES h1_stand_smoke_test.cc
                 LIBS hbmpc_ilqg hbmpc_task_costs hbmpc_model)

@@ -166,6 +166,29 @@ TEST_F(MpcServerRealtime, IteratesOnTheNewestStateAndPublishesAfterEveryIteratio
   EXPECT_EQ(newest, 1);
 }
 
+// An overtaken state never displaces a newer one, even while that one waits or is being planned
+// (the realtime planner takes states mid-iteration): once seq 2 has arrived, no plan answers seq 1.
+TEST_F(MpcServerRealtime, AnOvertakenStateNeverReplacesANewerOne) {
+  lcm::LCM raw(url_);
+  robot_state_t state = State(0);
+  state.awaiting_plan = false;
+  raw.publish("HBMPC_STATE", &state);
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return statuses_.size() >= 3; }, 10));
+  sim_.Step();
+  robot_state_t newer = State(2), older = State(1);
+  newer.awaiting_plan = older.awaiting_plan = false;
+  raw.publish("HBMPC_STATE", &newer);
+  raw.publish("HBMPC_STATE", &older);
+  raw.publish("HBMPC_STATE", &newer);
+  ASSERT_TRUE(scenario::HandleUntil(
+      bus_, [&] { return !plans_.empty() && plans_.back().answers_state_seq == 2; }, 10));
+  scenario::HandleUntil(bus_, [] { return false; }, 0.3);
+  ASSERT_TRUE(FreshHeartbeat());
+  EXPECT_EQ(Counter("state_stale"), 1);
+  EXPECT_EQ(Counter("state_duplicate"), 1);
+  for (const plan_t& p : plans_) EXPECT_NE(p.answers_state_seq, 1);
+}
+
 TEST_F(MpcServerScenario, RejectsAndCountsEveryBadMessageAndStillAnswersGoodOnes) {
   lcm::LCM raw(url_);
   std::mt19937 rng(3);
@@ -224,6 +247,72 @@ TEST_F(MpcServerScenario, RejectsAndCountsEveryBadMessageAndStillAnswersGoodOnes
   raw.publish("HBMPC_STATE", &s);
   ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return !plans_.empty(); }, 10));
   EXPECT_EQ(plans_.back().answers_state_seq, 200);
+}
+
+// A state no newer than the newest one taken is never planned from again, and is counted as what
+// it is: a repeat of the same seq (a duplicate on the bus, or the lockstep sim re-sending the state
+// it waits on) or an older one overtaken on the bus (stale).
+TEST_F(MpcServerScenario, RepeatedAndOvertakenStatesAreCountedAndNotAnswered) {
+  lcm::LCM raw(url_);
+  const robot_state_t s5 = State(5);
+  raw.publish("HBMPC_STATE", &s5);
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() == 1; }, 10));
+  raw.publish("HBMPC_STATE", &s5);
+  const robot_state_t s3 = State(3);
+  raw.publish("HBMPC_STATE", &s3);
+  raw.publish("HBMPC_STATE", &s5);
+  const robot_state_t s4 = State(4);
+  raw.publish("HBMPC_STATE", &s4);
+  const robot_state_t s7 = State(7);
+  raw.publish("HBMPC_STATE", &s7);
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() == 2; }, 10));
+  scenario::HandleUntil(bus_, [] { return false; }, 0.5);
+  ASSERT_TRUE(FreshHeartbeat());
+  EXPECT_EQ(Counter("state_duplicate"), 2);
+  EXPECT_EQ(Counter("state_stale"), 2);
+  ASSERT_EQ(plans_.size(), 2u);
+  EXPECT_EQ(plans_[0].answers_state_seq, 5);
+  EXPECT_EQ(plans_[1].answers_state_seq, 7);
+}
+
+// A command is checked whole before any of it is applied: a RESET the sim would refuse (its noise
+// out of [0, 1]) does not reset the planner, and a non-finite parameter value leaves the valid
+// ones before it unapplied too.
+TEST_F(MpcServerScenario, ACommandWithABadNumberIsRejectedWholeAndChangesNothing) {
+  lcm::LCM raw(url_);
+  const robot_state_t first = State(0);
+  raw.publish("HBMPC_STATE", &first);
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() == 1; }, 10));
+  episode_command_t reset{};
+  reset.command = episode_command_t::RESET;
+  reset.episode_id = 2;
+  reset.task = "push";
+  reset.cost = "hb";
+  for (const double noise : {double{NAN}, double{INFINITY}, 2.0, -0.5}) {
+    reset.reset_noise = noise;
+    raw.publish("HBMPC_EPISODE_COMMAND", &reset);
+  }
+  episode_command_t set_target{};
+  set_target.command = episode_command_t::SET_TARGET;
+  set_target.episode_id = 1;
+  set_target.target[0] = set_target.target[1] = set_target.target[2] = NAN;
+  set_target.num_params = 2;
+  set_target.param_names = {"weight.posture", "weight.control"};
+  for (const double value : {double{NAN}, double{INFINITY}}) {
+    set_target.param_values = {0.5, value};
+    raw.publish("HBMPC_EPISODE_COMMAND", &set_target);
+  }
+  sim_.Step();
+  const robot_state_t second = State(1);
+  raw.publish("HBMPC_STATE", &second);
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() == 2; }, 10));
+  ASSERT_TRUE(FreshHeartbeat());
+  EXPECT_EQ(Counter("command_rejected_bad_value"), 6);
+  EXPECT_EQ(Counter("command_accepted"), 0);
+  EXPECT_EQ(Counter("cost_parameters_set"), 0);
+  // Still in episode 1: the second state did not have to be joined again.
+  EXPECT_EQ(Counter("episode_joined"), 1);
+  EXPECT_EQ(plans_.back().episode_id, 1);
 }
 
 // The Push cost's target is the marker position of the state a plan answers: a target the sim has

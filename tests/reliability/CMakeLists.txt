@@ -6,6 +6,7 @@ add_dependencies(process_loss_test hbmpc sim_server mpc_server task_manager scri
 
 hbmpc_scenario_test(bad_config_test SOURCES bad_config_test.cc
                     LIBS hbmpc_scenario_support TIMEOUT 120)
+target_compile_definitions(bad_config_test PRIVATE HBMPC_ASSETS_DIR="${HBMPC_ASSETS_DIR}")
 add_dependencies(bad_config_test hbmpc sim_server mpc_server task_manager scripted_planner)
 
 hbmpc_scenario_test(task_manager_restart_test SOURCES task_manager_restart_test.cc

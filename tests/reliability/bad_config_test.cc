@@ -29,6 +29,33 @@ struct BadConfig {
 constexpr char kUncompilableScene[] =
     "<mujoco><worldbody><body><geom type=\"teapot\" size=\"1\"/></body></worldbody></mujoco>\n";
 
+// A scene that compiles but is not the H1: no task cost fits it.
+constexpr char kPendulumScene[] =
+    "<mujoco><worldbody><body><joint name=\"hinge\" type=\"hinge\"/><geom type=\"capsule\" "
+    "size=\"0.05\" fromto=\"0 0 0 0 0 -1\"/></body></worldbody><actuator><motor "
+    "joint=\"hinge\"/></actuator></mujoco>\n";
+
+// The H1 with a Push target marker but no box: it passes the marker check, and the Push cost then
+// finds no box to read. MuJoCo 2.2.2 resolves an include against the scene's folder, so the H1 is
+// named relative to it.
+std::string PushSceneWithoutTheBox(const std::string& dir) {
+  const std::string h1 =
+      std::filesystem::relative(std::string(HBMPC_ASSETS_DIR) + "/h1/h1.xml", dir).string();
+  return "<mujoco>\n  <include file=\"" + h1 +
+         "\"/>\n"
+         "  <worldbody>\n"
+         "    <geom name=\"floor\" type=\"plane\" size=\"0 0 0.05\"/>\n"
+         "    <body name=\"target\" mocap=\"true\" pos=\"0.85 0 1\">\n"
+         "      <geom type=\"sphere\" size=\"0.05\" contype=\"0\" conaffinity=\"0\"/>\n"
+         "    </body>\n"
+         "  </worldbody>\n"
+         "  <keyframe>\n"
+         "    <key name=\"home\" mpos=\"0.85 0 1\" qpos=\"0 0 0.98 1 0 0 0  0 0 -0.4 0.8 -0.4  0 0 "
+         "-0.4 0.8 -0.4  0  0 0 0 0  0 0 0 0\"/>\n"
+         "  </keyframe>\n"
+         "</mujoco>\n";
+}
+
 std::vector<BadConfig> Table() {
   return {
       {"missing_file", "", {}, {"@/missing_file.yaml: no such scenario file"}},
@@ -91,6 +118,25 @@ std::vector<BadConfig> Table() {
        {},
        {"@/unknown_cost_parameter.yaml: key 'cost_parameters.weight.speed'",
         "allowed: goal.head_height"}},
+      // A cost and a planner that do not fit the task (launcher/run.cc, CheckFitsTheTask).
+      {"cost_on_a_scene_without_the_h1",
+       "task: stand\nscene: @/pendulum.xml\n",
+       {},
+       {"@/cost_on_a_scene_without_the_h1.yaml: key 'cost': 'shaped' does not fit task stand on "
+        "scene '@/pendulum.xml'",
+        "lacks sensors it reads (see assets/README.md)", "missing sensor 'head_pos'"}},
+      {"push_cost_without_its_box",
+       "task: push\nplanner: sampling\nscene: @/push_without_box.xml\n",
+       {},
+       {"@/push_cost_without_its_box.yaml: key 'cost': 'shaped' does not fit task push on scene "
+        "'@/push_without_box.xml'",
+        "missing sensor 'box_pos'"}},
+      {"setting_of_another_planner",
+       "task: push\nplanner: sampling\nplanner_settings: {derivative_skip: 1}\n",
+       {},
+       {"@/setting_of_another_planner.yaml: key 'planner_settings' (planner sampling)",
+        "no setting 'derivative_skip'",
+        "allowed: horizon, interpolation, noise_std, num_candidates"}},
   };
 }
 
@@ -104,6 +150,8 @@ std::string WithDir(std::string text, const std::string& dir) {
 TEST(BadConfig, EveryBadScenarioIsExitTwoWithAMessageNamingWhatIsWrongAndStartsNothing) {
   const std::string root = FreshDir("bad_config");
   std::ofstream(root + "/teapot.xml") << kUncompilableScene;
+  std::ofstream(root + "/pendulum.xml") << kPendulumScene;
+  std::ofstream(root + "/push_without_box.xml") << PushSceneWithoutTheBox(root);
   for (const BadConfig& c : Table()) {
     SCOPED_TRACE(c.name);
     const std::string scenario = root + "/" + c.name + ".yaml";

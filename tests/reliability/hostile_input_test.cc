@@ -4,6 +4,9 @@
 // Inf, wrong model fingerprints: every process stays up and keeps its heartbeat, its memory stays
 // bounded, and every undecodable message is counted exactly by every process that subscribes to
 // its channel. Sending is paced so that no socket buffer overflows (the counts must be exact).
+// The decodable-but-wrong kinds go to the three channels a process acts on: states (planner, task
+// manager), plans (sim) and episode commands (sim, planner); on plans and commands, which no other
+// traffic gets wrong, each rejection counter rises by exactly the number sent.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -16,11 +19,13 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "bus/bus.h"
 #include "bus/clock.h"
+#include "hbmpc_msgs/episode_command_t.hpp"
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "hbmpc_msgs/heartbeat_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
@@ -33,7 +38,9 @@
 namespace hbmpc {
 namespace {
 
+using hbmpc_msgs::episode_command_t;
 using hbmpc_msgs::heartbeat_t;
+using hbmpc_msgs::plan_t;
 using hbmpc_msgs::robot_state_t;
 using reliability::FreshDir;
 using reliability::NothingLeftBehind;
@@ -60,12 +67,57 @@ std::vector<uint8_t> Encode(const T& m) {
   return bytes;
 }
 
+// The encoding of m with one array count declared as 2^31 − 1 and the bytes unchanged otherwise.
+// `fewer` is m with that count one lower: the first byte where the encodings differ is the count's
+// lowest (the field is 4 bytes, big-endian, and the count must not be a multiple of 256).
+template <class T>
+std::vector<uint8_t> WithHugeCount(const T& m, const T& fewer) {
+  std::vector<uint8_t> bytes = Encode(m);
+  const std::vector<uint8_t> fewer_bytes = Encode(fewer);
+  size_t at = 8;  // past the fingerprint
+  while (at < fewer_bytes.size() && fewer_bytes[at] == bytes[at]) ++at;
+  EXPECT_LT(at, fewer_bytes.size());
+  EXPECT_GE(at, 3u);
+  if (at >= fewer_bytes.size() || at < 3) return bytes;
+  bytes[at - 3] = 0x7f;
+  bytes[at - 2] = 0xff;
+  bytes[at - 1] = 0xff;
+  bytes[at] = 0xff;
+  return bytes;
+}
+
+// UDP datagrams the kernel dropped on full receive buffers in this network namespace (the test's
+// private one): what no process can count itself.
+int64_t UdpReceiveBufferErrors() {
+  std::ifstream in("/proc/net/snmp");
+  std::string names, values;
+  while (std::getline(in, names) && std::getline(in, values)) {
+    if (names.rfind("Udp:", 0) != 0) continue;
+    std::istringstream name_fields(names), value_fields(values);
+    std::string name, value;
+    while (name_fields >> name && value_fields >> value) {
+      if (name == "RcvbufErrors") return std::stoll(value);
+    }
+  }
+  return -1;
+}
+
+// Counters whose names start with prefix, summed.
+int64_t CountersStartingWith(const heartbeat_t& h, const std::string& prefix) {
+  int64_t sum = 0;
+  for (int i = 0; i < h.num_counters; ++i) {
+    if (h.counter_names[i].rfind(prefix, 0) == 0) sum += h.counter_values[i];
+  }
+  return sum;
+}
+
 TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   const std::string dir = FreshDir("hostile");
   const std::string url = scenario::TestBusUrl(7896);
   bus::Bus bus(url);
   std::map<std::string, heartbeat_t> beats;
   std::optional<robot_state_t> last_state;
+  std::optional<plan_t> last_plan;
   bus.Subscribe<heartbeat_t>(
       "HBMPC_HEARTBEAT", "heartbeat", [&](const heartbeat_t& h) { beats[h.process] = h; }, 100000);
   bus.Subscribe<robot_state_t>(
@@ -74,11 +126,23 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
         if (s.episode_id == 1) last_state = s;
       },
       100000);
+  bus.Subscribe<plan_t>(
+      "HBMPC_PLAN", "plan",
+      [&](const plan_t& p) {
+        if (p.episode_id == 1) last_plan = p;
+      },
+      1000);
 
   Process logger({BinPath("logger"), "--lcm-url", url, "record", dir + "/run.lcmlog"},
                  dir + "/logger.log");
-  Process sim({BinPath("sim_server"), "--lcm-url", url, "--clock", "realtime", "--realtime-rate",
-               "0.25", "--publish-every", "10", "--heartbeat-period", "0.2"},
+  // The sim with a large socket buffer (capped by net.core.rmem_max), as the logger asks for its
+  // own: with the kernel's default (≈ 200 KB) two or three of iLQG's 60 KB plans fill it, and while
+  // the loaded machine starves the sim for a few tenths of a second, hostile plans sent meanwhile
+  // were dropped by the kernel, uncounted (11 and 5 of 500 in two of nine runs; RcvbufErrors 5 in
+  // /proc/net/snmp for the second).
+  Process sim({BinPath("sim_server"), "--lcm-url", url + "&recv_buf_size=8388608", "--clock",
+               "realtime", "--realtime-rate", "0.25", "--publish-every", "10",
+               "--heartbeat-period", "0.2"},
               dir + "/sim_server.log");
   Process planner({BinPath("mpc_server"), "--lcm-url", url, "--planner", "ilqg", "--mode",
                    "realtime", "--task", "stand", "--threads", "1", "--setting", "horizon=0.2"},
@@ -138,18 +202,7 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   robot_state_t shorter = good;
   shorter.nq = good.nq - 1;
   shorter.qpos.pop_back();
-  const std::vector<uint8_t> shorter_bytes = Encode(shorter);
-  // The first byte where the two encodings differ is in the nq field (4 bytes, big-endian).
-  size_t at = 8;  // past the fingerprint
-  while (at < shorter_bytes.size() && shorter_bytes[at] == good_bytes[at]) ++at;
-  ASSERT_LT(at, good_bytes.size());
-  const size_t count_offset = at;  // nq differs by one: its lowest (last) byte differs first
-  std::vector<uint8_t> huge_bytes = good_bytes;
-  ASSERT_GE(count_offset, 3u);
-  huge_bytes[count_offset - 3] = 0x7f;
-  huge_bytes[count_offset - 2] = 0xff;
-  huge_bytes[count_offset - 1] = 0xff;
-  huge_bytes[count_offset] = 0xff;
+  const std::vector<uint8_t> huge_bytes = WithHugeCount(good, shorter);
   for (int i = 0; i < kEach; ++i) {
     raw.publish("HBMPC_STATE", huge_bytes.data(), static_cast<unsigned>(huge_bytes.size()));
     ++huge;
@@ -163,6 +216,86 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
     raw.publish("HBMPC_STATE", &nan_state);
     raw.publish("HBMPC_STATE", &inf_state);
     raw.publish("HBMPC_STATE", &foreign);
+    pace();
+  }
+
+  // The same on the plan channel, from a real plan of the running episode (answering a state the
+  // sim published, so that only what was broken is wrong with it), cut to one feedback knot:
+  // iLQG's full plan is ~60 KB, and a burst of those would overflow the sim's socket buffer.
+  ASSERT_TRUE(last_plan);
+  plan_t plan = *last_plan;
+  ASSERT_GE(plan.num_knots, 2);
+  ASSERT_NE(plan.num_knots % 256, 0);
+  plan.num_feedback_knots = 1;
+  plan.qpos_ref.resize(1);
+  plan.qvel_ref.resize(1);
+  plan.act_ref.resize(1);
+  plan.gains.resize(1);
+  const std::vector<uint8_t> plan_bytes = Encode(plan);
+  plan_t fewer_knots = plan;
+  fewer_knots.num_knots -= 1;
+  fewer_knots.knot_times.pop_back();
+  fewer_knots.actions.pop_back();
+  const std::vector<uint8_t> huge_plan = WithHugeCount(plan, fewer_knots);
+  plan_t nan_plan = plan, inf_plan = plan, foreign_plan = plan;
+  nan_plan.actions[1][3] = std::nan("");
+  inf_plan.gains[0][2][5] = INFINITY;
+  foreign_plan.model_fingerprint ^= 0x5a5a;
+  int plans_truncated = 0, plans_huge = 0;
+  for (int i = 0; i < kEach; ++i) {
+    raw.publish("HBMPC_PLAN", plan_bytes.data(),
+                static_cast<unsigned>(1 + rng() % (plan_bytes.size() - 1)));
+    ++plans_truncated;
+    raw.publish("HBMPC_PLAN", huge_plan.data(), static_cast<unsigned>(huge_plan.size()));
+    ++plans_huge;
+    pace();
+    raw.publish("HBMPC_PLAN", &nan_plan);
+    raw.publish("HBMPC_PLAN", &inf_plan);
+    raw.publish("HBMPC_PLAN", &foreign_plan);
+    pace();
+  }
+
+  // And on the command channel. Commands carry no model fingerprint; the closest kind is a command
+  // for another episode. A SET_TARGET like the task manager's re-announcement (no target) with a
+  // NaN cost parameter, a RESET of the running episode with an infinite reset noise, a START for
+  // an episode nobody runs; and, cut short or with a huge parameter count, a SET_TARGET with one.
+  episode_command_t command{};
+  command.utime = bus::WallMicros();
+  command.episode_id = good.episode_id;
+  command.command = episode_command_t::SET_TARGET;
+  command.task = "stand";
+  command.cost = "shaped";
+  command.target[0] = command.target[1] = command.target[2] = std::nan("");
+  command.num_params = 1;
+  command.param_names = {"weight.posture"};
+  command.param_values = {0.5};
+  const std::vector<uint8_t> command_bytes = Encode(command);
+  episode_command_t no_params = command;
+  no_params.num_params = 0;
+  no_params.param_names.clear();
+  no_params.param_values.clear();
+  const std::vector<uint8_t> huge_command = WithHugeCount(command, no_params);
+  episode_command_t nan_parameter = command;
+  nan_parameter.param_values = {std::nan("")};
+  episode_command_t inf_reset = no_params;
+  inf_reset.command = episode_command_t::RESET;
+  inf_reset.keyframe = "home";
+  inf_reset.reset_noise = INFINITY;
+  episode_command_t other_episode = no_params;
+  other_episode.command = episode_command_t::START;
+  other_episode.episode_id = good.episode_id + 1000;
+  int commands_truncated = 0, commands_huge = 0;
+  for (int i = 0; i < kEach; ++i) {
+    raw.publish("HBMPC_EPISODE_COMMAND", command_bytes.data(),
+                static_cast<unsigned>(1 + rng() % (command_bytes.size() - 1)));
+    ++commands_truncated;
+    raw.publish("HBMPC_EPISODE_COMMAND", huge_command.data(),
+                static_cast<unsigned>(huge_command.size()));
+    ++commands_huge;
+    pace();
+    raw.publish("HBMPC_EPISODE_COMMAND", &nan_parameter);
+    raw.publish("HBMPC_EPISODE_COMMAND", &inf_reset);
+    raw.publish("HBMPC_EPISODE_COMMAND", &other_episode);
     pace();
   }
 
@@ -184,27 +317,33 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
     std::printf("%s: RSS %.1f MB before, grew %.1f MB\n", name.c_str(), rss_before[name], grown);
     EXPECT_LT(grown, 32.0) << name;
   }
+  std::printf("UDP receive buffer errors in the namespace: %lld\n",
+              static_cast<long long>(UdpReceiveBufferErrors()));
   const int64_t state_junk = random_on["HBMPC_STATE"] + truncated + huge;
-  EXPECT_EQ(Counter(beats["sim_server"], "plan_undecodable"), random_on["HBMPC_PLAN"]);
-  EXPECT_EQ(Counter(beats["sim_server"], "command_undecodable"), random_on["HBMPC_EPISODE_COMMAND"]);
+  const int64_t plan_junk = random_on["HBMPC_PLAN"] + plans_truncated + plans_huge;
+  const int64_t command_junk =
+      random_on["HBMPC_EPISODE_COMMAND"] + commands_truncated + commands_huge;
+  EXPECT_EQ(Counter(beats["sim_server"], "plan_undecodable"), plan_junk);
+  EXPECT_EQ(Counter(beats["sim_server"], "command_undecodable"), command_junk);
   EXPECT_EQ(Counter(beats["mpc_server"], "state_undecodable"), state_junk);
-  EXPECT_EQ(Counter(beats["mpc_server"], "command_undecodable"), random_on["HBMPC_EPISODE_COMMAND"]);
+  EXPECT_EQ(Counter(beats["mpc_server"], "command_undecodable"), command_junk);
+  // The plans and commands that decode but are wrong: the real ones never are, so each counter is
+  // exactly what was sent. The sim reads no cost parameters, so the NaN one is not its concern;
+  // the planner reads no reset noise, but refuses a RESET the sim refuses.
+  EXPECT_EQ(Counter(beats["sim_server"], "plan_rejected_non_finite"), 2 * kEach);
+  EXPECT_EQ(Counter(beats["sim_server"], "plan_rejected_wrong_model"), kEach);
+  EXPECT_EQ(Counter(beats["sim_server"], "command_rejected_bad_value"), kEach);
+  EXPECT_EQ(Counter(beats["sim_server"], "command_rejected_other_episode"), kEach);
+  EXPECT_EQ(Counter(beats["mpc_server"], "command_rejected_bad_value"), 2 * kEach);
+  EXPECT_EQ(CountersStartingWith(beats["mpc_server"], "command_rejected_"), 2 * kEach);
+  EXPECT_EQ(Counter(beats["mpc_server"], "cost_parameters_set"), 0);
   EXPECT_EQ(Counter(beats["task_manager"], "state_undecodable"), state_junk);
   EXPECT_EQ(Counter(beats["task_manager"], "heartbeat_undecodable"), random_on["HBMPC_HEARTBEAT"]);
   EXPECT_EQ(Counter(beats["task_manager"], "planner_status_undecodable"),
             random_on["HBMPC_PLANNER_STATUS"]);
   // The decodable but wrong states are refused, not used (counted under their own reasons).
-  int64_t planner_rejected = 0, manager_rejected = 0;
-  for (int i = 0; i < beats["mpc_server"].num_counters; ++i) {
-    if (beats["mpc_server"].counter_names[i].rfind("state_rejected_", 0) == 0) {
-      planner_rejected += beats["mpc_server"].counter_values[i];
-    }
-  }
-  for (int i = 0; i < beats["task_manager"].num_counters; ++i) {
-    if (beats["task_manager"].counter_names[i].rfind("state_rejected_", 0) == 0) {
-      manager_rejected += beats["task_manager"].counter_values[i];
-    }
-  }
+  const int64_t planner_rejected = CountersStartingWith(beats["mpc_server"], "state_rejected_");
+  const int64_t manager_rejected = CountersStartingWith(beats["task_manager"], "state_rejected_");
   EXPECT_GE(planner_rejected, 3 * kEach);
   EXPECT_GE(manager_rejected, 3 * kEach);
   std::printf("rejected decodable states: planner %lld, task manager %lld (sent %d)\n",

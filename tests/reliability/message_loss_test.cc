@@ -3,8 +3,9 @@
 // lossy_relay.cc) that drops 5 % of states and plans, sends 5 % twice and holds 5 % back behind the
 // next one. Realtime Stand at a slowed clock, 4 s. Checked: the robot still stands, no stale or
 // duplicate plan is ever applied — the plans refused as duplicates or stale are exactly those
-// sent twice or held back — and the planner received exactly the
-// states the relay let through.
+// sent twice or held back — the planner received exactly the states the relay let through, and
+// it planned from none of the repeated or overtaken ones: its state_duplicate and state_stale
+// counters are exactly the states sent twice and held back.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -52,8 +53,10 @@ TEST(MessageLoss, StaleAndDuplicatePlansAreNeverAppliedAndStandHoldsAtFivePercen
                  "--drop", "0.05", "--duplicate", "0.05", "--reorder", "0.05", "--seed", "3",
                  "--report", dir + "/relay.json"},
                 dir + "/relay.log");
+  // A 0.5 s heartbeat: the task manager aborts after 3 silent periods, and on the loaded 2-core
+  // machine the sim has been starved for 0.6 s.
   Process sim({BinPath("sim_server"), "--lcm-url", robot_url, "--clock", "realtime",
-               "--realtime-rate", "0.25", "--publish-every", "10", "--heartbeat-period", "0.2"},
+               "--realtime-rate", "0.25", "--publish-every", "10", "--heartbeat-period", "0.5"},
               dir + "/sim_server.log");
   Process planner({BinPath("mpc_server"), "--lcm-url", planner_url, "--planner", "ilqg", "--mode",
                    "realtime", "--task", "stand", "--threads", "2", "--setting", "horizon=0.2"},
@@ -85,7 +88,15 @@ TEST(MessageLoss, StaleAndDuplicatePlansAreNeverAppliedAndStandHoldsAtFivePercen
         10.0);
     return beats[process];
   };
-  const heartbeat_t planner_beat = beat_after(planner_beats, "mpc_server");
+  // Once the task manager has gone the sim is idle and the state path quiet: two heartbeats in a
+  // row with the same state count have counted every state the relay sent.
+  heartbeat_t planner_beat = beat_after(planner_beats, "mpc_server");
+  for (int i = 0; i < 10; ++i) {
+    const heartbeat_t next = beat_after(planner_beats, "mpc_server");
+    const bool quiet = Counter(next, "state_received") == Counter(planner_beat, "state_received");
+    planner_beat = next;
+    if (quiet) break;
+  }
   EXPECT_EQ(planner.Stop(), 0);
   const heartbeat_t sim_beat = beat_after(robot_beats, "sim_server");
   EXPECT_EQ(sim.Stop(), 0);
@@ -99,17 +110,21 @@ TEST(MessageLoss, StaleAndDuplicatePlansAreNeverAppliedAndStandHoldsAtFivePercen
   const auto count = [&](const char* channel, const char* what) {
     return injected[channel].value(what, int64_t{0});
   };
-  std::printf("injected: %s\nsim: plan_accepted %lld, duplicate %lld, stale %lld; score %.2f\n",
-              injected.dump().c_str(),
-              static_cast<long long>(Counter(sim_beat, "plan_accepted")),
-              static_cast<long long>(Counter(sim_beat, "plan_rejected_duplicate")),
-              static_cast<long long>(Counter(sim_beat, "plan_rejected_stale")),
-              summary["score"].get<double>());
+  std::printf(
+      "injected: %s\nsim: plan_accepted %lld, duplicate %lld, stale %lld; planner: state "
+      "duplicate %lld, stale %lld; score %.2f\n",
+      injected.dump().c_str(), static_cast<long long>(Counter(sim_beat, "plan_accepted")),
+      static_cast<long long>(Counter(sim_beat, "plan_rejected_duplicate")),
+      static_cast<long long>(Counter(sim_beat, "plan_rejected_stale")),
+      static_cast<long long>(Counter(planner_beat, "state_duplicate")),
+      static_cast<long long>(Counter(planner_beat, "state_stale")), summary["score"].get<double>());
   // The faults happened...
   EXPECT_GT(count("HBMPC_PLAN", "dropped"), 0);
   EXPECT_GT(count("HBMPC_PLAN", "duplicated"), 0);
   EXPECT_GT(count("HBMPC_PLAN", "released"), 0);
   EXPECT_GT(count("HBMPC_STATE", "dropped"), 0);
+  EXPECT_GT(count("HBMPC_STATE", "duplicated"), 0);
+  EXPECT_GT(count("HBMPC_STATE", "released"), 0);
   // ...and none of the stale or repeated plans was applied.
   // A plan released behind a newer one is refused as stale when the newer answers a later state,
   // as a duplicate when it answers the same state (a realtime planner sends several per state):
@@ -125,6 +140,11 @@ TEST(MessageLoss, StaleAndDuplicatePlansAreNeverAppliedAndStandHoldsAtFivePercen
                             count("HBMPC_STATE", "duplicated") + count("HBMPC_STATE", "released");
   EXPECT_LE(Counter(planner_beat, "state_received"), delivered);
   EXPECT_GE(Counter(planner_beat, "state_received"), delivered - 5);
+  // A state sent twice arrives right behind itself; one held back arrives behind the next, newer
+  // one. The planner drops both, and counts each under its kind (states before the episode, which
+  // the relay passes untouched, are neither).
+  EXPECT_EQ(Counter(planner_beat, "state_duplicate"), count("HBMPC_STATE", "duplicated"));
+  EXPECT_EQ(Counter(planner_beat, "state_stale"), count("HBMPC_STATE", "released"));
   // The robot still stands at 5 % loss.
   EXPECT_EQ(summary["terminated_by"], "time_limit") << summary.dump();
   EXPECT_FALSE(summary["fell"].get<bool>());

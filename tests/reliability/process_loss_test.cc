@@ -10,6 +10,7 @@
 #include <sys/types.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -23,6 +24,7 @@
 #include "bus/bus.h"
 #include "bus/clock.h"
 #include "hbmpc_msgs/heartbeat_t.hpp"
+#include "hbmpc_msgs/planner_status_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "tests/reliability/run_dir.h"
 #include "tests/scenario_support/bus_wait.h"
@@ -33,6 +35,7 @@ namespace hbmpc {
 namespace {
 
 using hbmpc_msgs::heartbeat_t;
+using hbmpc_msgs::planner_status_t;
 using hbmpc_msgs::robot_state_t;
 using reliability::FreshDir;
 using reliability::NothingLeftBehind;
@@ -42,14 +45,31 @@ using scenario::Counter;
 using scenario::HandleUntil;
 using scenario::Process;
 
-constexpr double kSimHeartbeatS = 0.1;  // short, so that a brief fallback shows in a heartbeat
+// The task manager aborts an episode after 3 silent sim periods, and on the loaded 2-core machine
+// the sim has been starved for 0.3 s. A fallback still shows at once: a heartbeat goes out
+// whenever the sim's state changes.
+constexpr double kSimHeartbeatS = 0.5;
+constexpr double kShortSimHeartbeatS = 0.1;  // where noticing a lost sim quickly is the point
+
+// The flags that name the episode's task and cost, as the launcher gives them.
+const std::vector<std::string> kStandFlags = {"--task", "stand", "--cost", "shaped"};
+
+double Goal(const planner_status_t& s, const std::string& name) {
+  for (int i = 0; i < s.num_goals; ++i) {
+    if (s.goal_names[i] == name) return s.goal_values[i];
+  }
+  return NAN;
+}
 
 // sim_server (realtime), a planner and task_manager for one Stand episode, started by hand as the
 // launcher would, and a test bus watching them.
 class StandSystem {
  public:
+  // manager_flags: more task_manager flags (cost parameters).
   StandSystem(int port, const std::string& dir, double rate, double episode_seconds,
-              const std::string& planner = "mpc_server")
+              const std::string& planner = "mpc_server",
+              const std::vector<std::string>& manager_flags = {},
+              double sim_heartbeat_s = kSimHeartbeatS)
       : url_(scenario::TestBusUrl(port)), dir_(dir), planner_name_(planner), bus_(url_) {
     bus_.Subscribe<robot_state_t>(
         "HBMPC_STATE", "state",
@@ -64,26 +84,29 @@ class StandSystem {
           if (h.process == "sim_server" && h.state == heartbeat_t::DEGRADED) ++sim_degraded_beats_;
         },
         1000);
+    bus_.Subscribe<planner_status_t>(
+        "HBMPC_PLANNER_STATUS", "planner_status",
+        [this](const planner_status_t& s) { planner_statuses_.push_back(s); }, 1000);
     sim_ = std::make_unique<Process>(
         std::vector<std::string>{BinPath("sim_server"), "--lcm-url", url_, "--clock", "realtime",
                                  "--realtime-rate", std::to_string(rate), "--publish-every", "10",
-                                 "--heartbeat-period", std::to_string(kSimHeartbeatS)},
+                                 "--heartbeat-period", std::to_string(sim_heartbeat_s)},
         dir + "/sim_server.log");
     StartPlanner();
-    manager_ = std::make_unique<Process>(
-        std::vector<std::string>{BinPath("task_manager"), "--lcm-url", url_, "--task", "stand",
-                                 "--episode-seconds", std::to_string(episode_seconds), "--clock",
-                                 "realtime", "--wait-for", "sim_server," + planner_name_,
-                                 "--summary-json", dir + "/summary.json"},
-        dir + "/task_manager.log");
+    std::vector<std::string> manager_argv = {
+        BinPath("task_manager"), "--lcm-url", url_, "--task", "stand", "--episode-seconds",
+        std::to_string(episode_seconds), "--clock", "realtime", "--wait-for",
+        "sim_server," + planner_name_, "--summary-json", dir + "/summary.json"};
+    manager_argv.insert(manager_argv.end(), manager_flags.begin(), manager_flags.end());
+    manager_ = std::make_unique<Process>(manager_argv, dir + "/task_manager.log");
   }
 
-  // The planner's command line never changes: a supervisor restarts it as it was, and the
-  // episode comes from the bus.
-  void StartPlanner() {
+  // A supervisor restarts the planner as it was, and the episode comes from the bus; so a planner
+  // (re)started with other or no task and cost flags (episode_flags) must take them from there.
+  void StartPlanner(const std::vector<std::string>& episode_flags = kStandFlags) {
     ++planner_starts_;
-    const std::string log =
-        dir_ + "/" + planner_name_ + "_" + std::to_string(planner_starts_) + ".log";
+    planner_statuses_.clear();
+    const std::string log = planner_log();
     if (planner_name_ == "scripted_planner") {
       planner_ = std::make_unique<Process>(
           std::vector<std::string>{BinPath("scripted_planner"), "--lcm-url", url_}, log);
@@ -91,11 +114,11 @@ class StandSystem {
       // A 0.2 s horizon (iLQG Stand holds with it: 965.7 per 1000 steps over 4 s) so that the last
       // plan surely runs out inside a 0.3 s outage: the test is about the fallback, and with the
       // default 0.35 s the outcome would depend on timing.
-      planner_ = std::make_unique<Process>(
-          std::vector<std::string>{BinPath("mpc_server"), "--lcm-url", url_, "--planner", "ilqg",
-                                   "--mode", "realtime", "--task", "stand", "--cost", "shaped",
-                                   "--threads", "2", "--setting", "horizon=0.2"},
-          log);
+      std::vector<std::string> argv = {BinPath("mpc_server"), "--lcm-url", url_, "--planner",
+                                       "ilqg", "--mode", "realtime", "--threads", "2",
+                                       "--setting", "horizon=0.2"};
+      argv.insert(argv.end(), episode_flags.begin(), episode_flags.end());
+      planner_ = std::make_unique<Process>(argv, log);
     }
   }
 
@@ -110,6 +133,17 @@ class StandSystem {
   bool WaitForSimTime(double t, double timeout_s) {
     return HandleUntil(
         bus_, [&] { return sim_time_ >= t - 1e-9; }, timeout_s);
+  }
+  // Like WaitForSimTime, but also done when the episode has ended (the task manager exits then, and
+  // the sim stops stepping).
+  void WaitForSimTimeOrTheEnd(double t, double timeout_s) {
+    HandleUntil(
+        bus_, [&] { return sim_time_ >= t - 1e-9 || !manager_->Running(); }, timeout_s);
+  }
+  // Handles messages for a while (statuses and heartbeats keep arriving).
+  void HandleFor(double seconds) {
+    HandleUntil(
+        bus_, [] { return false; }, seconds);
   }
   // Handles messages until the task manager exits; returns its exit status.
   std::optional<int> WaitForManager(double timeout_s) {
@@ -133,6 +167,11 @@ class StandSystem {
 
   double sim_time() const { return sim_time_; }
   int sim_degraded_beats() const { return sim_degraded_beats_; }
+  std::string planner_log() const {
+    return dir_ + "/" + planner_name_ + "_" + std::to_string(planner_starts_) + ".log";
+  }
+  // The planner statuses since the planner was last started (only it publishes them).
+  const std::vector<planner_status_t>& planner_statuses() const { return planner_statuses_; }
   Process& sim() { return *sim_; }
   Process& planner() { return *planner_; }
   Process& manager() { return *manager_; }
@@ -144,6 +183,7 @@ class StandSystem {
   int sim_degraded_beats_ = 0;
   int planner_starts_ = 0;
   std::map<std::string, heartbeat_t> heartbeats_;
+  std::vector<planner_status_t> planner_statuses_;
   std::unique_ptr<Process> sim_, planner_, manager_;
 };
 
@@ -186,27 +226,95 @@ TEST(PlannerLoss, AShortOutageMidStandIsRiddenOutOnTheFallbackAndPlansResume) {
   EXPECT_EQ(system.sim().Stop(), 0);
 }
 
+// A planner restarted mid-episode by a supervisor that does not know the episode — without task and
+// cost flags (the defaults), or with other ones — plans for the episode's task and cost with its
+// cost parameters: the task manager re-announces the episode when the new planner's first heartbeat
+// shows up. Restarted twice in one Stand episode, whose task manager sets goal.head_height.
+TEST(PlannerLoss, APlannerRestartedWithOtherOrNoTaskFlagsTakesTheEpisodeFromTheBus) {
+  const std::string dir = FreshDir("restart_flags");
+  constexpr double kRate = 0.25, kHeadHeight = 1.6;  // the Stand cost's default is 1.65
+  StandSystem system(7904, dir, kRate, 4.0, "mpc_server",
+                     {"--cost-param", "goal.head_height=" + std::to_string(kHeadHeight)});
+  const std::vector<std::vector<std::string>> restarts = {{}, {"--task", "walk", "--cost", "hb"}};
+  double kill_at = 1.0;
+  for (const std::vector<std::string>& flags : restarts) {
+    SCOPED_TRACE(flags.empty() ? "no task or cost flags" : "--task walk --cost hb");
+    ASSERT_TRUE(system.WaitForSimTime(kill_at, 60.0)) << Slurp(dir + "/task_manager.log");
+    system.KillPlanner();
+    system.StartPlanner(flags);
+    // Its heartbeats until it has planned a while after the re-announcement.
+    std::optional<heartbeat_t> beat;
+    for (int i = 0; i < 40; ++i) {
+      beat = system.FreshHeartbeat("mpc_server", 5.0);
+      if (beat && Counter(*beat, "cost_parameters_set") > 0 &&
+          Counter(*beat, "plans_published") > 5) {
+        break;
+      }
+    }
+    ASSERT_TRUE(beat) << "the restarted planner never reported";
+    EXPECT_EQ(beat->pid, system.planner().pid());
+    EXPECT_EQ(beat->detail, "ilqg on stand/shaped");
+    EXPECT_EQ(Counter(*beat, "episode_joined"), 1);
+    EXPECT_EQ(Counter(*beat, "command_accepted"), 1) << "one re-announcement, no RESET";
+    EXPECT_EQ(Counter(*beat, "cost_parameters_set"), 1);
+    EXPECT_GT(Counter(*beat, "plans_published"), 5);
+    // Its statuses: the Stand cost (no walk goals) with the episode's head height, but for at most
+    // the one or two planner loops before the re-announcement arrived.
+    const std::vector<planner_status_t>& statuses = system.planner_statuses();
+    ASSERT_FALSE(statuses.empty());
+    int other = 0;
+    for (const planner_status_t& status : statuses) {
+      other += Goal(status, "goal.head_height") != kHeadHeight;
+    }
+    EXPECT_LE(other, 2) << "of " << statuses.size() << " statuses";
+    EXPECT_EQ(Goal(statuses.back(), "goal.head_height"), kHeadHeight);
+    EXPECT_TRUE(std::isnan(Goal(statuses.back(), "goal.speed")));
+    if (!flags.empty()) {  // it did start with its own flags' cost, and left it
+      const std::string log = Slurp(system.planner_log());
+      const size_t own = log.find("planning walk with the hb cost");
+      EXPECT_NE(own, std::string::npos) << log;
+      EXPECT_NE(log.find("planning stand with the shaped cost", own), std::string::npos) << log;
+    }
+    std::cout << (flags.empty() ? "no flags" : "--task walk --cost hb") << ": restarted at t = "
+              << kill_at << " s, " << other << " of " << statuses.size()
+              << " statuses before the re-announcement\n";
+    kill_at = system.sim_time() + 0.75;
+  }
+  ASSERT_EQ(system.WaitForManager(60.0), std::optional<int>(0)) << Slurp(dir + "/task_manager.log");
+  const nlohmann::json summary = system.Summary();
+  std::cout << "two restarts: " << summary["terminated_by"] << ", score " << summary["score"]
+            << " over " << summary["env_steps"] << " steps\n";
+  EXPECT_EQ(system.planner().Stop(), 0);
+  EXPECT_EQ(system.sim().Stop(), 0);
+  EXPECT_TRUE(NothingLeftBehind(dir));
+}
+
+// Holding the last posture on the position servos, the H1 falls within about 2 s of sim time of
+// losing its planner (NOTES.md); the outage lasts the rest of the episode, 5 s, so that the fall
+// is certain and happens while no planner runs. The planner is started again only once the fall has
+// ended the episode (or the outage is over, which would fail the test).
 TEST(PlannerLoss, AnOutageLongEnoughToFallIsRecordedAndNothingCrashes) {
   const std::string dir = FreshDir("long_outage");
-  constexpr double kRate = 0.5, kKillAt = 1.0, kOutage = 4.0, kEpisode = 6.0;
+  constexpr double kRate = 0.5, kKillAt = 1.0, kOutage = 5.0, kEpisode = 6.0;
   StandSystem system(7902, dir, kRate, kEpisode);
   ASSERT_TRUE(system.WaitForSimTime(kKillAt, 30.0)) << Slurp(dir + "/task_manager.log");
   system.KillPlanner();
   const double killed_at = system.sim_time();
-  // The episode may end (a fall) before the outage does; the sim then idles, still alive.
-  system.WaitForSimTime(killed_at + kOutage, kOutage / kRate + 5.0);
+  system.WaitForSimTimeOrTheEnd(killed_at + kOutage, kOutage / kRate + 10.0);
+  const bool ended_in_the_outage = !system.manager().Running();
   system.StartPlanner();
   ASSERT_TRUE(system.FreshHeartbeat("mpc_server", 10.0)) << "the restarted planner never reported";
 
   ASSERT_EQ(system.WaitForManager(60.0), std::optional<int>(0)) << Slurp(dir + "/task_manager.log");
   const nlohmann::json summary = system.Summary();
   EXPECT_GT(system.sim_degraded_beats(), 0);
-  if (summary["fell"] == true) {
-    EXPECT_EQ(summary["terminated_by"], "fell");
-    EXPECT_GE(summary["fall_time"].get<double>(), killed_at) << "fell before the planner was lost";
-  } else {
-    EXPECT_EQ(summary["terminated_by"], "time_limit");
-  }
+  EXPECT_TRUE(ended_in_the_outage) << "the episode outlived a " << kOutage << " s outage";
+  EXPECT_EQ(summary["fell"], true) << summary.dump();
+  EXPECT_EQ(summary["terminated_by"], "fell");
+  const double fall_time = summary["fall_time"].get<double>();
+  EXPECT_GE(fall_time, killed_at) << "fell before the planner was lost";
+  EXPECT_LE(fall_time, killed_at + kOutage) << "fell after the planner came back";
+  EXPECT_LT(summary["env_steps"].get<int>(), kEpisode * 50) << "the fall ended the episode early";
   std::cout << "long outage (" << kOutage << " s from t = " << killed_at << " s): fell "
             << summary["fell"] << ", fall_time " << summary["fall_time"] << ", terminated_by "
             << summary["terminated_by"] << ", score " << summary["score"] << "\n";
@@ -218,7 +326,7 @@ TEST(PlannerLoss, AnOutageLongEnoughToFallIsRecordedAndNothingCrashes) {
 
 TEST(SimLoss, TheTaskManagerAbortsWithinThreeHeartbeatPeriods) {
   const std::string dir = FreshDir("sim_killed");
-  StandSystem system(7903, dir, 1.0, 30.0, "scripted_planner");
+  StandSystem system(7903, dir, 1.0, 30.0, "scripted_planner", {}, kShortSimHeartbeatS);
   ASSERT_TRUE(system.WaitForSimTime(1.0, 30.0)) << Slurp(dir + "/task_manager.log");
   system.sim().Signal(SIGKILL);
   const double killed = bus::MonotonicSeconds();
@@ -227,7 +335,7 @@ TEST(SimLoss, TheTaskManagerAbortsWithinThreeHeartbeatPeriods) {
   ASSERT_EQ(status, std::optional<int>(1)) << Slurp(dir + "/task_manager.log");
   // Silent for 3 periods is the rule; one more period covers the phase of the last heartbeat
   // and the task manager's 50 ms loop.
-  EXPECT_LE(noticed, 4 * kSimHeartbeatS + 0.2);
+  EXPECT_LE(noticed, 4 * kShortSimHeartbeatS + 0.2);
   const nlohmann::json summary = system.Summary();
   EXPECT_EQ(summary["terminated_by"], "aborted");
   EXPECT_NE(summary["reason"].get<std::string>().find("sim_server went silent"), std::string::npos)
