@@ -70,6 +70,35 @@ void CheckFitsTheTask(const Scenario& s, const mjModel* model) {
   }
 }
 
+// Adds a field of the launcher's own to the task manager's summary. Written beside it and renamed
+// over it, so that a reader (hbmpc eval resuming) never sees half a file.
+void AddToSummary(const std::string& path, const std::string& key, const nlohmann::json& value) {
+  nlohmann::json summary;
+  {
+    std::ifstream in(path);
+    summary = nlohmann::json::parse(in);
+  }
+  summary[key] = value;
+  const std::string tmp = path + ".tmp";
+  std::ofstream(tmp) << summary.dump(2) << "\n";
+  std::filesystem::rename(tmp, path);
+}
+
+// Why the recording is not the whole run, from the logger's exit status and its counts; "" when
+// it is. The logger exits 1 when it dropped an event or failed a write (logger/README.md).
+std::string RecordingProblem(int status, const std::string& stats_path, const std::string& logs) {
+  if (status == 0) return "";
+  std::string counts;
+  std::ifstream in(stats_path);
+  const nlohmann::json stats = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (stats.is_object() && stats.contains("dropped") && stats.contains("write_errors")) {
+    counts = " (" + stats["dropped"].dump() + " events dropped, " + stats["write_errors"].dump() +
+             " write errors)";
+  }
+  return "the logger exited with status " + std::to_string(status) + counts + "; see " + logs +
+         "/logger.log";
+}
+
 struct Progress {
   std::optional<hbmpc_msgs::episode_status_t> status;
   double planner_ms = 0;
@@ -122,6 +151,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
                    std::to_string(s.iterations), "--threads", std::to_string(s.threads),
                    "--task", s.task, "--cost", s.cost};
     if (s.latency_compensation == "off") planner_cmd.push_back("--no-latency-compensation");
+    if (s.split_iteration == "off") planner_cmd.push_back("--no-split-iteration");
     for (const auto& [name, value] : s.planner_settings) {
       planner_cmd.insert(planner_cmd.end(), {"--setting", name + "=" + Num(value)});
     }
@@ -161,6 +191,8 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   // The logger records the whole run into DIR/run.lcmlog: started first so that it sees every
   // message, stopped last (SIGTERM: it drains and closes the log).
   std::optional<Process> recorder;
+  const std::string recorder_stats = (fs::path(o.out_dir) / "logger_stats.json").string();
+  fs::remove(recorder_stats);
   if (fs::exists(bin("logger"))) {
     bool recorder_up = false;
     bus.Subscribe<hbmpc_msgs::heartbeat_t>(
@@ -171,7 +203,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
                                               "--git-commit", o.git_commit, "--config-file",
                                               (fs::path(o.out_dir) / "scenario.yaml").string(),
                                               "--seed", std::to_string(s.seed), "--stats-json",
-                                              (fs::path(o.out_dir) / "logger_stats.json").string()},
+                                              recorder_stats},
                      logs + "/logger.log");
     const double deadline = bus::MonotonicSeconds() + 5.0;
     while (!recorder_up && recorder->Running() && bus::MonotonicSeconds() < deadline) {
@@ -220,7 +252,16 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   if (!manager_status) manager_status = manager.Stop();
   planner.Stop();
   sim.Stop();
-  if (recorder) recorder->Stop(10.0);
+  // A log that lost events is still a log of the episode, and the episode's result stands (exit 0
+  // when it ran): say so, and mark the summary, rather than fail a run whose score is right.
+  std::string recording_problem = "no logger executable";  // warned about at the start
+  if (recorder) {
+    recording_problem = RecordingProblem(recorder->Stop(10.0), recorder_stats, logs);
+    if (!recording_problem.empty()) {
+      spdlog::warn("hbmpc run: {}/run.lcmlog is not a complete recording of the run: {}", o.out_dir,
+                   recording_problem);
+    }
+  }
   if (!failure.empty()) {
     spdlog::error("hbmpc run: {}", failure);
     return 1;
@@ -230,6 +271,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
                   *manager_status, logs + "/task_manager.log");
     return 1;
   }
+  AddToSummary(summary_path, "recording_complete", recording_problem.empty());
   return 0;
 }
 

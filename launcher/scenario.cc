@@ -154,6 +154,7 @@ const std::map<std::string, Key>& Keys() {
       {"publish_every",
        Ranged(&Scenario::publish_every, 0, 1e6, "[0, 1e6] physics steps (0: by the clock)")},
       {"latency_compensation", Choice(&Scenario::latency_compensation, {"on", "off"})},
+      {"split_iteration", Choice(&Scenario::split_iteration, {"on", "off"})},
       {"iterations", Ranged(&Scenario::iterations, 1, 1e4, "[1, 10000]")},
       {"threads", Ranged(&Scenario::threads, 0, 1024, "[0, 1024] (0: all hardware threads)")},
       {"seed", Ranged(&Scenario::seed, 0, 9e15, "[0, 9e15]")},
@@ -265,6 +266,7 @@ std::string ToYaml(const Scenario& s) {
   out << YAML::Key << "publish_every" << YAML::Value << s.publish_every;
   out << YAML::Key << "iterations" << YAML::Value << s.iterations;
   out << YAML::Key << "latency_compensation" << YAML::Value << s.latency_compensation;
+  out << YAML::Key << "split_iteration" << YAML::Value << s.split_iteration;
   out << YAML::Key << "threads" << YAML::Value << s.threads;
   out << YAML::Key << "seed" << YAML::Value << s.seed;
   out << YAML::Key << "reset_noise" << YAML::Value << s.reset_noise;

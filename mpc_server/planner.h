@@ -54,6 +54,16 @@ class Planner {
   // One planning iteration; uses the pool's threads for its parallel parts. Deterministic: the same
   // state, settings and seed give the same plan whatever the pool's thread count.
   virtual void Iterate(ThreadPool* pool) = 0;
+  // Real-time iteration: one iteration in two halves, so that the newest state enters as late as
+  // possible and a plan answers a state only as old as the second half. PrepareIteration does what
+  // needs only the state set before (iLQG: the nominal rollout, derivatives and backward pass);
+  // SetFreshState then swaps in a newer state without re-timing the warm start; FinishIteration
+  // does the rest from it (iLQG: the line search, whose feedback absorbs the difference).
+  // Prepare + Finish without a fresh state is exactly Iterate. Planners with nothing to prepare
+  // keep these defaults: the fresh state is an ordinary SetState and Finish is the whole iteration.
+  virtual void PrepareIteration(ThreadPool* /*pool*/) {}
+  virtual void SetFreshState(const PlannerState& state) { SetState(state); }
+  virtual void FinishIteration(ThreadPool* pool) { Iterate(pool); }
 
   // The plan now held, in sim time from the planned-from state's time on (with feedback knots for
   // iLQG). Empty (no knots) before the first iteration.

@@ -67,12 +67,20 @@ void MpcServer::OnState(const hbmpc_msgs::robot_state_t& msg) {
     // A planner started (or restarted) mid-episode picks the episode up from the state stream.
     episode_id_ = msg.episode_id;
     planner_->Reset();
-    last_planned_seq_ = -1;
+    newest_state_seq_ = -1;
     if (compensator_) compensator_->Reset();
     bus_->counters().Increment("episode_joined");
   }
   if (config_.mode == Mode::kLockstep && !msg.awaiting_plan) return;
-  if (msg.seq <= last_planned_seq_) return;  // a repeat of a state already answered
+  // Against the newest state taken, not the last one planned: a state overtaken on the bus must
+  // not replace a newer one pending or being planned (the realtime planner takes states
+  // mid-iteration). Counted apart, so that a fault on the state path can be told from a loss.
+  if (msg.seq <= newest_state_seq_) {
+    // The same seq: a repeat (or the lockstep sim re-sending the state it awaits an answer to).
+    bus_->counters().Increment(msg.seq == newest_state_seq_ ? "state_duplicate" : "state_stale");
+    return;
+  }
+  newest_state_seq_ = msg.seq;
   if (config_.mode == Mode::kLockstep && has_pending_ && pending_.seq != msg.seq) {
     bus_->counters().Increment("state_superseded");  // the sim moved on without this answer
   }
@@ -91,6 +99,23 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
     return reject("unknown_command", "command " + std::to_string(msg.command) + " is unknown");
   }
   if (msg.command == episode_command_t::START || msg.command == episode_command_t::STOP) return;
+  // Every number is checked before anything is applied: a command the sim refuses, or a hostile
+  // one, must neither reset the planner nor leave some of its parameters applied.
+  if (reset && !(msg.reset_noise >= 0 && msg.reset_noise <= 1)) {  // NaN fails both
+    return reject("bad_value", "reset_noise " + std::to_string(msg.reset_noise) +
+                                   " is not in [0, 1]: the sim refuses this RESET");
+  }
+  const std::string& task = msg.task.empty() ? task_ : msg.task;
+  if (task == "walk" && !(msg.walk_speed <= 0) &&
+      (!std::isfinite(msg.walk_speed) || !std::isfinite(msg.walk_direction) ||
+       !std::isfinite(msg.goal_time))) {
+    return reject("bad_value", "walk_speed, walk_direction and goal_time must be finite");
+  }
+  for (int i = 0; i < msg.num_params; ++i) {
+    if (!std::isfinite(msg.param_values[i])) {
+      return reject("bad_value", "cost parameter '" + msg.param_names[i] + "' must be finite");
+    }
+  }
   try {
     // SET_TARGET names the episode's task and cost too: a planner started mid-episode with other
     // flags takes them from the task manager's re-announcement (UseCost keeps a cost it has).
@@ -101,17 +126,13 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
       episode_id_ = msg.episode_id;
       has_pending_ = false;
       next_walk_goal_.reset();
-      last_planned_seq_ = -1;
+      newest_state_seq_ = -1;
       planner_->Reset();
       if (compensator_) compensator_->Reset();
     }
     // The Push target is not taken from commands: each plan uses the marker position of the state
     // it answers, so lockstep runs do not depend on when a command arrived.
     if (task_ == "walk" && msg.walk_speed > 0) {
-      if (!std::isfinite(msg.walk_speed) || !std::isfinite(msg.walk_direction) ||
-          !std::isfinite(msg.goal_time)) {
-        return reject("bad_value", "walk_speed, walk_direction and goal_time must be finite");
-      }
       next_walk_goal_ = WalkGoal{msg.walk_speed, msg.walk_direction, msg.goal_time};
       if (reset) ApplyWalkGoal();
     }
@@ -136,15 +157,32 @@ void MpcServer::ApplyWalkGoal() {
   next_walk_goal_.reset();
 }
 
-void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int iterations) {
+int MpcServer::LoadState(const hbmpc_msgs::robot_state_t& state) {
   if (next_walk_goal_ && state.time > next_walk_goal_->time) ApplyWalkGoal();
   if (task_ == "push" && state.nmocap > 0) cost_->SetTarget(state.mocap_pos[0].data());
   FromStateMessage(state, &planner_state_);
-  const int predicted_steps = compensator_ ? compensator_->Predict(&planner_state_) : 0;
+  return compensator_ ? compensator_->Predict(&planner_state_) : 0;
+}
+
+void MpcServer::PlanAndPublish(int iterations) {
+  int predicted_steps = LoadState(planning_);
   planner_->SetState(planner_state_);
   IterationStats sum;
   for (int i = 0; i < iterations; ++i) {
-    planner_->Iterate(pool_);
+    if (config_.mode == Mode::kRealtime && config_.split_iteration) {
+      // Real-time iteration: the second half starts from whatever state arrived during the first.
+      planner_->PrepareIteration(pool_);
+      bus_->HandlePending();
+      if (has_pending_) {
+        std::swap(planning_, pending_);
+        has_pending_ = false;
+        predicted_steps = LoadState(planning_);
+        planner_->SetFreshState(planner_state_);
+      }
+      planner_->FinishIteration(pool_);
+    } else {
+      planner_->Iterate(pool_);
+    }
     const IterationStats& s = planner_->stats();
     sum.total_ms += s.total_ms;
     sum.derivatives_ms += s.derivatives_ms;
@@ -152,7 +190,7 @@ void MpcServer::PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int itera
     sum.rollouts_ms += s.rollouts_ms;
     sum.diverged_rollouts += s.diverged_rollouts;
   }
-  last_planned_seq_ = state.seq;
+  const hbmpc_msgs::robot_state_t& state = planning_;
   planner_->GetPlan(&plan_);
   if (plan_.NumKnots() == 0) {
     bus_->counters().Increment("plan_empty");
@@ -204,7 +242,7 @@ int MpcServer::Run() {
     if (has_pending_) {
       std::swap(planning_, pending_);
       has_pending_ = false;
-      PlanAndPublish(planning_, config_.mode == Mode::kLockstep ? config_.iterations : 1);
+      PlanAndPublish(config_.mode == Mode::kLockstep ? config_.iterations : 1);
       if (config_.mode == Mode::kRealtime) {
         // How far the sim moved on while this plan was made: the freshest state now.
         bus_->HandlePending();

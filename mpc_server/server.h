@@ -8,7 +8,9 @@
 // and gets the cost parameters (which only commands carry) from the task manager, which re-sends
 // the episode definition as a SET_TARGET when it sees the planner's first heartbeat; until that
 // arrives (one planner loop) it plans with the cost's defaults. The heartbeat counter
-// cost_parameters_set counts the parameters applied.
+// cost_parameters_set counts the parameters applied. A state no newer than the newest one taken
+// (seq) is dropped and counted: state_duplicate (the same seq again), state_stale (older); a
+// command with a number the sim would refuse or that cannot be used is rejected whole.
 
 #include <mujoco/mujoco.h>
 
@@ -47,6 +49,9 @@ struct MpcServerConfig {
   // Realtime: plan from the received state rolled forward by the measured planning delay (see
   // latency_compensator.h). Ignored in lockstep.
   bool compensate_latency = true;
+  // Realtime: split each iteration (Planner::PrepareIteration / FinishIteration) and take the
+  // newest state between the halves. Ignored in lockstep.
+  bool split_iteration = true;
 };
 
 // Builds the cost for (task, cost variant) on the planner's model; throws std::invalid_argument
@@ -68,7 +73,12 @@ class MpcServer {
   void OnState(const hbmpc_msgs::robot_state_t& msg);
   void OnCommand(const hbmpc_msgs::episode_command_t& msg);
   void UseCost(const std::string& task, const std::string& variant);
-  void PlanAndPublish(const hbmpc_msgs::robot_state_t& state, int iterations);
+  // The walk goal and push target in force at `state`, and the state as planner_state_ (rolled
+  // forward by the latency compensator); returns the physics steps predicted.
+  int LoadState(const hbmpc_msgs::robot_state_t& state);
+  // Plans from planning_ (realtime with split_iteration: from a fresher state if one arrives
+  // mid-iteration, which then becomes planning_) and publishes the plan answering planning_.
+  void PlanAndPublish(int iterations);
   void ApplyWalkGoal();
   void Beat();
 
@@ -100,7 +110,7 @@ class MpcServer {
     double speed = 0, direction = 0, time = 0;
   };
   std::optional<WalkGoal> next_walk_goal_;
-  int64_t last_planned_seq_ = -1;
+  int64_t newest_state_seq_ = -1;  // the newest state taken into pending_ this episode
   PlannerState planner_state_;
   std::optional<LatencyCompensator> compensator_;  // realtime with compensate_latency
 };

@@ -74,12 +74,13 @@ Ilqg::Ilqg(const mjModel* model, IlqgSettings settings) : settings_(settings) {
     const double max = settings_.max_step_size, min = settings_.min_step_size;
     step_sizes_.push_back(n == 1 ? max : max * std::pow(min / max, double(i) / (n - 1)));
   }
-  candidates_.resize(n);
+  // One more than the step sizes: the baseline (step 0) a fresh state is compared against.
+  candidates_.resize(n + 1);
   for (plan::Plan& candidate : candidates_) ReservePlan(model_, steps_, &candidate);
   ReservePlan(model_, steps_, &held_);
   ReservePlan(model_, steps_, &warm_);
-  candidate_returns_.resize(n);
-  for (int i = 0; i < n; ++i) {
+  candidate_returns_.resize(n + 1);
+  for (int i = 0; i <= n; ++i) {
     candidate_trajectories_.push_back(std::make_unique<rollout::Trajectory>());
   }
   held_trajectory_ = std::make_unique<rollout::Trajectory>();
@@ -114,8 +115,23 @@ void Ilqg::SetState(const planners::PlannerState& state) {
   state_ = state;
   has_state_ = true;
   needs_warm_start_ = true;
+  prepared_ = false;  // a preparation belongs to the state it was made from
   FillKnotTimes();
   stats_.iteration = 0;
+}
+
+void Ilqg::SetFreshState(const planners::PlannerState& state) {
+  if (!prepared_) {
+    SetState(state);  // nothing prepared to keep: an ordinary new state
+    return;
+  }
+  if (state.qpos.size() != state_.qpos.size() || state.qvel.size() != state_.qvel.size() ||
+      state.act.size() != state_.act.size() || state.mocap_pos.size() != state_.mocap_pos.size() ||
+      state.mocap_quat.size() != state_.mocap_quat.size() || !std::isfinite(state.time)) {
+    throw std::invalid_argument("ilqg: a fresh state must have the sizes of the prepared one");
+  }
+  state_ = state;  // same sizes: reuses the storage
+  fresh_state_ = true;
 }
 
 void Ilqg::Reset() {
@@ -270,9 +286,16 @@ void Ilqg::BuildCandidate(double alpha, plan::Plan* out) const {
 }
 
 void Ilqg::Iterate(planners::ThreadPool* pool) {
+  PrepareIteration(pool);
+  FinishIteration(pool);
+}
+
+void Ilqg::PrepareIteration(planners::ThreadPool* pool) {
   if (cost_ == nullptr) throw std::logic_error("ilqg: Iterate before SetCost");
   if (!has_state_) throw std::logic_error("ilqg: Iterate before SetState");
   const Clock::time_point start = Clock::now();
+  prepare_start_ = start;
+  fresh_state_ = false;
   EnsureThreads(pool->num_threads());
   stats_.diverged_rollouts = 0;
   stats_.improved = false;
@@ -300,12 +323,15 @@ void Ilqg::Iterate(planners::ThreadPool* pool) {
     nominal_return = main_worker.Rollout(state_, held_, *cost_, nominal_.get());
   }
   const Clock::time_point nominal_done = Clock::now();
-  double rollouts_ms = Milliseconds(start, nominal_done);
-
+  prepare_rollouts_ms_ = Milliseconds(start, nominal_done);
+  nominal_return_ = nominal_return;
+  solved_ = false;
+  prepared_ = true;
   if (nominal_->diverged()) {
     ++stats_.diverged_rollouts;
-    std::swap(held_trajectory_, nominal_);
-  } else {
+    return;
+  }
+  {
     ComputeDerivatives(pool);
     const Clock::time_point derivatives_done = Clock::now();
     stats_.derivatives_ms = Milliseconds(nominal_done, derivatives_done);
@@ -333,15 +359,41 @@ void Ilqg::Iterate(planners::ThreadPool* pool) {
     }
     const Clock::time_point backward_done = Clock::now();
     stats_.backward_pass_ms = Milliseconds(derivatives_done, backward_done);
+    solved_ = solved;
+  }
+}
 
+void Ilqg::FinishIteration(planners::ThreadPool* pool) {
+  if (!prepared_) throw std::logic_error("ilqg: FinishIteration before PrepareIteration");
+  prepared_ = false;
+  const Clock::time_point finish_start = Clock::now();
+  double rollouts_ms = prepare_rollouts_ms_;
+  double nominal_return = nominal_return_;
+  const bool solved = solved_;
+  if (nominal_->diverged()) {
+    std::swap(held_trajectory_, nominal_);
+  } else {
     int best = -1;
     if (solved) {
       const int n = static_cast<int>(step_sizes_.size());
-      pool->ParallelFor(n, [&](int i, int thread) {
-        BuildCandidate(step_sizes_[i], &candidates_[i]);
+      // From a fresh state the nominal's return (from the prepared state) is no baseline: the
+      // step-0 candidate — the nominal controls with the new feedback — rolled out from the
+      // fresh state is, in the same parallel batch.
+      const int count = fresh_state_ ? n + 1 : n;
+      pool->ParallelFor(count, [&](int i, int thread) {
+        BuildCandidate(i < n ? step_sizes_[i] : 0.0, &candidates_[i]);
         candidate_returns_[i] = threads_[thread]->worker.Rollout(state_, candidates_[i], *cost_,
                                                                  candidate_trajectories_[i].get());
       });
+      if (fresh_state_ && candidate_trajectories_[n]->diverged()) {
+        ++stats_.diverged_rollouts;  // keep the plan held unless a step improves on nothing
+        nominal_return = std::numeric_limits<double>::infinity();
+      } else if (fresh_state_) {
+        // The baseline replaces the nominal: it is what "no step" means from the fresh state.
+        nominal_return = candidate_returns_[n];
+        std::swap(held_, candidates_[n]);
+        std::swap(nominal_, candidate_trajectories_[n]);
+      }
       double best_return = nominal_return;
       for (int i = 0; i < n; ++i) {
         if (candidate_trajectories_[i]->diverged()) {
@@ -372,14 +424,15 @@ void Ilqg::Iterate(planners::ThreadPool* pool) {
       }
       std::swap(held_trajectory_, nominal_);
     }
-    rollouts_ms += Milliseconds(backward_done, Clock::now());
+    rollouts_ms += Milliseconds(finish_start, Clock::now());
   }
+  fresh_state_ = false;
 
   ++stats_.iteration;
   stats_.rollouts_ms = rollouts_ms;
   stats_.total_return = held_trajectory_->total_return();
   stats_.regularization = regularization_;
-  stats_.total_ms = Milliseconds(start, Clock::now());
+  stats_.total_ms = Milliseconds(prepare_start_, Clock::now());
 }
 
 }  // namespace hbmpc::ilqg

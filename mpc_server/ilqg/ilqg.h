@@ -22,6 +22,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,6 +50,12 @@ class Ilqg : public planners::Planner {
   void SetState(const planners::PlannerState& state) override;
   // Throws std::logic_error before SetCost and SetState.
   void Iterate(planners::ThreadPool* pool) override;
+  void PrepareIteration(planners::ThreadPool* pool) override;
+  // After PrepareIteration: the line search starts from `state` (same sizes as the prepared one),
+  // against the step-0 plan rolled out from it. Before any preparation it is SetState.
+  void SetFreshState(const planners::PlannerState& state) override;
+  // Throws std::logic_error without a PrepareIteration before it.
+  void FinishIteration(planners::ThreadPool* pool) override;
   void GetPlan(plan::Plan* out) const override;
   const planners::IterationStats& stats() const override { return stats_; }
   void Reset() override;
@@ -101,6 +108,14 @@ class Ilqg : public planners::Planner {
   std::vector<double> candidate_returns_;
 
   planners::IterationStats stats_;
+
+  // Between PrepareIteration and FinishIteration.
+  bool prepared_ = false;
+  bool solved_ = false;        // the backward pass succeeded
+  bool fresh_state_ = false;   // SetFreshState since the preparation
+  double nominal_return_ = 0;  // of the nominal from the prepared state
+  double prepare_rollouts_ms_ = 0;
+  std::chrono::steady_clock::time_point prepare_start_;
 };
 
 }  // namespace hbmpc::ilqg

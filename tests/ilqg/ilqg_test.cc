@@ -277,6 +277,99 @@ TEST(IlqgTest, PlanIsBitwiseIdenticalWithOneAndTwoThreads) {
   EXPECT_TRUE(same(plans[0].gains, plans[1].gains));
 }
 
+bool SameDoubles(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+TEST(IlqgTest, PrepareThenFinishWithoutAFreshStateIsIterate) {
+  const auto model = testing::SlidingMassModel(0.5);
+  testing::SlidingMassCost cost(kGoalX, kGoalY);
+  plan::Plan plans[2];
+  for (int k = 0; k < 2; ++k) {
+    Ilqg planner(model.get(), TestSettings());
+    planner.SetCost(&cost);
+    planners::ThreadPool pool(2);
+    planner.SetState(RestAt(0.05, 0.02, 1.0));
+    for (int i = 0; i < 4; ++i) {
+      if (k == 0) {
+        planner.Iterate(&pool);
+      } else {
+        planner.PrepareIteration(&pool);
+        planner.FinishIteration(&pool);
+      }
+    }
+    planner.GetPlan(&plans[k]);
+  }
+  EXPECT_TRUE(SameDoubles(plans[0].actions, plans[1].actions));
+  EXPECT_TRUE(SameDoubles(plans[0].gains, plans[1].gains));
+}
+
+// The real-time iteration's second half from a state that moved on: the plan held afterwards is
+// the one rolled out from that state, and a receding horizon whose every second half gets a newer
+// state still reaches the goal.
+TEST(IlqgTest, FreshStateBetweenHalvesIsAnsweredAndTheRecedingHorizonConverges) {
+  const auto model = testing::SlidingMassModel(0.5);
+  testing::SlidingMassCost cost(kGoalX, kGoalY);
+  Ilqg planner(model.get(), TestSettings());
+  planner.SetCost(&cost);
+  planners::ThreadPool pool(2);
+  planner.SetState(RestAt(0.05, 0.02, 1.0));
+  for (int i = 0; i < 3; ++i) planner.Iterate(&pool);
+
+  planner.SetState(RestAt(0.06, 0.02, 1.02));
+  planner.PrepareIteration(&pool);
+  planners::PlannerState fresh = RestAt(0.065, 0.015, 1.03);  // 10 ms later, elsewhere
+  fresh.qvel = {0.3, -0.2};
+  planner.SetFreshState(fresh);
+  planner.FinishIteration(&pool);
+
+  const rollout::Trajectory& held = planner.held_trajectory();
+  EXPECT_EQ(held.qpos(0)[0], fresh.qpos[0]);
+  EXPECT_EQ(held.qpos(0)[1], fresh.qpos[1]);
+  EXPECT_EQ(held.time(0), fresh.time);
+  EXPECT_EQ(planner.stats().total_return, held.total_return());
+  plan::Plan plan;
+  planner.GetPlan(&plan);
+  ASSERT_TRUE(plan::ValidatePlan(plan, planner.planning_model()).ok());
+  EXPECT_EQ(planner.stats().diverged_rollouts, 0);
+
+  // And the receding horizon still converges when every second half gets a state that moved on.
+  planners::PlannerState state = fresh;
+  for (int i = 0; i < 40; ++i) {
+    planner.GetPlan(&plan);
+    const rollout::Trajectory& t = planner.held_trajectory();
+    // The plant follows the plan exactly here, so the next state is on the held trajectory.
+    state.time = t.time(1);
+    state.qpos.assign(t.qpos(1), t.qpos(1) + 2);
+    state.qvel.assign(t.qvel(1), t.qvel(1) + 2);
+    planner.SetState(state);
+    planner.PrepareIteration(&pool);
+    state.time = t.time(2);
+    state.qpos.assign(t.qpos(2), t.qpos(2) + 2);
+    state.qvel.assign(t.qvel(2), t.qvel(2) + 2);
+    planner.SetFreshState(state);
+    planner.FinishIteration(&pool);
+  }
+  EXPECT_LT(FinalDistance(planner), 0.02);
+}
+
+TEST(IlqgTest, FinishNeedsAPreparationOfTheSameState) {
+  const auto model = testing::SlidingMassModel(0.5);
+  testing::SlidingMassCost cost(kGoalX, kGoalY);
+  Ilqg planner(model.get(), TestSettings());
+  planner.SetCost(&cost);
+  planners::ThreadPool pool(1);
+  planner.SetState(RestAt(0.0, 0.0));
+  EXPECT_THROW(planner.FinishIteration(&pool), std::logic_error);
+  planner.PrepareIteration(&pool);
+  planner.SetState(RestAt(0.01, 0.0, 0.02));  // a new state, not a fresh one: the preparation is void
+  EXPECT_THROW(planner.FinishIteration(&pool), std::logic_error);
+  planners::PlannerState wrong = RestAt(0.0, 0.0, 0.04);
+  wrong.qpos = {0.0};
+  planner.PrepareIteration(&pool);
+  EXPECT_THROW(planner.SetFreshState(wrong), std::invalid_argument);
+}
+
 TEST(IlqgTest, DerivativeSkippingStillConverges) {
   const auto model = testing::SlidingMassModel(1.0);
   testing::SlidingMassCost cost(kGoalX, kGoalY);
