@@ -19,6 +19,7 @@
 #include "plan/plan.h"
 #include "plan/plan_check.h"
 #include "tests/ilqg/sliding_mass.h"
+#include "tests/support/quiet_mujoco_warnings.h"
 
 namespace hbmpc::ilqg {
 namespace {
@@ -41,17 +42,7 @@ planners::PlannerState RestAt(double x, double y) {
   return state;
 }
 
-// Drops MuJoCo warnings instead of printing them (and writing MUJOCO_LOG.TXT).
-class QuietWarnings {
- public:
-  QuietWarnings() : previous_(mju_user_warning) {
-    mju_user_warning = [](const char*) {};
-  }
-  ~QuietWarnings() { mju_user_warning = previous_; }
-
- private:
-  void (*previous_)(const char*);
-};
+using hbmpc::testing::QuietWarnings;
 
 // The sliding mass's cost, with its control residual NaN wherever a control exceeds `cliff` in
 // magnitude (+inf: never). The cliff may be moved between iterations.

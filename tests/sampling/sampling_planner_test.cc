@@ -13,6 +13,7 @@
 #include "random/rng.h"
 #include "tests/rollout/point_mass.h"
 #include "tests/support/allocation_counter.h"
+#include "tests/support/quiet_mujoco_warnings.h"
 
 namespace hbmpc::sampling {
 namespace {
@@ -39,17 +40,7 @@ PlannerState StartState() {
   return s;
 }
 
-// Drops MuJoCo warnings instead of printing them (and writing MUJOCO_LOG.TXT).
-class QuietWarnings {
- public:
-  QuietWarnings() : previous_(mju_user_warning) {
-    mju_user_warning = [](const char*) {};
-  }
-  ~QuietWarnings() { mju_user_warning = previous_; }
-
- private:
-  void (*previous_)(const char*);
-};
+using hbmpc::testing::QuietWarnings;
 
 class SamplingPlannerTest : public ::testing::Test {
  protected:
