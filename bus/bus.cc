@@ -6,7 +6,12 @@
 
 namespace hbmpc::bus {
 
-Bus::Bus(const std::string& url) : url_(url), lcm_(url) {
+std::string WithLargeReceiveBuffer(const std::string& url) {
+  if (url.rfind("udpm://", 0) != 0 || url.find("recv_buf_size=") != std::string::npos) return url;
+  return url + (url.find('?') == std::string::npos ? "?" : "&") + "recv_buf_size=8388608";
+}
+
+Bus::Bus(const std::string& url) : url_(url), lcm_(WithLargeReceiveBuffer(url)) {
   if (!lcm_.good()) {
     throw std::runtime_error(
         "cannot open the LCM bus '" + url +

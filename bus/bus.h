@@ -19,9 +19,17 @@
 
 namespace hbmpc::bus {
 
+// The kernel's default socket receive buffer (net.core.rmem_default, 208 KiB on Debian) holds
+// ~10 ms of a sim publishing every step flat out, or three of iLQG's 60 KB plans: a process
+// descheduled that long on a loaded machine lost messages the kernel dropped uncounted (the
+// recorder lost states, the sim plans). A udpm URL that does not set recv_buf_size gets 8 MiB
+// (the kernel caps it at net.core.rmem_max); other URLs are returned as they are.
+std::string WithLargeReceiveBuffer(const std::string& url);
+
 class Bus {
  public:
-  // Throws std::runtime_error if the bus cannot be opened, saying what to check.
+  // Throws std::runtime_error if the bus cannot be opened, saying what to check. Opens the URL
+  // WithLargeReceiveBuffer; url() is the URL as given.
   explicit Bus(const std::string& url);
 
   const std::string& url() const { return url_; }

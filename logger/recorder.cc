@@ -6,6 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "bus/bus.h"
 #include "bus/clock.h"
 #include "bus/heartbeat.h"
 #include "logger/message_types.h"
@@ -17,15 +18,6 @@ std::string Encode(const hbmpc_msgs::run_metadata_t& m) {
   std::string bytes(static_cast<size_t>(m.getEncodedSize()), '\0');
   m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
   return bytes;
-}
-
-// The kernel's default socket receive buffer (net.core.rmem_default, 208 KiB on Debian) holds
-// ~10 ms of a sim publishing every step flat out; the recorder lost states there while its own
-// queues sat nearly empty. A udpm URL that does not set recv_buf_size asks for 8 MiB (the kernel
-// caps it at net.core.rmem_max).
-std::string WithLargeReceiveBuffer(const std::string& url) {
-  if (url.rfind("udpm://", 0) != 0 || url.find("recv_buf_size=") != std::string::npos) return url;
-  return url + (url.find('?') == std::string::npos ? "?" : "&") + "recv_buf_size=8388608";
 }
 
 }  // namespace
@@ -46,7 +38,7 @@ nlohmann::json RecorderStats::ToJson() const {
 
 Recorder::Recorder(RecorderConfig config, hbmpc_msgs::run_metadata_t metadata)
     : config_(std::move(config)),
-      lcm_(WithLargeReceiveBuffer(config_.lcm_url)),
+      lcm_(bus::WithLargeReceiveBuffer(config_.lcm_url)),
       publisher_(config_.lcm_url),
       queue_(config_.queue_capacity),
       metadata_(std::move(metadata)) {

@@ -1,1 +1,2 @@
 # Tests for bus/.
+hbmpc_unit_test(receive_buffer_test SOURCES receive_buffer_test.cc LIBS hbmpc_bus)
