@@ -151,7 +151,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
                    std::to_string(s.iterations), "--threads", std::to_string(s.threads),
                    "--task", s.task, "--cost", s.cost};
     if (s.latency_compensation == "off") planner_cmd.push_back("--no-latency-compensation");
-    if (s.split_iteration == "off") planner_cmd.push_back("--no-split-iteration");
+    if (s.split_iteration == "on") planner_cmd.push_back("--split-iteration");
     for (const auto& [name, value] : s.planner_settings) {
       planner_cmd.insert(planner_cmd.end(), {"--setting", name + "=" + Num(value)});
     }

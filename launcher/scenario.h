@@ -21,7 +21,7 @@
 //                              # that a realtime planner always starts from a fresh state)
 //   iterations: 1              # planner iterations per plan (lockstep)
 //   latency_compensation: on   # realtime: plan from the state rolled forward by the delay | off
-//   split_iteration: on        # realtime: take the newest state between an iteration's halves | off
+//   split_iteration: off       # realtime: on = take the newest state between an iteration's halves
 //   threads: 0                 # planner threads (0: all hardware threads)
 //   seed: 0
 //   reset_noise: 0.01
@@ -61,7 +61,7 @@ struct Scenario {
   int publish_every = 0;
   int iterations = 1;
   std::string latency_compensation = "on";
-  std::string split_iteration = "on";
+  std::string split_iteration = "off";
   int threads = 0;
   int64_t seed = 0;
   double reset_noise = 0.01;

@@ -44,9 +44,9 @@ int main(int argc, char** argv) {
   bool no_latency_compensation = false;
   app.add_flag("--no-latency-compensation", no_latency_compensation,
                "realtime: plan from the received state, not from it rolled forward by the delay");
-  bool no_split_iteration = false;
-  app.add_flag("--no-split-iteration", no_split_iteration,
-               "realtime: take a new state only between iterations, not between their halves");
+  bool split_iteration = false;
+  app.add_flag("--split-iteration", split_iteration,
+               "realtime: take the newest state between an iteration's halves (real-time iteration)");
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("mpc_server");
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   try {
     config.mode = planners::ParseMode(mode);
     config.compensate_latency = !no_latency_compensation;
-    config.split_iteration = !no_split_iteration;
+    config.split_iteration = split_iteration;
     std::map<std::string, double> settings;
     for (const std::string& arg : setting_args) {
       const size_t eq = arg.find('=');

@@ -50,8 +50,9 @@ struct MpcServerConfig {
   // latency_compensator.h). Ignored in lockstep.
   bool compensate_latency = true;
   // Realtime: split each iteration (Planner::PrepareIteration / FinishIteration) and take the
-  // newest state between the halves. Ignored in lockstep.
-  bool split_iteration = true;
+  // newest state between the halves. Off by default: it halves Walk's plan latency but fell more
+  // often (docs/research/realtime.md, W10). Ignored in lockstep.
+  bool split_iteration = false;
 };
 
 // Builds the cost for (task, cost variant) on the planner's model; throws std::invalid_argument

@@ -135,35 +135,51 @@ TEST_F(MpcServerThreeIterations, LockstepRunsExactlyTheIterationsAskedPerStateAn
 
 class MpcServerRealtime : public MpcServerScenario {
   std::vector<std::string> ModeArgs() const override { return {"--mode", "realtime"}; }
+
+ protected:
+  void ExpectIterationsOnTheNewestStatePublishedEachTime() {
+    lcm::LCM raw(url_);
+    robot_state_t first = State(0);
+    first.awaiting_plan = false;  // realtime plans whether or not the sim waits
+    raw.publish("HBMPC_STATE", &first);
+    ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return statuses_.size() >= 5; }, 10));
+    sim_.Step();
+    robot_state_t second = State(1);
+    second.awaiting_plan = false;
+    raw.publish("HBMPC_STATE", &second);
+    ASSERT_TRUE(scenario::HandleUntil(
+        bus_, [&] { return !plans_.empty() && plans_.back().answers_state_seq == 1 &&
+                           statuses_.size() >= 10; },
+        10));
+    scenario::HandleUntil(bus_, [] { return false; }, 0.1);
+    // One iteration per plan, a status for each, and the newest state answered from the moment it
+    // arrived: never an older one after a newer.
+    size_t matched = 0;
+    int64_t newest = -1;
+    for (const auto& status : statuses_) EXPECT_EQ(status.iterations, 1);
+    for (const plan_t& p : plans_) {
+      EXPECT_GE(p.answers_state_seq, newest);
+      newest = std::max(newest, p.answers_state_seq);
+      for (const auto& status : statuses_) matched += status.plan_seq == p.seq ? 1 : 0;
+    }
+    EXPECT_GE(matched + 2, plans_.size());  // the last plans' statuses may still be on the way
+    EXPECT_EQ(newest, 1);
+  }
+};
+
+// The same with real-time iterations (the newest state taken between an iteration's halves).
+class MpcServerRealtimeSplit : public MpcServerRealtime {
+  std::vector<std::string> ModeArgs() const override {
+    return {"--mode", "realtime", "--split-iteration"};
+  }
 };
 
 TEST_F(MpcServerRealtime, IteratesOnTheNewestStateAndPublishesAfterEveryIteration) {
-  lcm::LCM raw(url_);
-  robot_state_t first = State(0);
-  first.awaiting_plan = false;  // realtime plans whether or not the sim waits
-  raw.publish("HBMPC_STATE", &first);
-  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return statuses_.size() >= 5; }, 10));
-  sim_.Step();
-  robot_state_t second = State(1);
-  second.awaiting_plan = false;
-  raw.publish("HBMPC_STATE", &second);
-  ASSERT_TRUE(scenario::HandleUntil(
-      bus_, [&] { return !plans_.empty() && plans_.back().answers_state_seq == 1 &&
-                         statuses_.size() >= 10; },
-      10));
-  scenario::HandleUntil(bus_, [] { return false; }, 0.1);
-  // One iteration per plan, a status for each, and the newest state answered from the moment it
-  // arrived: never an older one after a newer.
-  size_t matched = 0;
-  int64_t newest = -1;
-  for (const auto& status : statuses_) EXPECT_EQ(status.iterations, 1);
-  for (const plan_t& p : plans_) {
-    EXPECT_GE(p.answers_state_seq, newest);
-    newest = std::max(newest, p.answers_state_seq);
-    for (const auto& status : statuses_) matched += status.plan_seq == p.seq ? 1 : 0;
-  }
-  EXPECT_GE(matched + 2, plans_.size());  // the last plans' statuses may still be on the way
-  EXPECT_EQ(newest, 1);
+  ExpectIterationsOnTheNewestStatePublishedEachTime();
+}
+
+TEST_F(MpcServerRealtimeSplit, IteratesOnTheNewestStateAndPublishesAfterEveryIteration) {
+  ExpectIterationsOnTheNewestStatePublishedEachTime();
 }
 
 // An overtaken state never displaces a newer one, even while that one waits or is being planned
