@@ -14,6 +14,8 @@
 //     planner_ms_p95 — per planner iteration;
 //   messages — per channel received, state_gaps — states never received, reward_steps_missed;
 //   git_commit.
+// `hbmpc run` adds recording_complete (the logger exited 0: DIR/run.lcmlog holds every message)
+// after the task manager has written the file.
 
 #include <nlohmann/json.hpp>
 #include <string>
