@@ -1,5 +1,5 @@
 # scenarios/push_repeat.yaml (60 s, targets re-spawn) over six seeds (issue 4: >= 6 targets
-# reached, no fall). Heavy: about 6 minutes per run on 2 cores.
+# reached, no fall). Heavy: about 15 minutes per run on 2 cores (20 sampling candidates).
 #
 #   build/bin/hbmpc eval campaigns/push_repeat.yaml --out out/push_repeat
 name: push_repeat
