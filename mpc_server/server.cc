@@ -157,6 +157,13 @@ void MpcServer::ApplyWalkGoal() {
   next_walk_goal_.reset();
 }
 
+bool MpcServer::TakePendingState() {
+  if (!has_pending_) return false;
+  std::swap(planning_, pending_);  // both keep their arrays: no allocation
+  has_pending_ = false;
+  return true;
+}
+
 int MpcServer::LoadState(const hbmpc_msgs::robot_state_t& state) {
   if (next_walk_goal_ && state.time > next_walk_goal_->time) ApplyWalkGoal();
   if (task_ == "push" && state.nmocap > 0) cost_->SetTarget(state.mocap_pos[0].data());
@@ -173,9 +180,7 @@ void MpcServer::PlanAndPublish(int iterations) {
       // Real-time iteration: the second half starts from whatever state arrived during the first.
       planner_->PrepareIteration(pool_);
       bus_->HandlePending();
-      if (has_pending_) {
-        std::swap(planning_, pending_);
-        has_pending_ = false;
+      if (TakePendingState()) {
         predicted_steps = LoadState(planning_);
         planner_->SetFreshState(planner_state_);
       }
@@ -239,9 +244,7 @@ int MpcServer::Run() {
   heartbeat_.Publish(hbmpc_msgs::heartbeat_t::READY, "waiting for states");
   while (!bus::StopRequested()) {
     bus_->HandleFor(has_pending_ ? 0.0 : 0.05);
-    if (has_pending_) {
-      std::swap(planning_, pending_);
-      has_pending_ = false;
+    if (TakePendingState()) {
       PlanAndPublish(config_.mode == Mode::kLockstep ? config_.iterations : 1);
       if (config_.mode == Mode::kRealtime) {
         // How far the sim moved on while this plan was made: the freshest state now.

@@ -74,6 +74,8 @@ class MpcServer {
   void OnState(const hbmpc_msgs::robot_state_t& msg);
   void OnCommand(const hbmpc_msgs::episode_command_t& msg);
   void UseCost(const std::string& task, const std::string& variant);
+  // Moves the pending state into planning_; false when none is pending.
+  bool TakePendingState();
   // The walk goal and push target in force at `state`, and the state as planner_state_ (rolled
   // forward by the latency compensator); returns the physics steps predicted.
   int LoadState(const hbmpc_msgs::robot_state_t& state);

@@ -19,13 +19,6 @@ double Milliseconds(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double, std::milli>(to - from).count();
 }
 
-void CheckStateSize(const char* what, std::size_t size, int expected, bool empty_allowed) {
-  if (static_cast<int>(size) == expected || (empty_allowed && size == 0)) return;
-  throw std::invalid_argument(std::string("ilqg: planner state ") + what + " has " +
-                              std::to_string(size) + " entries, the model needs " +
-                              std::to_string(expected));
-}
-
 // Reserves a plan's storage for `steps` knots with feedback at all of them, so that filling it
 // later allocates nothing.
 void ReservePlan(const mjModel* m, int steps, plan::Plan* plan) {
@@ -104,14 +97,13 @@ void Ilqg::SetCost(const tasks::Cost* cost) {
   }
 }
 
-void Ilqg::SetState(const planners::PlannerState& state) {
-  CheckStateSize("qpos", state.qpos.size(), model_->nq, false);
-  CheckStateSize("qvel", state.qvel.size(), model_->nv, false);
-  CheckStateSize("act", state.act.size(), model_->na, true);
-  CheckStateSize("mocap_pos", state.mocap_pos.size(), 3 * model_->nmocap, true);
-  CheckStateSize("mocap_quat", state.mocap_quat.size(), 4 * model_->nmocap, true);
-  CheckStateSize("ctrl", state.ctrl.size(), model_->nu, true);
+void Ilqg::CheckState(const planners::PlannerState& state) const {
+  rollout::CheckPlannerState(model_, state);
   if (!std::isfinite(state.time)) throw std::invalid_argument("ilqg: state time is not finite");
+}
+
+void Ilqg::SetState(const planners::PlannerState& state) {
+  CheckState(state);
   state_ = state;
   has_state_ = true;
   needs_warm_start_ = true;
@@ -125,12 +117,8 @@ void Ilqg::SetFreshState(const planners::PlannerState& state) {
     SetState(state);  // nothing prepared to keep: an ordinary new state
     return;
   }
-  if (state.qpos.size() != state_.qpos.size() || state.qvel.size() != state_.qvel.size() ||
-      state.act.size() != state_.act.size() || state.mocap_pos.size() != state_.mocap_pos.size() ||
-      state.mocap_quat.size() != state_.mocap_quat.size() || !std::isfinite(state.time)) {
-    throw std::invalid_argument("ilqg: a fresh state must have the sizes of the prepared one");
-  }
-  state_ = state;  // same sizes: reuses the storage
+  CheckState(state);
+  state_ = state;
   fresh_state_ = true;
 }
 
@@ -426,7 +414,6 @@ void Ilqg::FinishIteration(planners::ThreadPool* pool) {
     }
     rollouts_ms += Milliseconds(finish_start, Clock::now());
   }
-  fresh_state_ = false;
 
   ++stats_.iteration;
   stats_.rollouts_ms = rollouts_ms;

@@ -51,8 +51,9 @@ class Ilqg : public planners::Planner {
   // Throws std::logic_error before SetCost and SetState.
   void Iterate(planners::ThreadPool* pool) override;
   void PrepareIteration(planners::ThreadPool* pool) override;
-  // After PrepareIteration: the line search starts from `state` (same sizes as the prepared one),
-  // against the step-0 plan rolled out from it. Before any preparation it is SetState.
+  // After PrepareIteration: the line search starts from `state`, against the step-0 plan rolled
+  // out from it. Before any preparation it is SetState. Both throw std::invalid_argument for a
+  // state that does not fit the model or has a non-finite time.
   void SetFreshState(const planners::PlannerState& state) override;
   // Throws std::logic_error without a PrepareIteration before it.
   void FinishIteration(planners::ThreadPool* pool) override;
@@ -73,6 +74,7 @@ class Ilqg : public planners::Planner {
  private:
   struct ThreadScratch;
 
+  void CheckState(const planners::PlannerState& state) const;
   void EnsureThreads(int num_threads);
   void InitialPlan(plan::Plan* out) const;
   // Knot times of the horizon from the state's time, accumulated as mj_step advances d->time.
@@ -112,7 +114,7 @@ class Ilqg : public planners::Planner {
   // Between PrepareIteration and FinishIteration.
   bool prepared_ = false;
   bool solved_ = false;        // the backward pass succeeded
-  bool fresh_state_ = false;   // SetFreshState since the preparation
+  bool fresh_state_ = false;   // SetFreshState since the preparation (cleared by the next one)
   double nominal_return_ = 0;  // of the nominal from the prepared state
   double prepare_rollouts_ms_ = 0;
   std::chrono::steady_clock::time_point prepare_start_;
