@@ -15,6 +15,7 @@
 
 #include "bus/counters.h"
 #include "bus/rate_limited_log.h"
+#include "bus/sequence_tracker.h"
 #include "wire/wire_check.h"
 
 namespace hbmpc::bus {
@@ -34,13 +35,19 @@ class Bus {
 
   const std::string& url() const { return url_; }
 
+  // Whether one process publishes on the channel (states, plans), so that the holes in its
+  // sequence numbers are messages lost on the way.
+  enum class Publishers { kMany, kOne };
+
   // Calls handler for every message on channel that passes the wire check. Counters:
-  // "<counter>_received" for each one handed on and "<counter>_undecodable" for each dropped.
+  // "<counter>_received" for each one handed on and "<counter>_undecodable" for each dropped; with
+  // Publishers::kOne also "<counter>_lost", the messages that never arrived (SequenceTracker).
   // queue_capacity bounds how many undelivered messages LCM keeps for this subscription (older ones
-  // beyond it are dropped by LCM).
+  // beyond it are dropped by LCM, without a word: "_lost" is where they show).
   template <class T>
   void Subscribe(const std::string& channel, const std::string& counter,
-                 std::function<void(const T&)> handler, int queue_capacity = 100);
+                 std::function<void(const T&)> handler, int queue_capacity = 100,
+                 Publishers publishers = Publishers::kMany);
 
   // Sets msg->seq to this channel's next sequence number and publishes.
   template <class T>
@@ -83,9 +90,13 @@ class Bus {
 
 template <class T>
 void Bus::Subscribe(const std::string& channel, const std::string& counter,
-                    std::function<void(const T&)> handler, int queue_capacity) {
+                    std::function<void(const T&)> handler, int queue_capacity,
+                    Publishers publishers) {
   auto raw = std::make_unique<RawHandler>();
-  raw->fn = [this, channel, counter, handler = std::move(handler)](const lcm::ReceiveBuffer* rbuf) {
+  const bool track = publishers == Publishers::kOne;
+  if (track) counters_.Increment(counter + "_lost", 0);  // listed from the first heartbeat on
+  raw->fn = [this, channel, counter, track, handler = std::move(handler),
+             tracker = SequenceTracker()](const lcm::ReceiveBuffer* rbuf) mutable {
     wire::WireCheck why;
     std::optional<T> msg = wire::DecodeChecked<T>(rbuf->data, static_cast<int>(rbuf->data_size), &why);
     if (!msg) {
@@ -95,6 +106,13 @@ void Bus::Subscribe(const std::string& channel, const std::string& counter,
       return;
     }
     counters_.Increment(counter + "_received");
+    if (track) {
+      const int64_t lost_before = tracker.lost();
+      tracker.Observe(msg->seq);
+      if (tracker.lost() != lost_before) {
+        counters_.Increment(counter + "_lost", tracker.lost() - lost_before);
+      }
+    }
     handler(*msg);
   };
   lcm::Subscription* sub = lcm_.subscribe(channel, &RawHandler::OnMessage, raw.get());

@@ -5,8 +5,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "bus/stop_signal.h"
 #include "launcher/child_process.h"
@@ -70,8 +73,18 @@ int EvalOptions::DefaultJobs() {
   return std::max(1, static_cast<int>(cores / 2));
 }
 
+bool SummaryIsResult(const std::string& summary_path) {
+  std::ifstream in(summary_path);
+  if (!in) return false;
+  const nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!summary.is_object()) return false;
+  const std::string ended_by = summary.value("terminated_by", "");
+  return ended_by == "time_limit" || ended_by == "fell" || ended_by == "success" ||
+         ended_by == "diverged";
+}
+
 bool RunDone(const std::string& out_dir, const CampaignRun& run) {
-  return fs::exists(RunDir(out_dir, run) / "summary.json");
+  return SummaryIsResult((RunDir(out_dir, run) / "summary.json").string());
 }
 
 EvalResult RunCampaign(const Campaign& campaign, const std::vector<CampaignRun>& runs,

@@ -1,7 +1,9 @@
 #pragma once
 // `hbmpc eval`: runs a campaign's runs as child `hbmpc run` processes, K at a time, each on a bus
 // of its own (every `hbmpc run` enters its own private network namespace, or uses its own port).
-// A run is done when DIR/runs/<id>/summary.json exists; done runs are never repeated, so an
+// A run is done when DIR/runs/<id>/summary.json records an episode that ran to its end (time
+// limit, fall, success or divergence: results); one that was stopped by a signal or aborted (a
+// process went silent) is not a result and runs again. Done runs are never repeated, so an
 // interrupted campaign resumes where it stopped. A run that is not done is started afresh (its
 // folder is cleared first); the child's output goes to DIR/runs/<id>/eval.log.
 
@@ -31,6 +33,10 @@ struct EvalResult {
 };
 
 bool RunDone(const std::string& out_dir, const CampaignRun& run);
+
+// Whether a summary.json's episode ran to its end (see above); false for a missing or unreadable
+// summary.
+bool SummaryIsResult(const std::string& summary_path);
 
 // Runs what is not done yet; returns when every run finished or a stop signal arrived (then the
 // running children are stopped with SIGTERM and reaped).

@@ -8,6 +8,7 @@
 #include <map>
 #include <tuple>
 
+#include "launcher/eval.h"
 #include "launcher/scenario.h"
 
 namespace hbmpc::launcher {
@@ -120,8 +121,11 @@ ReportInput ReadRuns(const Campaign& campaign, const std::vector<CampaignRun>& r
                      const std::string& out_dir) {
   ReportInput input{campaign.name, runs, {}};
   for (const CampaignRun& run : runs) {
-    std::ifstream in(fs::path(out_dir) / "runs" / run.id / "summary.json");
-    nlohmann::json summary = in ? nlohmann::json::parse(in) : nlohmann::json();
+    // A run that was stopped or aborted is not a result: the report lists it with the missing ones.
+    const fs::path path = fs::path(out_dir) / "runs" / run.id / "summary.json";
+    std::ifstream in(path);
+    nlohmann::json summary =
+        SummaryIsResult(path.string()) ? nlohmann::json::parse(in) : nlohmann::json();
     // A planner that publishes no status (the scripted stand-in) leaves the summary's name empty.
     if (!summary.is_null() && summary.value("planner", "").empty()) {
       summary["planner"] = LoadScenario(campaign.base, run.overrides).planner;

@@ -46,7 +46,8 @@ MpcServer::MpcServer(MpcServerConfig config, bus::Channels channels, bus::Bus* b
   if (config_.mode == Mode::kRealtime && config_.compensate_latency) compensator_.emplace(model);
   UseCost(config_.task, config_.cost);
   bus_->Subscribe<hbmpc_msgs::robot_state_t>(
-      channels_.state, "state", [this](const auto& msg) { OnState(msg); }, 1000);
+      channels_.state, "state", [this](const auto& msg) { OnState(msg); }, 1000,
+      bus::Bus::Publishers::kOne);
   bus_->Subscribe<episode_command_t>(channels_.episode_command, "command",
                                      [this](const auto& msg) { OnCommand(msg); });
 }
@@ -116,12 +117,30 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
       return reject("bad_value", "cost parameter '" + msg.param_names[i] + "' must be finite");
     }
   }
+  // A SET_TARGET moves the goals of one episode. Before this planner has seen any episode it is
+  // a re-announcement to a planner just started, and taken.
+  if (msg.command == episode_command_t::SET_TARGET && episode_id_ >= 0 &&
+      msg.episode_id != episode_id_) {
+    return reject("other_episode", "SET_TARGET for episode " + std::to_string(msg.episode_id) +
+                                       " while planning episode " + std::to_string(episode_id_));
+  }
+  const std::string& variant = msg.cost.empty() ? variant_ : msg.cost;
+  try {
+    // Names and values are checked on a scratch cost of the task and variant the command asks
+    // for, so that an unknown name after a valid one leaves neither applied.
+    if (msg.num_params > 0) {
+      const std::unique_ptr<tasks::Cost> scratch = make_cost_(task, variant);
+      for (int i = 0; i < msg.num_params; ++i) {
+        scratch->SetParameter(msg.param_names[i], msg.param_values[i]);
+      }
+    }
+  } catch (const std::exception& e) {
+    return reject("bad_value", e.what());
+  }
   try {
     // SET_TARGET names the episode's task and cost too: a planner started mid-episode with other
     // flags takes them from the task manager's re-announcement (UseCost keeps a cost it has).
-    if (reset || msg.command == episode_command_t::SET_TARGET) {
-      UseCost(msg.task.empty() ? task_ : msg.task, msg.cost.empty() ? variant_ : msg.cost);
-    }
+    if (reset || msg.command == episode_command_t::SET_TARGET) UseCost(task, variant);
     if (reset) {
       episode_id_ = msg.episode_id;
       has_pending_ = false;

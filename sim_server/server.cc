@@ -52,7 +52,8 @@ SimServer::SimServer(ServerConfig config, bus::Channels channels, bus::Bus* bus,
   if (!(config_.realtime_rate > 0)) throw std::invalid_argument("realtime_rate must be > 0");
   // Room for bursts (a restarted planner, a flood of bad messages) while a step runs; bounded.
   bus_->Subscribe<hbmpc_msgs::plan_t>(
-      channels_.plan, "plan", [this](const auto& msg) { OnPlan(msg); }, 500);
+      channels_.plan, "plan", [this](const auto& msg) { OnPlan(msg); }, 500,
+      bus::Bus::Publishers::kOne);
   bus_->Subscribe<hbmpc_msgs::episode_command_t>(
       channels_.episode_command, "command", [this](const auto& msg) { OnCommand(msg); }, 500);
   if (config_.wait_for_episode_status) {
@@ -130,10 +131,20 @@ void SimServer::OnCommand(const hbmpc_msgs::episode_command_t& msg) {
       running_ = true;
       break;
     case hbmpc_msgs::episode_command_t::STOP:
+      if (msg.episode_id != sim_->episode_id()) {
+        return reject("other_episode", "STOP for episode " + std::to_string(msg.episode_id) +
+                                           " but the sim was reset for " +
+                                           std::to_string(sim_->episode_id()));
+      }
       if (running_) summary_.wall_seconds += bus::MonotonicSeconds() - run_started_s_;
       running_ = false;
       break;
     case hbmpc_msgs::episode_command_t::SET_TARGET:
+      if (msg.episode_id != sim_->episode_id()) {
+        return reject("other_episode", "SET_TARGET for episode " + std::to_string(msg.episode_id) +
+                                           " but the sim was reset for " +
+                                           std::to_string(sim_->episode_id()));
+      }
       // All NaN: the command moves only goals the sim does not hold (Walk's speed and direction).
       if (std::all_of(msg.target, msg.target + 3, [](double v) { return std::isnan(v); })) break;
       if (!sim_->has_target()) return reject("no_target", "this scene has no target marker");

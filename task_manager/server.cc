@@ -39,12 +39,13 @@ TaskManager::TaskManager(TaskManagerConfig config, bus::Channels channels, bus::
       heartbeat_(bus, channels_.heartbeat, "task_manager", config_.heartbeat_period_s,
                  fingerprint_) {
   bus_->Subscribe<hbmpc_msgs::robot_state_t>(
-      channels_.state, "state", [this](const auto& msg) { OnState(msg); }, 10000);
+      channels_.state, "state", [this](const auto& msg) { OnState(msg); }, 10000,
+      bus::Bus::Publishers::kOne);
   bus_->Subscribe<hbmpc_msgs::heartbeat_t>(channels_.heartbeat, "heartbeat",
                                            [this](const auto& msg) { OnHeartbeat(msg); });
   bus_->Subscribe<hbmpc_msgs::planner_status_t>(
       channels_.planner_status, "planner_status",
-      [this](const auto& msg) { OnPlannerStatus(msg); }, 1000);
+      [this](const auto& msg) { OnPlannerStatus(msg); }, 1000, bus::Bus::Publishers::kOne);
   LoadCheckpoint();
 }
 

@@ -89,18 +89,26 @@ TEST_F(HbmpcEval, RunsEveryRunAndWritesTheReport) {
   EXPECT_NE(report.find("seed 0 (t = 0,"), std::string::npos) << report;
 }
 
-TEST_F(HbmpcEval, ResumingSkipsDoneRunsAndRedoesOnlyMissingOnes) {
+TEST_F(HbmpcEval, ResumingSkipsDoneRunsAndRedoesMissingAndStoppedOnes) {
   ASSERT_EQ(single_status_, 0);
   const fs::path dir = Root() / "resume";
   fs::copy(Root() / "single", dir, fs::copy_options::recursive);
   const auto kept = fs::last_write_time(dir / "runs" / kIds[0] / "summary.json");
   fs::remove(dir / "runs" / kIds[3] / "summary.json");
+  // An episode that a signal stopped part way is not a result: it runs again.
+  const fs::path stopped = dir / "runs" / kIds[2] / "summary.json";
+  std::string text = Slurp(stopped);
+  const std::string ended = "\"terminated_by\": \"time_limit\"";
+  ASSERT_NE(text.find(ended), std::string::npos) << text;
+  text.replace(text.find(ended), ended.size(), "\"terminated_by\": \"stopped\"");
+  std::ofstream(stopped) << text;
   ASSERT_EQ(Shell(Eval("--out " + dir.string() + " --quiet"), Root() / "resume.log"), 0)
       << Slurp(Root() / "resume.log");
-  EXPECT_NE(Slurp(Root() / "resume.log").find("3 already done, 1 ran, 0 failed"), std::string::npos)
+  EXPECT_NE(Slurp(Root() / "resume.log").find("2 already done, 2 ran, 0 failed"), std::string::npos)
       << Slurp(Root() / "resume.log");
   EXPECT_EQ(fs::last_write_time(dir / "runs" / kIds[0] / "summary.json"), kept);
   EXPECT_TRUE(fs::exists(dir / "runs" / kIds[3] / "summary.json"));
+  EXPECT_NE(Slurp(stopped).find(ended), std::string::npos);
   ASSERT_EQ(Shell(Eval("--out " + dir.string() + " --quiet"), Root() / "resume2.log"), 0);
   EXPECT_NE(Slurp(Root() / "resume2.log").find("4 already done, 0 ran"), std::string::npos);
 }

@@ -331,6 +331,39 @@ TEST_F(MpcServerScenario, ACommandWithABadNumberIsRejectedWholeAndChangesNothing
   EXPECT_EQ(plans_.back().episode_id, 1);
 }
 
+// A parameter name the cost does not know rejects the whole command (the valid name before it is
+// not applied either), and a SET_TARGET of another episode is refused.
+TEST_F(MpcServerScenario, AnUnknownParameterOrAnotherEpisodesTargetChangesNothing) {
+  lcm::LCM raw(url_);
+  const robot_state_t first = State(0);
+  raw.publish("HBMPC_STATE", &first);
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() == 1; }, 10));
+  episode_command_t set_target{};
+  set_target.command = episode_command_t::SET_TARGET;
+  set_target.episode_id = 1;
+  set_target.target[0] = set_target.target[1] = set_target.target[2] = NAN;
+  set_target.num_params = 2;
+  set_target.param_names = {"weight.posture", "weight.no_such_term"};
+  set_target.param_values = {0.5, 1.0};
+  raw.publish("HBMPC_EPISODE_COMMAND", &set_target);
+  set_target.episode_id = 7;
+  set_target.num_params = 1;
+  set_target.param_names = {"weight.posture"};
+  set_target.param_values = {0.5};
+  raw.publish("HBMPC_EPISODE_COMMAND", &set_target);
+  set_target.episode_id = 1;  // the same, for this episode: taken
+  raw.publish("HBMPC_EPISODE_COMMAND", &set_target);
+  sim_.Step();
+  const robot_state_t second = State(1);
+  raw.publish("HBMPC_STATE", &second);
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() == 2; }, 10));
+  ASSERT_TRUE(FreshHeartbeat());
+  EXPECT_EQ(Counter("command_rejected_bad_value"), 1);
+  EXPECT_EQ(Counter("command_rejected_other_episode"), 1);
+  EXPECT_EQ(Counter("command_accepted"), 1);
+  EXPECT_EQ(Counter("cost_parameters_set"), 1);
+}
+
 // The Push cost's target is the marker position of the state a plan answers: a target the sim has
 // moved is in the planner's cost from the next plan on. With the hb cost the return is the mean of
 // |1000 − r| ≈ 1000 + goal distance + 0.1·hand distance, so moving the marker shifts the return by

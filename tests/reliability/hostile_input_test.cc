@@ -258,7 +258,8 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   // And on the command channel. Commands carry no model fingerprint; the closest kind is a command
   // for another episode. A SET_TARGET like the task manager's re-announcement (no target) with a
   // NaN cost parameter, a RESET of the running episode with an infinite reset noise, a START for
-  // an episode nobody runs; and, cut short or with a huge parameter count, a SET_TARGET with one.
+  // an episode nobody runs, a SET_TARGET of another episode; and, cut short or with a huge
+  // parameter count, a SET_TARGET with one.
   episode_command_t command{};
   command.utime = bus::WallMicros();
   command.episode_id = good.episode_id;
@@ -284,6 +285,8 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   episode_command_t other_episode = no_params;
   other_episode.command = episode_command_t::START;
   other_episode.episode_id = good.episode_id + 1000;
+  episode_command_t other_target = command;  // a valid parameter, but for another episode
+  other_target.episode_id = good.episode_id + 1000;
   int commands_truncated = 0, commands_huge = 0;
   for (int i = 0; i < kEach; ++i) {
     raw.publish("HBMPC_EPISODE_COMMAND", command_bytes.data(),
@@ -296,6 +299,7 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
     raw.publish("HBMPC_EPISODE_COMMAND", &nan_parameter);
     raw.publish("HBMPC_EPISODE_COMMAND", &inf_reset);
     raw.publish("HBMPC_EPISODE_COMMAND", &other_episode);
+    raw.publish("HBMPC_EPISODE_COMMAND", &other_target);
     pace();
   }
 
@@ -333,9 +337,10 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   EXPECT_EQ(Counter(beats["sim_server"], "plan_rejected_non_finite"), 2 * kEach);
   EXPECT_EQ(Counter(beats["sim_server"], "plan_rejected_wrong_model"), kEach);
   EXPECT_EQ(Counter(beats["sim_server"], "command_rejected_bad_value"), kEach);
-  EXPECT_EQ(Counter(beats["sim_server"], "command_rejected_other_episode"), kEach);
+  EXPECT_EQ(Counter(beats["sim_server"], "command_rejected_other_episode"), 2 * kEach);
   EXPECT_EQ(Counter(beats["mpc_server"], "command_rejected_bad_value"), 2 * kEach);
-  EXPECT_EQ(CountersStartingWith(beats["mpc_server"], "command_rejected_"), 2 * kEach);
+  EXPECT_EQ(Counter(beats["mpc_server"], "command_rejected_other_episode"), kEach);
+  EXPECT_EQ(CountersStartingWith(beats["mpc_server"], "command_rejected_"), 3 * kEach);
   EXPECT_EQ(Counter(beats["mpc_server"], "cost_parameters_set"), 0);
   EXPECT_EQ(Counter(beats["task_manager"], "state_undecodable"), state_junk);
   EXPECT_EQ(Counter(beats["task_manager"], "heartbeat_undecodable"), random_on["HBMPC_HEARTBEAT"]);

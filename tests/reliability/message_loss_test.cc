@@ -5,7 +5,8 @@
 // duplicate plan is ever applied — the plans refused as duplicates or stale are exactly those
 // sent twice or held back — the planner received exactly the states the relay let through, and
 // it planned from none of the repeated or overtaken ones: its state_duplicate and state_stale
-// counters are exactly the states sent twice and held back.
+// counters are exactly the states sent twice and held back, and its state_lost (and the sim's
+// plan_lost) exactly those dropped.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -135,6 +136,12 @@ TEST(MessageLoss, StaleAndDuplicatePlansAreNeverAppliedAndStandHoldsAtFivePercen
   EXPECT_LE(Counter(sim_beat, "plan_accepted"),
             count("HBMPC_PLAN", "forwarded") + count("HBMPC_PLAN", "passed"));
   EXPECT_GT(Counter(sim_beat, "plan_accepted"), count("HBMPC_PLAN", "forwarded") / 2);
+  // What the relay dropped, or held back and never released, shows in the receivers' loss
+  // counters (holes in the sequence numbers; a loss after the newest delivered leaves none).
+  EXPECT_EQ(Counter(planner_beat, "state_lost"), count("HBMPC_STATE", "lost_before_newest"));
+  EXPECT_EQ(Counter(sim_beat, "plan_lost"), count("HBMPC_PLAN", "lost_before_newest"));
+  EXPECT_GT(count("HBMPC_STATE", "lost_before_newest"), 0);
+  EXPECT_GT(count("HBMPC_PLAN", "lost_before_newest"), 0);
   // The planner heard the states let through (its last heartbeat may predate the last few).
   const int64_t delivered = count("HBMPC_STATE", "passed") + count("HBMPC_STATE", "forwarded") +
                             count("HBMPC_STATE", "duplicated") + count("HBMPC_STATE", "released");
@@ -149,6 +156,54 @@ TEST(MessageLoss, StaleAndDuplicatePlansAreNeverAppliedAndStandHoldsAtFivePercen
   EXPECT_EQ(summary["terminated_by"], "time_limit") << summary.dump();
   EXPECT_FALSE(summary["fell"].get<bool>());
   EXPECT_GT(summary["score_per_1000"].get<double>(), 900.0);
+  EXPECT_TRUE(NothingLeftBehind(dir));
+}
+
+// In lockstep the sim re-sends the state it waits on every heartbeat period (for a planner that
+// came up after it went out). A planner slower than that period sees each re-send as a repeat:
+// its state_duplicate is exactly the sim's state_resent, and nothing counts as lost.
+TEST(MessageLoss, LockstepResendsAreTheRepeatsThePlannerCounts) {
+  const std::string dir = FreshDir("resend");
+  const std::string url = scenario::TestBusUrl(7899);
+  bus::Bus bus(url);
+  std::map<std::string, heartbeat_t> beats;
+  bus.Subscribe<heartbeat_t>(
+      "HBMPC_HEARTBEAT", "heartbeat", [&](const heartbeat_t& h) { beats[h.process] = h; }, 1000);
+  // Re-sends every 20 ms; one iLQG iteration over a 0.5 s horizon on one thread takes longer.
+  Process sim({BinPath("sim_server"), "--lcm-url", url, "--clock", "lockstep", "--heartbeat-period",
+               "0.02"},
+              dir + "/sim_server.log");
+  Process planner({BinPath("mpc_server"), "--lcm-url", url, "--planner", "ilqg", "--mode",
+                   "lockstep", "--task", "stand", "--threads", "1", "--setting", "horizon=0.5"},
+                  dir + "/mpc_server.log");
+  Process manager({BinPath("task_manager"), "--lcm-url", url, "--task", "stand", "--protocol",
+                   "extended", "--episode-seconds", "0.4", "--clock", "lockstep", "--wait-for",
+                   "sim_server,mpc_server", "--summary-json", dir + "/summary.json"},
+                  dir + "/task_manager.log");
+  ASSERT_TRUE(HandleUntil(bus, [&] { return !manager.Running(); }, 120.0))
+      << Slurp(dir + "/task_manager.log");
+  ASSERT_EQ(manager.Wait(0.0), std::optional<int>(0)) << Slurp(dir + "/task_manager.log");
+  // The sim has stopped (the episode ended): the next heartbeats of both count everything.
+  const int64_t after = bus::WallMicros();
+  ASSERT_TRUE(HandleUntil(
+      bus,
+      [&] {
+        return beats.count("sim_server") && beats["sim_server"].utime > after &&
+               beats.count("mpc_server") && beats["mpc_server"].utime > after;
+      },
+      10.0));
+  const heartbeat_t sim_beat = beats["sim_server"], planner_beat = beats["mpc_server"];
+  EXPECT_EQ(sim.Stop(), 0);
+  EXPECT_EQ(planner.Stop(), 0);
+  std::printf("sim state_resent %lld; planner state_duplicate %lld, state_lost %lld\n",
+              static_cast<long long>(Counter(sim_beat, "state_resent")),
+              static_cast<long long>(Counter(planner_beat, "state_duplicate")),
+              static_cast<long long>(Counter(planner_beat, "state_lost")));
+  EXPECT_GT(Counter(sim_beat, "state_resent"), 0);
+  EXPECT_EQ(Counter(planner_beat, "state_duplicate"), Counter(sim_beat, "state_resent"));
+  EXPECT_EQ(Counter(planner_beat, "state_stale"), 0);
+  EXPECT_EQ(Counter(planner_beat, "state_lost"), 0);
+  EXPECT_EQ(Counter(sim_beat, "plan_lost"), 0);
   EXPECT_TRUE(NothingLeftBehind(dir));
 }
 
