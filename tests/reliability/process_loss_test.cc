@@ -51,6 +51,19 @@ using scenario::Process;
 constexpr double kSimHeartbeatS = 0.5;
 constexpr double kShortSimHeartbeatS = 0.1;  // where noticing a lost sim quickly is the point
 
+// Slowed runs: a quarter of real time, so that iLQG with the full line search keeps up on the
+// shared 2-core machine, states every 10 physics steps, and a 0.2 s horizon (iLQG Stand holds
+// with it: 965.7 per 1000 steps over 4 s) so that the last plan surely runs out inside a 0.3 s
+// outage: the tests are about the fallback, and with the default 0.35 s the outcome would depend
+// on timing.
+constexpr double kSlowedRate = 0.25;
+const std::vector<std::string> kSlowedPlannerSettings = {"horizon=0.2"};
+// Full speed: the planner settings of scenarios/stand_realtime.yaml (an iteration of ~9 ms),
+// states at every physics step.
+const std::vector<std::string> kRealtimePlannerSettings = {
+    "horizon=0.2", "derivative_skip=7", "num_step_sizes=4", "max_step_size=0.4642",
+    "min_step_size=0.0464"};
+
 // The flags that name the episode's task and cost, as the launcher gives them.
 const std::vector<std::string> kStandFlags = {"--task", "stand", "--cost", "shaped"};
 
@@ -65,12 +78,24 @@ double Goal(const planner_status_t& s, const std::string& name) {
 // launcher would, and a test bus watching them.
 class StandSystem {
  public:
-  // manager_flags: more task_manager flags (cost parameters).
-  StandSystem(int port, const std::string& dir, double rate, double episode_seconds,
-              const std::string& planner = "mpc_server",
-              const std::vector<std::string>& manager_flags = {},
-              double sim_heartbeat_s = kSimHeartbeatS)
-      : url_(scenario::TestBusUrl(port)), dir_(dir), planner_name_(planner), bus_(url_) {
+  struct Options {
+    double rate = kSlowedRate;  // the sim's --realtime-rate
+    double episode_seconds = 4.0;
+    std::string planner = "mpc_server";        // or "scripted_planner"
+    std::vector<std::string> manager_flags;    // more task_manager flags (cost parameters)
+    double sim_heartbeat_s = kSimHeartbeatS;
+    int publish_every = 10;                    // physics steps per published state
+    std::vector<std::string> planner_settings = kSlowedPlannerSettings;  // iLQG --setting
+  };
+
+  StandSystem(int port, const std::string& dir, const Options& options)
+      : url_(scenario::TestBusUrl(port)),
+        dir_(dir),
+        planner_name_(options.planner),
+        planner_settings_(options.planner_settings),
+        bus_(url_) {
+    const double rate = options.rate, episode_seconds = options.episode_seconds;
+    const std::vector<std::string>& manager_flags = options.manager_flags;
     bus_.Subscribe<robot_state_t>(
         "HBMPC_STATE", "state",
         [this](const robot_state_t& s) {
@@ -89,8 +114,9 @@ class StandSystem {
         [this](const planner_status_t& s) { planner_statuses_.push_back(s); }, 1000);
     sim_ = std::make_unique<Process>(
         std::vector<std::string>{BinPath("sim_server"), "--lcm-url", url_, "--clock", "realtime",
-                                 "--realtime-rate", std::to_string(rate), "--publish-every", "10",
-                                 "--heartbeat-period", std::to_string(sim_heartbeat_s)},
+                                 "--realtime-rate", std::to_string(rate), "--publish-every",
+                                 std::to_string(options.publish_every), "--heartbeat-period",
+                                 std::to_string(options.sim_heartbeat_s)},
         dir + "/sim_server.log");
     StartPlanner();
     std::vector<std::string> manager_argv = {
@@ -111,12 +137,11 @@ class StandSystem {
       planner_ = std::make_unique<Process>(
           std::vector<std::string>{BinPath("scripted_planner"), "--lcm-url", url_}, log);
     } else {
-      // A 0.2 s horizon (iLQG Stand holds with it: 965.7 per 1000 steps over 4 s) so that the last
-      // plan surely runs out inside a 0.3 s outage: the test is about the fallback, and with the
-      // default 0.35 s the outcome would depend on timing.
       std::vector<std::string> argv = {BinPath("mpc_server"), "--lcm-url", url_, "--planner",
-                                       "ilqg", "--mode", "realtime", "--threads", "2",
-                                       "--setting", "horizon=0.2"};
+                                       "ilqg", "--mode", "realtime", "--threads", "2"};
+      for (const std::string& setting : planner_settings_) {
+        argv.insert(argv.end(), {"--setting", setting});
+      }
       argv.insert(argv.end(), episode_flags.begin(), episode_flags.end());
       planner_ = std::make_unique<Process>(argv, log);
     }
@@ -178,6 +203,7 @@ class StandSystem {
 
  private:
   std::string url_, dir_, planner_name_;
+  std::vector<std::string> planner_settings_;
   bus::Bus bus_;
   double sim_time_ = -1;
   int sim_degraded_beats_ = 0;
@@ -187,20 +213,29 @@ class StandSystem {
   std::unique_ptr<Process> sim_, planner_, manager_;
 };
 
-TEST(PlannerLoss, AShortOutageMidStandIsRiddenOutOnTheFallbackAndPlansResume) {
-  const std::string dir = FreshDir("short_outage");
-  constexpr double kRate = 0.25, kKillAt = 2.0, kOutage = 0.3;
-  StandSystem system(7901, dir, kRate, 4.0);
-  ASSERT_TRUE(system.WaitForSimTime(kKillAt, 30.0)) << Slurp(dir + "/task_manager.log");
+// The planner SIGKILLed at t = 2 s of a 4 s Stand and started again once `restart_after` of sim
+// time has passed. Returns the outage the robot saw: sim time from the state of the old planner's
+// last plan to that of the new planner's first.
+double ShortOutage(const std::string& name, int port, const StandSystem::Options& options,
+                   double restart_after) {
+  const std::string dir = FreshDir(name);
+  constexpr double kKillAt = 2.0;
+  StandSystem system(port, dir, options);
+  EXPECT_TRUE(system.WaitForSimTime(kKillAt, 30.0)) << Slurp(dir + "/task_manager.log");
   const heartbeat_t before = *system.FreshHeartbeat("sim_server", 2.0);
-  ASSERT_GT(Counter(before, "plan_accepted"), 5) << "no plans before the outage";
+  EXPECT_GT(Counter(before, "plan_accepted"), 5) << "no plans before the outage";
   system.KillPlanner();
   const double killed_at = system.sim_time();
-  ASSERT_TRUE(system.WaitForSimTime(killed_at + kOutage, 10.0));
+  const double last_plan_from = system.planner_statuses().empty()
+                                    ? NAN
+                                    : system.planner_statuses().back().utime * 1e-6;
+  if (restart_after > 0) {
+    EXPECT_TRUE(system.WaitForSimTime(killed_at + restart_after, 10.0));
+  }
   system.StartPlanner();
   const heartbeat_t at_restart = *system.FreshHeartbeat("sim_server", 2.0);
 
-  ASSERT_EQ(system.WaitForManager(60.0), std::optional<int>(0)) << Slurp(dir + "/task_manager.log");
+  EXPECT_EQ(system.WaitForManager(60.0), std::optional<int>(0)) << Slurp(dir + "/task_manager.log");
   const nlohmann::json summary = system.Summary();
   EXPECT_EQ(summary["terminated_by"], "time_limit");
   EXPECT_EQ(summary["fell"], false);
@@ -210,20 +245,46 @@ TEST(PlannerLoss, AShortOutageMidStandIsRiddenOutOnTheFallbackAndPlansResume) {
   EXPECT_GT(system.sim_degraded_beats(), 0);
   // The new planner joined the running episode from the state stream and its plans were used.
   const auto planner = system.FreshHeartbeat("mpc_server", 3.0);
-  ASSERT_TRUE(planner);
+  EXPECT_TRUE(planner);
+  if (!planner) return NAN;
   EXPECT_EQ(planner->pid, system.planner().pid());
   EXPECT_EQ(Counter(*planner, "episode_joined"), 1);
   EXPECT_GT(Counter(*planner, "plans_published"), 5);
   const heartbeat_t after = *system.FreshHeartbeat("sim_server", 2.0);
   EXPECT_GT(Counter(after, "plan_accepted"), Counter(at_restart, "plan_accepted") + 5);
   EXPECT_GT(Counter(after, "fallback_steps"), Counter(before, "fallback_steps"));
-  std::cout << "short outage (" << kOutage << " s from t = " << killed_at << " s): fallback steps "
+  const double first_plan_from = system.planner_statuses().empty()
+                                     ? NAN
+                                     : system.planner_statuses().front().utime * 1e-6;
+  const double outage = first_plan_from - last_plan_from;
+  std::cout << name << ": killed at t = " << killed_at << " s, restarted " << restart_after
+            << " s later; outage " << outage << " s (last plan from t = " << last_plan_from
+            << ", first new from t = " << first_plan_from << "), fallback steps "
             << Counter(after, "fallback_steps") - Counter(before, "fallback_steps")
             << ", degraded heartbeats " << system.sim_degraded_beats() << ", score "
             << summary["score"] << "\n";
   EXPECT_TRUE(system.sim().Running());
   EXPECT_EQ(system.planner().Stop(), 0);
   EXPECT_EQ(system.sim().Stop(), 0);
+  return outage;
+}
+
+// Slowed to a quarter of real time, restarted 0.3 s (sim time) after the kill.
+TEST(PlannerLoss, AShortOutageMidStandIsRiddenOutOnTheFallbackAndPlansResume) {
+  const double outage = ShortOutage("short_outage", 7901, StandSystem::Options{}, 0.3);
+  EXPECT_GE(outage, 0.3);
+}
+
+// At full speed with the realtime Stand settings. Restarted at once, the new planner's first plan
+// came 28-38 ms (sim time) after the old one's last (three runs): too short to reach the
+// fallback. So it is restarted 0.3 s after the kill, as in the slowed run.
+TEST(PlannerLoss, AShortOutageAtFullSpeedIsRiddenOutAndPlansResume) {
+  StandSystem::Options options;
+  options.rate = 1.0;
+  options.publish_every = 1;
+  options.planner_settings = kRealtimePlannerSettings;
+  const double outage = ShortOutage("short_outage_full_speed", 7905, options, 0.3);
+  EXPECT_GE(outage, 0.3);
 }
 
 // A planner restarted mid-episode by a supervisor that does not know the episode — without task and
@@ -233,8 +294,10 @@ TEST(PlannerLoss, AShortOutageMidStandIsRiddenOutOnTheFallbackAndPlansResume) {
 TEST(PlannerLoss, APlannerRestartedWithOtherOrNoTaskFlagsTakesTheEpisodeFromTheBus) {
   const std::string dir = FreshDir("restart_flags");
   constexpr double kRate = 0.25, kHeadHeight = 1.6;  // the Stand cost's default is 1.65
-  StandSystem system(7904, dir, kRate, 4.0, "mpc_server",
-                     {"--cost-param", "goal.head_height=" + std::to_string(kHeadHeight)});
+  StandSystem::Options options;
+  options.rate = kRate;
+  options.manager_flags = {"--cost-param", "goal.head_height=" + std::to_string(kHeadHeight)};
+  StandSystem system(7904, dir, options);
   const std::vector<std::vector<std::string>> restarts = {{}, {"--task", "walk", "--cost", "hb"}};
   double kill_at = 1.0;
   for (const std::vector<std::string>& flags : restarts) {
@@ -295,8 +358,13 @@ TEST(PlannerLoss, APlannerRestartedWithOtherOrNoTaskFlagsTakesTheEpisodeFromTheB
 // ended the episode (or the outage is over, which would fail the test).
 TEST(PlannerLoss, AnOutageLongEnoughToFallIsRecordedAndNothingCrashes) {
   const std::string dir = FreshDir("long_outage");
-  constexpr double kRate = 0.5, kKillAt = 1.0, kOutage = 5.0, kEpisode = 6.0;
-  StandSystem system(7902, dir, kRate, kEpisode);
+  constexpr double kRate = 1.0, kKillAt = 1.0, kOutage = 5.0, kEpisode = 6.0;
+  StandSystem::Options options;  // full speed, as AShortOutageAtFullSpeed...
+  options.rate = kRate;
+  options.publish_every = 1;
+  options.planner_settings = kRealtimePlannerSettings;
+  options.episode_seconds = kEpisode;
+  StandSystem system(7902, dir, options);
   ASSERT_TRUE(system.WaitForSimTime(kKillAt, 30.0)) << Slurp(dir + "/task_manager.log");
   system.KillPlanner();
   const double killed_at = system.sim_time();
@@ -326,7 +394,12 @@ TEST(PlannerLoss, AnOutageLongEnoughToFallIsRecordedAndNothingCrashes) {
 
 TEST(SimLoss, TheTaskManagerAbortsWithinThreeHeartbeatPeriods) {
   const std::string dir = FreshDir("sim_killed");
-  StandSystem system(7903, dir, 1.0, 30.0, "scripted_planner", {}, kShortSimHeartbeatS);
+  StandSystem::Options options;
+  options.rate = 1.0;
+  options.episode_seconds = 30.0;
+  options.planner = "scripted_planner";
+  options.sim_heartbeat_s = kShortSimHeartbeatS;
+  StandSystem system(7903, dir, options);
   ASSERT_TRUE(system.WaitForSimTime(1.0, 30.0)) << Slurp(dir + "/task_manager.log");
   system.sim().Signal(SIGKILL);
   const double killed = bus::MonotonicSeconds();
