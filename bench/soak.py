@@ -3,11 +3,12 @@
 all processes and the logger, reporting memory growth per process, message gaps and planner timing
 drift. A benchmark, not a CI test: the default is 30 minutes of wall time.
 
-    bench/soak.py [--minutes 30] [--rate 0.25] [--bin build/bin] [--out out/soak]
+    bench/soak.py [--minutes 30] [--rate 1.0] [--bin build/bin] [--out out/soak]
 
-`hbmpc run` puts the processes in a private network namespace itself. The rate slows the sim's
-clock (sim seconds per wall second) so that the planner can keep up on a small machine; the
-episode lasts minutes × 60 × rate seconds of sim time. The Walk goal turns every 30 s of sim time
+`hbmpc run` puts the processes in a private network namespace itself. Full speed by default, with
+the planner settings of scenarios/walk_realtime.yaml (derivatives at every third knot); a rate
+below 1 slows the sim's clock (sim seconds per wall second) for a slower machine. The episode
+lasts minutes × 60 × rate seconds of sim time. The Walk goal turns every 30 s of sim time
 (0°, 30°, 0°, −30°, ...). JSON on stdout and in OUT/soak.json.
 """
 
@@ -80,7 +81,7 @@ def planner_drift(csv_path):
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--minutes", type=float, default=30.0, help="wall time of the run")
-    p.add_argument("--rate", type=float, default=0.25, help="sim seconds per wall second")
+    p.add_argument("--rate", type=float, default=1.0, help="sim seconds per wall second")
     p.add_argument("--bin", default="build/bin")
     p.add_argument("--out", default="out/soak")
     p.add_argument("--sample-seconds", type=float, default=10.0, help="memory sampling period")
@@ -94,6 +95,7 @@ def main():
         f.write("\n".join([
             "task: walk", "protocol: extended", f"episode_seconds: {sim_seconds:.2f}",
             "planner: ilqg", "cost: shaped", "clock: realtime", f"realtime_rate: {a.rate}",
+            "planner_settings: {derivative_skip: 3}",
             "cost_parameters: {weight.walk: 40, walk.p: 0.2, walk.q: 2, weight.face_forward: 10,",
             "  face_forward.p: 0.2, face_forward.q: 2, goal.speed_offset: 0.15, weight.control: 1.0}",
             f"walk_schedule: '{schedule(sim_seconds)}'", ""]))

@@ -15,7 +15,7 @@
 
 #include "bus/counters.h"
 #include "bus/rate_limited_log.h"
-#include "bus/sequence_tracker.h"
+#include "bus/loss_counter.h"
 #include "wire/wire_check.h"
 
 namespace hbmpc::bus {
@@ -41,7 +41,7 @@ class Bus {
 
   // Calls handler for every message on channel that passes the wire check. Counters:
   // "<counter>_received" for each one handed on and "<counter>_undecodable" for each dropped; with
-  // Publishers::kOne also "<counter>_lost", the messages that never arrived (SequenceTracker).
+  // Publishers::kOne also "<counter>_lost", the messages that never arrived (LossCounter).
   // queue_capacity bounds how many undelivered messages LCM keeps for this subscription (older ones
   // beyond it are dropped by LCM, without a word: "_lost" is where they show).
   template <class T>
@@ -96,7 +96,7 @@ void Bus::Subscribe(const std::string& channel, const std::string& counter,
   const bool track = publishers == Publishers::kOne;
   if (track) counters_.Increment(counter + "_lost", 0);  // listed from the first heartbeat on
   raw->fn = [this, channel, counter, track, handler = std::move(handler),
-             tracker = SequenceTracker()](const lcm::ReceiveBuffer* rbuf) mutable {
+             losses = LossCounter()](const lcm::ReceiveBuffer* rbuf) mutable {
     wire::WireCheck why;
     std::optional<T> msg = wire::DecodeChecked<T>(rbuf->data, static_cast<int>(rbuf->data_size), &why);
     if (!msg) {
@@ -107,10 +107,10 @@ void Bus::Subscribe(const std::string& channel, const std::string& counter,
     }
     counters_.Increment(counter + "_received");
     if (track) {
-      const int64_t lost_before = tracker.lost();
-      tracker.Observe(msg->seq);
-      if (tracker.lost() != lost_before) {
-        counters_.Increment(counter + "_lost", tracker.lost() - lost_before);
+      const int64_t lost_before = losses.lost();
+      losses.Observe(msg->seq);
+      if (losses.lost() != lost_before) {
+        counters_.Increment(counter + "_lost", losses.lost() - lost_before);
       }
     }
     handler(*msg);

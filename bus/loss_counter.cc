@@ -1,8 +1,8 @@
-#include "bus/sequence_tracker.h"
+#include "bus/loss_counter.h"
 
 namespace hbmpc::bus {
 
-SequenceTracker::Arrival SequenceTracker::Observe(int64_t seq) {
+LossCounter::Arrival LossCounter::Observe(int64_t seq) {
   if (!started_ || seq <= newest_ - kWindow) {
     const Arrival arrival = started_ ? Arrival::kRestart : Arrival::kNext;
     started_ = true;

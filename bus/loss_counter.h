@@ -2,13 +2,15 @@
 // Counts the messages of one publisher's stream that never arrived, from their sequence numbers:
 // every loss on the way (the network, the kernel's socket buffer, LCM's bounded per-subscription
 // queue, which drops silently) shows as a hole in the numbers. A window of the last 64 numbers
-// tells a late message (it fills its hole and takes its loss back) from a repeat.
+// tells a late message (it fills its hole and takes its loss back) from a repeat. (The logger's
+// SequenceTracker describes a recorded log instead: there a late message stays a gap, and is out
+// of order.)
 
 #include <cstdint>
 
 namespace hbmpc::bus {
 
-class SequenceTracker {
+class LossCounter {
  public:
   enum class Arrival {
     kNext,     // newer than every one seen (the holes it jumps over count as lost)

@@ -1,20 +1,20 @@
-#include "bus/sequence_tracker.h"
+#include "bus/loss_counter.h"
 
 #include <gtest/gtest.h>
 
 namespace hbmpc::bus {
 namespace {
 
-using Arrival = SequenceTracker::Arrival;
+using Arrival = LossCounter::Arrival;
 
-TEST(SequenceTracker, AnUnbrokenStreamLosesNothing) {
-  SequenceTracker t;
+TEST(LossCounter, AnUnbrokenStreamLosesNothing) {
+  LossCounter t;
   for (int64_t seq = 5; seq < 300; ++seq) EXPECT_EQ(t.Observe(seq), Arrival::kNext);
   EXPECT_EQ(t.lost(), 0);
 }
 
-TEST(SequenceTracker, HolesCountAsLost) {
-  SequenceTracker t;
+TEST(LossCounter, HolesCountAsLost) {
+  LossCounter t;
   t.Observe(0);
   t.Observe(1);
   EXPECT_EQ(t.Observe(4), Arrival::kNext);  // 2 and 3 missing
@@ -23,8 +23,8 @@ TEST(SequenceTracker, HolesCountAsLost) {
   EXPECT_EQ(t.lost(), 197);
 }
 
-TEST(SequenceTracker, ALateMessageTakesItsLossBackOnce) {
-  SequenceTracker t;
+TEST(LossCounter, ALateMessageTakesItsLossBackOnce) {
+  LossCounter t;
   t.Observe(10);
   t.Observe(12);
   EXPECT_EQ(t.lost(), 1);
@@ -36,18 +36,18 @@ TEST(SequenceTracker, ALateMessageTakesItsLossBackOnce) {
   EXPECT_EQ(t.lost(), 0);
 }
 
-TEST(SequenceTracker, LateWithinTheWindowIsRecognisedAtItsEdge) {
-  SequenceTracker t;
+TEST(LossCounter, LateWithinTheWindowIsRecognisedAtItsEdge) {
+  LossCounter t;
   t.Observe(0);
-  t.Observe(SequenceTracker::kWindow - 1);  // 1 .. 62 missing
-  EXPECT_EQ(t.lost(), SequenceTracker::kWindow - 2);
+  t.Observe(LossCounter::kWindow - 1);  // 1 .. 62 missing
+  EXPECT_EQ(t.lost(), LossCounter::kWindow - 2);
   EXPECT_EQ(t.Observe(1), Arrival::kLate);
   EXPECT_EQ(t.Observe(0), Arrival::kRepeat);  // still inside: newest - 63
-  EXPECT_EQ(t.lost(), SequenceTracker::kWindow - 3);
+  EXPECT_EQ(t.lost(), LossCounter::kWindow - 3);
 }
 
-TEST(SequenceTracker, ARestartedPublisherIsCountedAfresh) {
-  SequenceTracker t;
+TEST(LossCounter, ARestartedPublisherIsCountedAfresh) {
+  LossCounter t;
   for (int64_t seq = 0; seq < 500; ++seq) t.Observe(seq);
   EXPECT_EQ(t.Observe(0), Arrival::kRestart);
   EXPECT_EQ(t.Observe(1), Arrival::kNext);
