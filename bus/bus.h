@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "bus/counters.h"
-#include "bus/rate_limited_log.h"
 #include "bus/loss_counter.h"
+#include "bus/rate_limited_log.h"
 #include "wire/wire_check.h"
 
 namespace hbmpc::bus {
