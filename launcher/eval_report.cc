@@ -101,6 +101,13 @@ double PublishedRlScore(const std::string& task) {
   return 0;
 }
 
+ReferencePlannerSeconds ReferencePlannerTime(const std::string& task) {
+  if (task == "walk") return {1484.33, 1779};
+  if (task == "stand") return {55.16, 100};
+  if (task == "push") return {38.93, 60};
+  return {};
+}
+
 std::string MarkdownTable(const std::vector<std::string>& header,
                           const std::vector<std::vector<std::string>>& rows) {
   auto line = [](const std::vector<std::string>& cells) {
@@ -199,15 +206,23 @@ std::string ReportMarkdown(const ReportInput& input, const std::vector<std::stri
 
   md +=
       "\n## Table 2 — planner time per episode\n\nWall clock, so it varies with the machine and "
-      "its load: planner iterations × median ms per iteration.\n\n";
+      "its load: planner iterations × median ms per iteration. For scale, at the paper's fixed "
+      "iterations (campaigns/paper.yaml): the paper's times on a MacBook Air M1, and a reference "
+      "MPC implementation's on a 2-core machine like this one with 2 threads.\n\n";
   rows.clear();
   for (const Group& g : groups) {
     const Spread s = SpreadOf(PlannerSecondsPerEpisode(g));
     const Spread ms = SpreadOf(Field(g, "planner_ms_median"));
+    const ReferencePlannerSeconds ref = ReferencePlannerTime(g.task);
     rows.push_back({g.task, g.method, std::to_string(s.n), Fixed(s.median, 2), Fixed(s.min, 2),
-                    Fixed(s.max, 2), Fixed(ms.median, 2)});
+                    Fixed(s.max, 2), Fixed(ms.median, 2), Fixed(ref.paper_m1, 0),
+                    Fixed(ref.reference_two_threads, 0),
+                    ref.reference_two_threads > 0
+                        ? Fixed(s.median / ref.reference_two_threads, 2)
+                        : "–"});
   }
-  md += MarkdownTable({"task", "method", "seeds", "median s", "min s", "max s", "ms/iteration"},
+  md += MarkdownTable({"task", "method", "seeds", "median s", "min s", "max s", "ms/iteration",
+                       "paper M1 s", "reference 2 threads s", "median / reference"},
                       rows);
   return md;
 }

@@ -24,6 +24,15 @@ Spread SpreadOf(std::vector<double> values);
 double SuccessBar(const std::string& task);
 double PublishedRlScore(const std::string& task);
 
+// Planner time per episode at the paper's fixed iterations (mpc-port.md, Table 2), for scale: the
+// paper's on a MacBook Air M1, and a reference MPC implementation's on a 2-core machine like the
+// development one with 2 threads. 0 if unknown.
+struct ReferencePlannerSeconds {
+  double paper_m1 = 0;
+  double reference_two_threads = 0;
+};
+ReferencePlannerSeconds ReferencePlannerTime(const std::string& task);
+
 // One markdown table; every row must have as many cells as the header.
 std::string MarkdownTable(const std::vector<std::string>& header,
                           const std::vector<std::vector<std::string>>& rows);

@@ -1,5 +1,5 @@
 # hbmpc_sim: the physics core (no transport) and the LCM loop; sim_server: the process.
-add_library(hbmpc_sim simulation.cc server.cc summary_json.cc)
+add_library(hbmpc_sim latency_histogram.cc simulation.cc server.cc summary_json.cc)
 target_include_directories(hbmpc_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hbmpc_sim PUBLIC hbmpc_model hbmpc_plan hbmpc_bus hbmpc_msgs
                                        nlohmann_json::nlohmann_json spdlog::spdlog)

@@ -197,7 +197,7 @@ void SimServer::StepOnce() {
       const auto& [seq, at] =
           published_at_[static_cast<size_t>(sim_->plan_answers_state_seq()) % kLatencyRing];
       if (seq == sim_->plan_answers_state_seq()) {
-        summary_.plan_latencies_ms.push_back(1e3 * (bus::MonotonicSeconds() - at));
+        summary_.plan_latencies_ms.Add(1e3 * (bus::MonotonicSeconds() - at));
       }
     }
   } else {

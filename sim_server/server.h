@@ -18,6 +18,7 @@
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
+#include "sim_server/latency_histogram.h"
 #include "sim_server/simulation.h"
 
 namespace hbmpc::sim {
@@ -54,7 +55,7 @@ struct ServerSummary {
   double lockstep_wait_seconds = 0;
   int64_t plan_steps = 0;
   int64_t fallback_steps = 0;
-  std::vector<double> plan_latencies_ms;  // state published → first step under the answering plan
+  LatencyHistogram plan_latencies_ms;  // state published → first step under the answering plan
   int64_t stale_plan_steps = 0;           // plan steps whose plan is older than stale_plan_age_s
   double plan_age_sum_s = 0;              // over plan_steps: sim time since the answered state
   double plan_age_max_s = 0;

@@ -15,6 +15,15 @@ double Percentile(std::vector<double> v, double p) {
   return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
+// The median of the first or the last tenth of the plans (0 for fewer than 20): a long run's
+// planner timing drift.
+double TenthMedian(const std::vector<double>& v, bool last) {
+  if (v.size() < 20) return 0;
+  const size_t tenth = v.size() / 10;
+  return last ? Percentile({v.end() - static_cast<std::ptrdiff_t>(tenth), v.end()}, 50)
+              : Percentile({v.begin(), v.begin() + static_cast<std::ptrdiff_t>(tenth)}, 50);
+}
+
 }  // namespace
 
 nlohmann::json SummaryToJson(const TaskManagerConfig& config, const Episode& episode,
@@ -56,6 +65,8 @@ nlohmann::json SummaryToJson(const TaskManagerConfig& config, const Episode& epi
       {"planner_seconds", report.planner_seconds},
       {"planner_ms_median", Percentile(report.planner_ms, 50)},
       {"planner_ms_p95", Percentile(report.planner_ms, 95)},
+      {"planner_ms_median_first_tenth", TenthMedian(report.planner_ms, false)},
+      {"planner_ms_median_last_tenth", TenthMedian(report.planner_ms, true)},
       {"messages", messages},
       {"state_gaps", report.state_gaps},
       {"reward_steps_missed", episode.reward_steps_missed()},

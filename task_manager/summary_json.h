@@ -11,7 +11,8 @@
 //   wall_seconds, sim_seconds, realtime_factor (sim over wall time while the episode ran);
 //   targets_per_minute — Push targets reached per minute of episode;
 //   planner_iterations, planner_seconds (planner time in the episode), planner_ms_median,
-//     planner_ms_p95 — per planner iteration;
+//     planner_ms_p95 — per planner iteration; planner_ms_median_first_tenth, _last_tenth — over
+//     the first and the last tenth of the plans (timing drift; 0 under 20 plans);
 //   messages — per channel received, state_gaps — states never received, reward_steps_missed;
 //   git_commit.
 // `hbmpc run` adds recording_complete (the logger exited 0: DIR/run.lcmlog holds every message)

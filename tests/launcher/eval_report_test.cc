@@ -35,6 +35,14 @@ TEST(EvalReport, ReferenceLinesAreHumanoidBenchs) {
   EXPECT_EQ(PublishedRlScore("walk"), 846);
 }
 
+TEST(EvalReport, PlannerTimesForScaleAreThePapersAndTheReferences) {
+  EXPECT_EQ(ReferencePlannerTime("walk").reference_two_threads, 1779);
+  EXPECT_EQ(ReferencePlannerTime("stand").reference_two_threads, 100);
+  EXPECT_EQ(ReferencePlannerTime("push").reference_two_threads, 60);
+  EXPECT_EQ(ReferencePlannerTime("walk").paper_m1, 1484.33);
+  EXPECT_EQ(ReferencePlannerTime("nothing").reference_two_threads, 0);
+}
+
 nlohmann::json Summary(const std::string& task, const std::string& cost, double score, bool fell,
                        double smoothness, double iterations, double ms) {
   return {{"task", task},

@@ -177,5 +177,25 @@ TEST_F(HbmpcEval, AFailedRunIsCountedNamedAndLeftNotDone) {
             std::string::npos);
 }
 
+// campaigns/smoke.yaml, the one the README gives for a quick look: every task and cost once.
+TEST(HbmpcSmokeCampaign, RunsEveryTaskAndCostIntoOneReport) {
+  const fs::path out = Root() / "smoke";
+  fs::create_directories(Root());
+  const std::string line = scenario::BinPath("hbmpc") + " eval " HBMPC_SOURCE_DIR
+                           "/campaigns/smoke.yaml --out " + out.string() + " --quiet";
+  ASSERT_EQ(Shell(line, Root() / "smoke.log"), 0) << Slurp(Root() / "smoke.log");
+  const std::string report = Slurp(out / "report.md");
+  EXPECT_NE(report.find("6 of 6 runs done."), std::string::npos) << report;
+  for (const char* task : {"stand", "walk", "push"}) {
+    for (const char* cost : {"shaped", "hb"}) {
+      const std::string row = std::string("| ") + task + " | scripted/" + cost + " | 1 |";
+      EXPECT_NE(report.find(row), std::string::npos) << row << "\n" << report;
+      const fs::path summary = out / "runs" / (std::string(task) + "-" + cost + "-seed0") /
+                               "summary.json";
+      EXPECT_TRUE(fs::exists(summary)) << summary;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hbmpc
