@@ -1,6 +1,11 @@
 #include "logger/sequence_tracker.h"
 
 namespace hbmpc::logger {
+namespace {
+
+constexpr int64_t kRestartWindow = 64;
+
+}  // namespace
 
 void SequenceTracker::Add(const std::string& stream, int64_t seq) {
   StreamCount& s = streams_[stream];
@@ -12,6 +17,9 @@ void SequenceTracker::Add(const std::string& stream, int64_t seq) {
   }
   if (seq == s.last_seq) {
     ++s.repeats;
+  } else if (seq < s.last_seq && (seq == 0 || seq <= s.last_seq - kRestartWindow)) {
+    ++s.restarts;
+    s.last_seq = seq;
   } else if (seq < s.last_seq) {
     ++s.out_of_order;
   } else {
@@ -35,7 +43,8 @@ nlohmann::json SequenceTracker::ToJson() const {
                  {"gaps", s.gaps},
                  {"missed_at_start", s.missed_at_start},
                  {"repeats", s.repeats},
-                 {"out_of_order", s.out_of_order}};
+                 {"out_of_order", s.out_of_order},
+                 {"restarts", s.restarts}};
   }
   return out;
 }

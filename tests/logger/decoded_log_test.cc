@@ -54,6 +54,18 @@ TEST(SequenceTracker, CountsGapsRepeatsAndReordering) {
   EXPECT_EQ(t.total_gaps(), 2);
 }
 
+// A publisher started again numbers from 0 (or far below its last number): a restart, not
+// disorder, and its numbers are followed afresh.
+TEST(SequenceTracker, APublisherNumberingAgainIsARestart) {
+  SequenceTracker t;
+  for (int64_t seq : {0, 1, 2, 0, 1, 3, 200, 100, 101}) t.Add("S", seq);
+  const StreamCount& s = t.streams().at("S");
+  EXPECT_EQ(s.restarts, 2);  // 0 after 2, 100 after 200
+  EXPECT_EQ(s.out_of_order, 0);
+  EXPECT_EQ(s.gaps, 1 + 196);  // 2 after 1 and 3; 4 .. 199 before 200
+  EXPECT_EQ(s.last_seq, 101);
+}
+
 TEST(DecodedLog, IdentifiesByChannelThenFingerprintAndCountsGapsPerPublisher) {
   std::vector<RawEvent> raw;
   raw.push_back(Event("HBMPC_STATE", State(0), 0));
