@@ -76,6 +76,26 @@ class MpcServerScenario : public ::testing::Test {
     const int64_t after = bus::WallMicros();
     return scenario::HandleUntil(bus_, [&] { return heartbeats_["mpc_server"].utime > after; }, 5);
   }
+  // Publishes state `seq` of the sim as it is and waits until the planner has answered it (its
+  // `plans` th plan); with `step_first`, the sim steps once before.
+  bool PlanState(lcm::LCM* raw, int64_t seq, size_t plans, bool step_first = false) {
+    if (step_first) sim_.Step();
+    const robot_state_t state = State(seq);
+    raw->publish("HBMPC_STATE", &state);
+    return scenario::HandleUntil(bus_, [&] { return plans_.size() == plans; }, 10);
+  }
+  // A SET_TARGET like the task manager's re-announcement: no target, only parameters.
+  static episode_command_t SetTarget(int64_t episode_id, std::vector<std::string> names,
+                                     std::vector<double> values) {
+    episode_command_t c{};
+    c.command = episode_command_t::SET_TARGET;
+    c.episode_id = episode_id;
+    c.target[0] = c.target[1] = c.target[2] = NAN;
+    c.num_params = static_cast<int32_t>(names.size());
+    c.param_names = std::move(names);
+    c.param_values = std::move(values);
+    return c;
+  }
 
   std::string url_;
   bus::Bus bus_;
@@ -296,9 +316,7 @@ TEST_F(MpcServerScenario, RepeatedAndOvertakenStatesAreCountedAndNotAnswered) {
 // ones before it unapplied too.
 TEST_F(MpcServerScenario, ACommandWithABadNumberIsRejectedWholeAndChangesNothing) {
   lcm::LCM raw(url_);
-  const robot_state_t first = State(0);
-  raw.publish("HBMPC_STATE", &first);
-  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() == 1; }, 10));
+  ASSERT_TRUE(PlanState(&raw, 0, 1));
   episode_command_t reset{};
   reset.command = episode_command_t::RESET;
   reset.episode_id = 2;
@@ -308,20 +326,12 @@ TEST_F(MpcServerScenario, ACommandWithABadNumberIsRejectedWholeAndChangesNothing
     reset.reset_noise = noise;
     raw.publish("HBMPC_EPISODE_COMMAND", &reset);
   }
-  episode_command_t set_target{};
-  set_target.command = episode_command_t::SET_TARGET;
-  set_target.episode_id = 1;
-  set_target.target[0] = set_target.target[1] = set_target.target[2] = NAN;
-  set_target.num_params = 2;
-  set_target.param_names = {"weight.posture", "weight.control"};
   for (const double value : {double{NAN}, double{INFINITY}}) {
-    set_target.param_values = {0.5, value};
+    const episode_command_t set_target =
+        SetTarget(1, {"weight.posture", "weight.control"}, {0.5, value});
     raw.publish("HBMPC_EPISODE_COMMAND", &set_target);
   }
-  sim_.Step();
-  const robot_state_t second = State(1);
-  raw.publish("HBMPC_STATE", &second);
-  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() == 2; }, 10));
+  ASSERT_TRUE(PlanState(&raw, 1, 2, /*step_first=*/true));
   ASSERT_TRUE(FreshHeartbeat());
   EXPECT_EQ(Counter("command_rejected_bad_value"), 6);
   EXPECT_EQ(Counter("command_accepted"), 0);
@@ -335,28 +345,14 @@ TEST_F(MpcServerScenario, ACommandWithABadNumberIsRejectedWholeAndChangesNothing
 // not applied either), and a SET_TARGET of another episode is refused.
 TEST_F(MpcServerScenario, AnUnknownParameterOrAnotherEpisodesTargetChangesNothing) {
   lcm::LCM raw(url_);
-  const robot_state_t first = State(0);
-  raw.publish("HBMPC_STATE", &first);
-  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() == 1; }, 10));
-  episode_command_t set_target{};
-  set_target.command = episode_command_t::SET_TARGET;
-  set_target.episode_id = 1;
-  set_target.target[0] = set_target.target[1] = set_target.target[2] = NAN;
-  set_target.num_params = 2;
-  set_target.param_names = {"weight.posture", "weight.no_such_term"};
-  set_target.param_values = {0.5, 1.0};
-  raw.publish("HBMPC_EPISODE_COMMAND", &set_target);
-  set_target.episode_id = 7;
-  set_target.num_params = 1;
-  set_target.param_names = {"weight.posture"};
-  set_target.param_values = {0.5};
-  raw.publish("HBMPC_EPISODE_COMMAND", &set_target);
-  set_target.episode_id = 1;  // the same, for this episode: taken
-  raw.publish("HBMPC_EPISODE_COMMAND", &set_target);
-  sim_.Step();
-  const robot_state_t second = State(1);
-  raw.publish("HBMPC_STATE", &second);
-  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() == 2; }, 10));
+  ASSERT_TRUE(PlanState(&raw, 0, 1));
+  for (const episode_command_t& command :
+       {SetTarget(1, {"weight.posture", "weight.no_such_term"}, {0.5, 1.0}),
+        SetTarget(7, {"weight.posture"}, {0.5}),
+        SetTarget(1, {"weight.posture"}, {0.5})}) {  // the last, for this episode: taken
+    raw.publish("HBMPC_EPISODE_COMMAND", &command);
+  }
+  ASSERT_TRUE(PlanState(&raw, 1, 2, /*step_first=*/true));
   ASSERT_TRUE(FreshHeartbeat());
   EXPECT_EQ(Counter("command_rejected_bad_value"), 1);
   EXPECT_EQ(Counter("command_rejected_other_episode"), 1);
