@@ -231,6 +231,9 @@ void TaskManager::OnState(const hbmpc_msgs::robot_state_t& msg) {
     // Saved after the commands and before the status: a restarted task manager never leaves out a
     // command of a state that the sim has been allowed to step past.
     if (update.scored || episode_.ended()) SaveCheckpoint();
+    // The STOP before the status too: a lockstep sim steps on as soon as the status acknowledges
+    // its state, and stepped one more planning step past the end when the STOP came second.
+    if (episode_.ended()) SendCommand(episode_command_t::STOP);
     if (update.scored || msg.awaiting_plan) PublishStatus(msg.seq, msg.utime);
     if (episode_.reward_steps_missed() > 0) {
       log_.Warn("missed", std::to_string(episode_.reward_steps_missed()) +
@@ -239,8 +242,10 @@ void TaskManager::OnState(const hbmpc_msgs::robot_state_t& msg) {
                               " physics steps)");
     }
   }
-  if (msg.diverged) SaveCheckpoint();
-  if (episode_.ended()) SendCommand(episode_command_t::STOP);
+  if (msg.diverged) {
+    SaveCheckpoint();
+    SendCommand(episode_command_t::STOP);
+  }
 }
 
 bool TaskManager::SimSilent() const {
