@@ -98,6 +98,16 @@ void SimServer::OnCommand(const hbmpc_msgs::episode_command_t& msg) {
     bus_->counters().Increment("command_rejected_" + reason);
     log_.Warn("command_" + reason, "rejected an episode command: " + detail);
   };
+  // Every command but RESET acts on the episode the sim was reset for, and names it.
+  using Command = hbmpc_msgs::episode_command_t;
+  if ((msg.command == Command::START || msg.command == Command::STOP ||
+       msg.command == Command::SET_TARGET) &&
+      msg.episode_id != sim_->episode_id()) {
+    return reject("other_episode", "command " + std::to_string(msg.command) + " for episode " +
+                                       std::to_string(msg.episode_id) +
+                                       " but the sim was reset for " +
+                                       std::to_string(sim_->episode_id()));
+  }
   switch (msg.command) {
     case hbmpc_msgs::episode_command_t::RESET: {
       if (!Finite(msg.reset_noise) || msg.reset_noise < 0 || msg.reset_noise > 1) {
@@ -122,29 +132,14 @@ void SimServer::OnCommand(const hbmpc_msgs::episode_command_t& msg) {
       break;
     }
     case hbmpc_msgs::episode_command_t::START:
-      if (msg.episode_id != sim_->episode_id()) {
-        return reject("other_episode", "START for episode " + std::to_string(msg.episode_id) +
-                                           " but the sim was reset for " +
-                                           std::to_string(sim_->episode_id()));
-      }
       if (!running_) run_started_s_ = bus::MonotonicSeconds();
       running_ = true;
       break;
     case hbmpc_msgs::episode_command_t::STOP:
-      if (msg.episode_id != sim_->episode_id()) {
-        return reject("other_episode", "STOP for episode " + std::to_string(msg.episode_id) +
-                                           " but the sim was reset for " +
-                                           std::to_string(sim_->episode_id()));
-      }
       if (running_) summary_.wall_seconds += bus::MonotonicSeconds() - run_started_s_;
       running_ = false;
       break;
     case hbmpc_msgs::episode_command_t::SET_TARGET:
-      if (msg.episode_id != sim_->episode_id()) {
-        return reject("other_episode", "SET_TARGET for episode " + std::to_string(msg.episode_id) +
-                                           " but the sim was reset for " +
-                                           std::to_string(sim_->episode_id()));
-      }
       // All NaN: the command moves only goals the sim does not hold (Walk's speed and direction).
       if (std::all_of(msg.target, msg.target + 3, [](double v) { return std::isnan(v); })) break;
       if (!sim_->has_target()) return reject("no_target", "this scene has no target marker");
