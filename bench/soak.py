@@ -119,14 +119,12 @@ def main():
         for name, value in COST_PARAMETERS.items():
             argv += ["--cost-param", f"{name}={value}"]
         manager = start(argv, os.path.join(logs, f"task_manager-{episode_id}.log"))
-        tm_first = None
         while manager.poll() is None:
             now = time.monotonic() - started
             if now >= next_sample:
                 rss = {name: rss_mb(proc.pid) for name, proc in procs.items()}
                 rss["task_manager"] = rss_mb(manager.pid)
                 samples.append((now, rss))
-                tm_first = tm_first or rss["task_manager"]
                 next_sample = now + a.sample_seconds
             if any(procs[name].poll() is not None for name in LONG_LIVED):
                 manager.send_signal(signal.SIGTERM)
