@@ -9,8 +9,6 @@
 #include <memory>
 #include <thread>
 
-#include <nlohmann/json.hpp>
-
 #include "bus/stop_signal.h"
 #include "launcher/child_process.h"
 
@@ -73,18 +71,19 @@ int EvalOptions::DefaultJobs() {
   return std::max(1, static_cast<int>(cores / 2));
 }
 
-bool SummaryIsResult(const std::string& summary_path) {
+nlohmann::json ReadResultSummary(const std::string& summary_path) {
   std::ifstream in(summary_path);
-  if (!in) return false;
-  const nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (!summary.is_object()) return false;
+  if (!in) return nullptr;
+  nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!summary.is_object()) return nullptr;
   const std::string ended_by = summary.value("terminated_by", "");
-  return ended_by == "time_limit" || ended_by == "fell" || ended_by == "success" ||
-         ended_by == "diverged";
+  const bool result = ended_by == "time_limit" || ended_by == "fell" || ended_by == "success" ||
+                      ended_by == "diverged";
+  return result ? summary : nullptr;
 }
 
 bool RunDone(const std::string& out_dir, const CampaignRun& run) {
-  return SummaryIsResult((RunDir(out_dir, run) / "summary.json").string());
+  return !ReadResultSummary((RunDir(out_dir, run) / "summary.json").string()).is_null();
 }
 
 EvalResult RunCampaign(const Campaign& campaign, const std::vector<CampaignRun>& runs,

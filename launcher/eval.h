@@ -7,6 +7,7 @@
 // interrupted campaign resumes where it stopped. A run that is not done is started afresh (its
 // folder is cleared first); the child's output goes to DIR/runs/<id>/eval.log.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -34,9 +35,9 @@ struct EvalResult {
 
 bool RunDone(const std::string& out_dir, const CampaignRun& run);
 
-// Whether a summary.json's episode ran to its end (see above); false for a missing or unreadable
-// summary.
-bool SummaryIsResult(const std::string& summary_path);
+// A summary.json whose episode ran to its end (see above); null for one that did not, and for a
+// missing or unreadable file.
+nlohmann::json ReadResultSummary(const std::string& summary_path);
 
 // Runs what is not done yet; returns when every run finished or a stop signal arrived (then the
 // running children are stopped with SIGTERM and reaped).

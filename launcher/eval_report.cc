@@ -129,10 +129,8 @@ ReportInput ReadRuns(const Campaign& campaign, const std::vector<CampaignRun>& r
   ReportInput input{campaign.name, runs, {}};
   for (const CampaignRun& run : runs) {
     // A run that was stopped or aborted is not a result: the report lists it with the missing ones.
-    const fs::path path = fs::path(out_dir) / "runs" / run.id / "summary.json";
-    std::ifstream in(path);
     nlohmann::json summary =
-        SummaryIsResult(path.string()) ? nlohmann::json::parse(in) : nlohmann::json();
+        ReadResultSummary((fs::path(out_dir) / "runs" / run.id / "summary.json").string());
     // A planner that publishes no status (the scripted stand-in) leaves the summary's name empty.
     if (!summary.is_null() && summary.value("planner", "").empty()) {
       summary["planner"] = LoadScenario(campaign.base, run.overrides).planner;

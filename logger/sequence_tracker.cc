@@ -1,9 +1,12 @@
 #include "logger/sequence_tracker.h"
 
+#include "bus/loss_counter.h"
+
 namespace hbmpc::logger {
 namespace {
 
-constexpr int64_t kRestartWindow = 64;
+// As the receivers' loss counters tell a restarted publisher from a late message.
+constexpr int64_t kRestartWindow = bus::LossCounter::kWindow;
 
 }  // namespace
 
