@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <tuple>
 
@@ -59,6 +60,12 @@ std::vector<double> Field(const Group& g, const char* key) {
   return out;
 }
 
+std::vector<double> HumanoidBenchScores(const Group& g) {
+  std::vector<double> out;
+  for (const auto* s : g.summaries) out.push_back(HumanoidBenchEpisodeScore(*s));
+  return out;
+}
+
 std::vector<double> PlannerSecondsPerEpisode(const Group& g) {
   std::vector<double> out;
   for (const auto* s : g.summaries) {
@@ -86,6 +93,18 @@ Spread SpreadOf(std::vector<double> values) {
   s.q1 = quantile(0.25);
   s.q3 = quantile(0.75);
   return s;
+}
+
+double HumanoidBenchEpisodeScore(const nlohmann::json& summary) {
+  const double steps = summary.value("env_steps", 0.0);
+  if (steps <= kHumanoidBenchEpisodeSteps) return summary.value("score", 0.0);
+  const nlohmann::json rewards = summary.value("rewards", nlohmann::json::array());
+  if (rewards.size() < static_cast<size_t>(kHumanoidBenchEpisodeSteps)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  double sum = 0;
+  for (int k = 0; k < kHumanoidBenchEpisodeSteps; ++k) sum += rewards[k].get<double>();
+  return sum;
 }
 
 double SuccessBar(const std::string& task) {
@@ -161,15 +180,19 @@ std::string ReportMarkdown(const ReportInput& input, const std::vector<std::stri
   };
 
   md +=
-      "## Fig. 1 — scores per task and method\n\nMedian and spread over seeds; *≥ bar* counts "
-      "episodes at or above HumanoidBench's success bar; *best RL* is the best published RL "
-      "score (SimbaV2 for Stand and Walk, DreamerV3 for Push).\n\n";
+      "## Fig. 1 — scores per task and method\n\nMedian and spread over seeds of the "
+      "HumanoidBench score: the sum of rewards over HumanoidBench's episode of 1000 env steps. A "
+      "longer episode (the paper's 8 s Walk, 4000 per-step rewards) is scored over its first 1000 "
+      "steps, where HumanoidBench's episode ends, and whole under *episode median*. *≥ bar* counts "
+      "scores at or above HumanoidBench's success bar; *best RL* is the best published RL score "
+      "(SimbaV2 for Stand and Walk, DreamerV3 for Push).\n\n";
   std::vector<std::vector<std::string>> rows;
   for (const Group& g : groups) {
-    const Spread s = SpreadOf(Field(g, "score"));
+    const std::vector<double> scores = HumanoidBenchScores(g);
+    const Spread s = SpreadOf(scores);
     int above = 0, falls = 0, successes = 0;
+    for (double score : scores) above += score >= SuccessBar(g.task);
     for (const auto* j : g.summaries) {
-      above += j->value("score", 0.0) >= SuccessBar(g.task);
       falls += j->value("fell", false);
       successes += j->value("success", false);
     }
@@ -178,10 +201,11 @@ std::string ReportMarkdown(const ReportInput& input, const std::vector<std::stri
                     std::to_string(above) + "/" + std::to_string(s.n) + " (bar " +
                         Fixed(SuccessBar(g.task), 0) + ")",
                     std::to_string(falls), std::to_string(successes),
-                    Fixed(PublishedRlScore(g.task), 0)});
+                    Fixed(PublishedRlScore(g.task), 0),
+                    Fixed(SpreadOf(Field(g, "score")).median)});
   }
   md += MarkdownTable({"task", "method", "seeds", "median", "min", "max", "IQR", "≥ bar", "falls",
-                       "successes", "best RL"},
+                       "successes", "best RL", "episode median"},
                       rows);
   md += "\n";
   md += figure("fig1_scores.png", "scores per task and method");
@@ -233,7 +257,8 @@ nlohmann::json ReportData(const ReportInput& input) {
                             {"cost", g.summaries.front()->value("cost", "?")},
                             {"bar", SuccessBar(g.task)},
                             {"best_rl", PublishedRlScore(g.task)},
-                            {"scores", Field(g, "score")},
+                            {"scores", HumanoidBenchScores(g)},
+                            {"episode_scores", Field(g, "score")},
                             {"rewards", nlohmann::json::array()},
                             {"step_seconds", nlohmann::json::array()}};
     for (const auto* s : g.summaries) {

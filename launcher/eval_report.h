@@ -20,6 +20,12 @@ struct Spread {
 // Quantiles by linear interpolation between order statistics (q at position q·(n−1)).
 Spread SpreadOf(std::vector<double> values);
 
+// HumanoidBench scores an episode of 1000 env steps, and its success bars are for that sum. A
+// longer episode is scored over its first 1000 rewards, where HumanoidBench's episode would have
+// stopped (the paper's Fig. 1 against its Fig. 3); NaN if the summary lacks them.
+constexpr int kHumanoidBenchEpisodeSteps = 1000;
+double HumanoidBenchEpisodeScore(const nlohmann::json& summary);
+
 // HumanoidBench's success bar and the best published RL score (humanoidbench.md); 0 if unknown.
 double SuccessBar(const std::string& task);
 double PublishedRlScore(const std::string& task);

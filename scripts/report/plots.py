@@ -3,7 +3,7 @@
 
     plots.py REPORT_DATA.json OUT_DIR
 
-fig1_scores.png: score per task and method, median bar with the min-max range and every seed as a
+fig1_scores.png: HumanoidBench score (over its 1000-step episode) per task and method, median bar with the min-max range and every seed as a
 dot, HumanoidBench's success bar and the best published RL score as reference lines.
 fig3_walk_reward.png: per-step reward over time on Walk, median line and interquartile band over
 seeds, one line per method (shaped vs hb). Needs Debian's python3-matplotlib.
@@ -47,7 +47,7 @@ def scores_figure(groups, path):
         ax.set_xticks(range(len(mine)))
         ax.set_xticklabels([g["method"] for g in mine], rotation=20, ha="right", fontsize=8)
         ax.set_title(task)
-        ax.set_ylabel("score")
+        ax.set_ylabel("score, first 1000 steps")
         ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)

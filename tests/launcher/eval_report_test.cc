@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 namespace hbmpc::launcher {
 namespace {
 
@@ -43,6 +47,18 @@ TEST(EvalReport, PlannerTimesForScaleAreThePapersAndTheReferences) {
   EXPECT_EQ(ReferencePlannerTime("nothing").reference_two_threads, 0);
 }
 
+TEST(EvalReport, ALongEpisodeIsScoredOverHumanoidBenchsFirstThousandSteps) {
+  // 1000 steps or fewer (a fall ends it early): the episode's own score.
+  EXPECT_EQ(HumanoidBenchEpisodeScore({{"env_steps", 1000}, {"score", 812.5}}), 812.5);
+  EXPECT_EQ(HumanoidBenchEpisodeScore({{"env_steps", 40}, {"score", 31}}), 31);
+  // 4000 steps of reward 0.5 then 1: the first 1000 sum to 500, the episode to 3500.
+  std::vector<double> rewards(4000, 1.0);
+  std::fill(rewards.begin(), rewards.begin() + 1000, 0.5);
+  EXPECT_EQ(HumanoidBenchEpisodeScore({{"env_steps", 4000}, {"score", 3500}, {"rewards", rewards}}),
+            500);
+  EXPECT_TRUE(std::isnan(HumanoidBenchEpisodeScore({{"env_steps", 4000}, {"score", 3500}})));
+}
+
 nlohmann::json Summary(const std::string& task, const std::string& cost, double score, bool fell,
                        double smoothness, double iterations, double ms) {
   return {{"task", task},
@@ -79,11 +95,11 @@ TEST(EvalReport, TablesGroupRunsByTaskAndMethod) {
   const std::string md = ReportMarkdown(input, {"fig1_scores.png"});
   EXPECT_NE(md.find("5 of 6 runs done; not done: stand-hb-seed1."), std::string::npos) << md;
   EXPECT_NE(md.find("| stand | ilqg/shaped | 3 | 850.0 | 700.0 | 900.0 | 775.0–875.0 | 2/3 (bar "
-                    "800) | 1 | 0 | 848 |"),
+                    "800) | 1 | 0 | 848 | 850.0 |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| stand | ilqg/hb | 2 | 200.0 | 100.0 | 300.0 | 150.0–250.0 | 0/2 (bar 800) | "
-                    "2 | 0 | 848 |"),
+                    "2 | 0 | 848 | 200.0 |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| stand | ilqg/shaped | 3 | 0.500 | 0.250 | 1.000 |"), std::string::npos);
@@ -96,6 +112,7 @@ TEST(EvalReport, TablesGroupRunsByTaskAndMethod) {
   const nlohmann::json data = ReportData(input);
   ASSERT_EQ(data["groups"].size(), 2u);
   EXPECT_EQ(data["groups"][0]["scores"], nlohmann::json({900, 850, 700}));
+  EXPECT_EQ(data["groups"][0]["episode_scores"], nlohmann::json({900, 850, 700}));
   EXPECT_DOUBLE_EQ(data["groups"][0]["step_seconds"][0].get<double>(), 0.02);
   EXPECT_EQ(data["groups"][1]["cost"], "hb");
 }
