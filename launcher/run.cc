@@ -138,6 +138,11 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
                         " physics steps (the task manager scores every state at a multiple of it)");
   }
 
+  if (s.plan_delay_steps > 0 && (!lockstep || s.planner == "scripted")) {
+    throw ScenarioError(s.source + ": key 'plan_delay_steps': reproduces a planner's latency in "
+                        "lockstep, so it needs clock lockstep and planner ilqg or sampling (got "
+                        "clock " + s.clock + ", planner " + s.planner + "); set it to 0");
+  }
   auto bin = [&](const std::string& name) { return (fs::path(o.bin_dir) / name).string(); };
   std::vector<std::string> planner_cmd;
   std::string planner_process;
@@ -152,6 +157,10 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
                    "--task", s.task, "--cost", s.cost};
     if (s.latency_compensation == "off") planner_cmd.push_back("--no-latency-compensation");
     if (s.split_iteration == "on") planner_cmd.push_back("--split-iteration");
+    if (s.plan_delay_steps > 0) {
+      planner_cmd.insert(planner_cmd.end(),
+                         {"--plan-delay-steps", std::to_string(s.plan_delay_steps)});
+    }
     for (const auto& [name, value] : s.planner_settings) {
       planner_cmd.insert(planner_cmd.end(), {"--setting", name + "=" + Num(value)});
     }
@@ -163,6 +172,9 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   sim_cmd.insert(sim_cmd.end(),
                  {"--summary-json", (fs::path(o.out_dir) / "sim_summary.json").string()});
   if (lockstep) sim_cmd.push_back("--wait-for-episode-status");
+  if (s.plan_delay_steps > 0) {
+    sim_cmd.insert(sim_cmd.end(), {"--plan-delay-steps", std::to_string(s.plan_delay_steps)});
+  }
   if (!lockstep) sim_cmd.insert(sim_cmd.end(), {"--realtime-rate", Num(s.realtime_rate)});
   std::vector<std::string> tm_cmd = {
       bin("task_manager"), "--lcm-url", o.lcm_url, "--task", s.task, "--scene", s.scene,

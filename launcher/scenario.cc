@@ -156,6 +156,8 @@ const std::map<std::string, Key>& Keys() {
       {"latency_compensation", Choice(&Scenario::latency_compensation, {"on", "off"})},
       {"split_iteration", Choice(&Scenario::split_iteration, {"on", "off"})},
       {"iterations", Ranged(&Scenario::iterations, 1, 1e4, "[1, 10000]")},
+      {"plan_delay_steps",
+       Ranged(&Scenario::plan_delay_steps, 0, 1e4, "[0, 10000] physics steps (lockstep)")},
       {"threads", Ranged(&Scenario::threads, 0, 1024, "[0, 1024] (0: all hardware threads)")},
       {"seed", Ranged(&Scenario::seed, 0, 9e15, "[0, 9e15]")},
       {"reset_noise", Ranged(&Scenario::reset_noise, 0, 1, "[0, 1]")},
@@ -265,6 +267,7 @@ std::string ToYaml(const Scenario& s) {
   out << YAML::Key << "plan_every" << YAML::Value << s.plan_every;
   out << YAML::Key << "publish_every" << YAML::Value << s.publish_every;
   out << YAML::Key << "iterations" << YAML::Value << s.iterations;
+  out << YAML::Key << "plan_delay_steps" << YAML::Value << s.plan_delay_steps;
   out << YAML::Key << "latency_compensation" << YAML::Value << s.latency_compensation;
   out << YAML::Key << "split_iteration" << YAML::Value << s.split_iteration;
   out << YAML::Key << "threads" << YAML::Value << s.threads;

@@ -20,6 +20,9 @@
 //                              # (0: the reward cadence in lockstep, every step in realtime, so
 //                              # that a realtime planner always starts from a fresh state)
 //   iterations: 1              # planner iterations per plan (lockstep)
+//   plan_delay_steps: 0        # lockstep: the sim holds each plan back this many physics steps
+//                              # and the planner compensates by as many — realtime latency,
+//                              # reproducible seed by seed
 //   latency_compensation: on   # realtime: plan from the state rolled forward by the delay | off
 //   split_iteration: off       # realtime: on = take the newest state between an iteration's halves
 //   threads: 0                 # planner threads (0: all hardware threads)
@@ -60,6 +63,7 @@ struct Scenario {
   int plan_every = 10;
   int publish_every = 0;
   int iterations = 1;
+  int plan_delay_steps = 0;
   std::string latency_compensation = "on";
   std::string split_iteration = "off";
   int threads = 0;

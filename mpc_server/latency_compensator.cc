@@ -23,6 +23,7 @@ void LatencyCompensator::ObserveDelay(double planned_time, double freshest_time)
 }
 
 int LatencyCompensator::PredictedSteps() const {
+  if (settings_.fixed_delay_steps > 0) return settings_.fixed_delay_steps;
   if (!measured_) return 0;
   return static_cast<int>(std::floor(delay_s_ / model_->opt.timestep + 1e-6));
 }

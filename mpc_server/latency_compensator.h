@@ -7,7 +7,8 @@
 // on the sim's own model, and the planner plans from that prediction. The plan still answers the
 // received state (answers_state_seq): the sim's latency and staleness figures stay honest.
 //
-// Realtime only: a lockstep sim waits for the plan, so there is no delay to bridge.
+// A lockstep sim waits for the plan, so there is no delay to bridge — unless it holds plans back
+// by a fixed number of steps (sim_server --plan-delay-steps), which the compensator is then told.
 
 #include <mujoco/mujoco.h>
 
@@ -23,6 +24,7 @@ namespace hbmpc::planners {
 struct LatencyCompensatorSettings {
   double smoothing = 0.3;    // weight of each new delay in the running estimate
   double max_delay_s = 0.1;  // never predict further than this (sim s): a stall is not latency
+  int fixed_delay_steps = 0;  // > 0: the delay is known (physics steps) and not measured
 };
 
 class LatencyCompensator {

@@ -43,10 +43,15 @@ int main(int argc, char** argv) {
   app.add_option("--setting", setting_args, "planner setting name=value (repeatable)");
   bool no_latency_compensation = false;
   app.add_flag("--no-latency-compensation", no_latency_compensation,
-               "realtime: plan from the received state, not from it rolled forward by the delay");
+               "plan from the received state, not from it rolled forward by the delay");
   bool split_iteration = false;
   app.add_flag("--split-iteration", split_iteration,
                "realtime: take the newest state between an iteration's halves (real-time iteration)");
+  app.add_option("--plan-delay-steps", config.plan_delay_steps,
+                 "lockstep: physics steps the sim holds each plan back (its --plan-delay-steps); "
+                 "the planner compensates by as many unless --no-latency-compensation")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("mpc_server");

@@ -43,7 +43,15 @@ MpcServer::MpcServer(MpcServerConfig config, bus::Channels channels, bus::Bus* b
       heartbeat_(bus, channels_.heartbeat, "mpc_server", config_.heartbeat_period_s,
                  fingerprint_) {
   if (config_.iterations < 1) throw std::invalid_argument("iterations must be >= 1");
-  if (config_.mode == Mode::kRealtime && config_.compensate_latency) compensator_.emplace(model);
+  if (config_.plan_delay_steps < 0) throw std::invalid_argument("plan_delay_steps must be >= 0");
+  if (config_.compensate_latency) {
+    if (config_.mode == Mode::kRealtime) {
+      compensator_.emplace(model);
+    } else if (config_.plan_delay_steps > 0) {
+      compensator_.emplace(model, LatencyCompensatorSettings{
+                                      .fixed_delay_steps = config_.plan_delay_steps});
+    }
+  }
   UseCost(config_.task, config_.cost);
   bus_->Subscribe<hbmpc_msgs::robot_state_t>(
       channels_.state, "state", [this](const auto& msg) { OnState(msg); }, 1000,

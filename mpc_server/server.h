@@ -47,12 +47,16 @@ struct MpcServerConfig {
   std::string cost = "shaped";
   double heartbeat_period_s = 0.5;
   // Realtime: plan from the received state rolled forward by the measured planning delay (see
-  // latency_compensator.h). Ignored in lockstep.
+  // latency_compensator.h). In lockstep, by plan_delay_steps.
   bool compensate_latency = true;
   // Realtime: split each iteration (Planner::PrepareIteration / FinishIteration) and take the
   // newest state between the halves. Off by default: it halves Walk's plan latency but fell more
   // often (docs/research/realtime.md, W10). Ignored in lockstep.
   bool split_iteration = false;
+  // Lockstep: the sim holds each plan back this many physics steps (sim_server
+  // --plan-delay-steps); with compensate_latency the planner then plans from the state rolled
+  // forward by exactly that, as a realtime planner does by the delay it measures.
+  int plan_delay_steps = 0;
 };
 
 // Builds the cost for (task, cost variant) on the planner's model; throws std::invalid_argument
@@ -115,7 +119,7 @@ class MpcServer {
   std::optional<WalkGoal> next_walk_goal_;
   int64_t newest_state_seq_ = -1;  // the newest state taken into pending_ this episode
   PlannerState planner_state_;
-  std::optional<LatencyCompensator> compensator_;  // realtime with compensate_latency
+  std::optional<LatencyCompensator> compensator_;  // with compensate_latency, realtime or delayed lockstep
 };
 
 }  // namespace hbmpc::planners

@@ -54,6 +54,11 @@ int main(int argc, char** argv) {
                  "lockstep: seconds to wait for a plan before stepping on the fallback (0: forever)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--plan-delay-steps", config.plan_delay_steps,
+                 "lockstep: physics steps each plan is held back after the state it answers, to "
+                 "reproduce a realtime planner's latency deterministically (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_flag("--wait-for-episode-status", config.wait_for_episode_status,
                "lockstep: also wait at each boundary for the task manager's acknowledgement");
   app.add_flag("--autostart", autostart, "reset (keyframe, --seed, --reset-noise) and start at once");

@@ -81,6 +81,11 @@ void SimServer::OnPlan(const hbmpc_msgs::plan_t& msg) {
     decision.reason = "unknown_state";
     decision.detail = "plan answers state " + std::to_string(msg.answers_state_seq) +
                       ", the newest state published is " + std::to_string(last_state_seq_);
+  } else if (config_.clock == Clock::kLockstep && config_.plan_delay_steps > 0) {
+    decision = sim_->CheckPlan(msg);
+    if (decision.accepted) {
+      delayed_plans_.emplace_back(sim_->physics_step() + config_.plan_delay_steps, msg);
+    }
   } else {
     decision = sim_->OfferPlan(msg);
   }
@@ -163,6 +168,7 @@ void SimServer::DoReset(const ResetRequest& request) {
   awaited_state_seq_ = -1;
   boundary_answered_ = false;
   last_applied_plan_ = -1;
+  delayed_plans_.clear();
   spdlog::info("reset: episode {}, keyframe '{}', seed {}, noise {}", request.episode_id,
                request.keyframe, request.seed, request.noise);
 }
@@ -228,6 +234,15 @@ bool SimServer::Finished() const {
          (sim_->diverged() || sim_->time() >= config_.max_sim_seconds - 1e-9);
 }
 
+void SimServer::AdoptDelayedPlans() {
+  while (!delayed_plans_.empty() && delayed_plans_.front().first <= sim_->physics_step()) {
+    // Validated on arrival; what can fail now is the order (a repeat of the plan applied).
+    const PlanDecision decision = sim_->OfferPlan(delayed_plans_.front().second);
+    if (!decision.accepted) bus_->counters().Increment("delayed_plan_rejected_" + decision.reason);
+    delayed_plans_.pop_front();
+  }
+}
+
 void SimServer::RunLockstep() {
   double wait_started = 0;
   double announced = 0;
@@ -269,6 +284,7 @@ void SimServer::RunLockstep() {
       bus_->HandlePending();
       if (!running_) continue;
     }
+    AdoptDelayedPlans();
     StepOnce();
     awaited_state_seq_ = -1;
     const int64_t step = sim_->physics_step();

@@ -7,6 +7,7 @@
 //   free     — as fast as possible, adopting plans whenever they arrive (benchmarks).
 
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +36,10 @@ struct ServerConfig {
   double realtime_rate = 1.0; // realtime: sim seconds per wall second
   double heartbeat_period_s = 0.5;
   double plan_timeout_s = 0;  // lockstep: step on the fallback after this long (0: wait forever)
+  // Lockstep: hold each plan back this many physics steps after the state it answers, the old plan
+  // running meanwhile — a realtime planner's latency, reproduced deterministically so that its
+  // effect can be studied seed by seed (docs/research/realtime.md). 0: adopt plans at once.
+  int plan_delay_steps = 0;
   // Lockstep: also wait, at each boundary, for the task manager's episode status acknowledging the
   // boundary state — so that its commands (a re-spawned target, STOP) land at a deterministic step.
   bool wait_for_episode_status = false;
@@ -78,6 +83,7 @@ class SimServer {
   void OnEpisodeStatus(const hbmpc_msgs::episode_status_t& msg);
   bool BoundaryReleased() const;
   void DoReset(const ResetRequest& request);
+  void AdoptDelayedPlans();
   void StepOnce();
   void RunLockstep();
   void RunPaced(bool realtime);
@@ -99,6 +105,8 @@ class SimServer {
   hbmpc_msgs::robot_state_t last_state_{};
   bool boundary_answered_ = false;
   bool boundary_acknowledged_ = false;
+  // Plans held back by plan_delay_steps, each with the physics step it takes over at.
+  std::deque<std::pair<int64_t, hbmpc_msgs::plan_t>> delayed_plans_;
   // Latency: wall time each state was published, by state seq (ring of recent ones).
   std::vector<std::pair<int64_t, double>> published_at_;
   int64_t last_applied_plan_ = -1;

@@ -68,7 +68,7 @@ void Simulation::HoldCurrentPosture() {
   }
 }
 
-PlanDecision Simulation::OfferPlan(const hbmpc_msgs::plan_t& msg) {
+PlanDecision Simulation::Validate(const hbmpc_msgs::plan_t& msg, plan::Plan* candidate) const {
   PlanDecision decision;
   if (msg.episode_id != episode_id_) {
     decision.reason = "other_episode";
@@ -76,13 +76,26 @@ PlanDecision Simulation::OfferPlan(const hbmpc_msgs::plan_t& msg) {
                       std::to_string(episode_id_);
     return decision;
   }
-  plan::Plan candidate;
-  const plan::PlanCheck check = plan::FromMessage(msg, model_.get(), fingerprint_, &candidate);
+  const plan::PlanCheck check = plan::FromMessage(msg, model_.get(), fingerprint_, candidate);
   if (!check.ok()) {
     decision.reason = plan::RejectionName(check.rejection);
     decision.detail = check.detail;
     return decision;
   }
+  decision.accepted = true;
+  return decision;
+}
+
+PlanDecision Simulation::CheckPlan(const hbmpc_msgs::plan_t& msg) const {
+  plan::Plan scratch;
+  return Validate(msg, &scratch);
+}
+
+PlanDecision Simulation::OfferPlan(const hbmpc_msgs::plan_t& msg) {
+  plan::Plan candidate;
+  PlanDecision decision = Validate(msg, &candidate);
+  if (!decision.accepted) return decision;
+  decision.accepted = false;
   const bool older = msg.answers_state_seq < plan_answers_seq_;
   const bool not_newer = msg.answers_state_seq == plan_answers_seq_ && msg.seq <= plan_seq_;
   if (has_plan_ && (older || not_newer)) {

@@ -54,6 +54,9 @@ class Simulation {
   // Validates a received plan and adopts it unless it belongs to another episode, or answers an
   // older state than the current plan, or is a duplicate of it.
   PlanDecision OfferPlan(const hbmpc_msgs::plan_t& msg);
+  // OfferPlan's validation alone (episode, model, sizes, finite values), adopting nothing: for a
+  // plan held back before it is offered (the lockstep sim's plan delay).
+  PlanDecision CheckPlan(const hbmpc_msgs::plan_t& msg) const;
 
   // One physics step: controls from the plan (or the fallback hold), then mj_step. Returns false,
   // without stepping, once the simulation has diverged.
@@ -74,6 +77,7 @@ class Simulation {
   const std::string& divergence_reason() const { return divergence_reason_; }
 
  private:
+  PlanDecision Validate(const hbmpc_msgs::plan_t& msg, plan::Plan* candidate) const;
   void HoldCurrentPosture();
   void CheckDivergence();
 

@@ -100,5 +100,18 @@ TEST(HbmpcRun, PlannerSettingsThePlannerRefusesAreAConfigurationError) {
   EXPECT_TRUE(NothingLeftBehind(dir));
 }
 
+// plan_delay_steps reproduces mpc_server's latency in lockstep; anywhere else it would be ignored
+// silently, so it is refused before anything starts.
+TEST(HbmpcRun, APlanDelayOutsideLockstepIsAConfigurationError) {
+  const std::string dir = TempDir("delay");
+  std::ofstream(dir + "/delay.yaml") << "task: stand\nclock: realtime\nplan_delay_steps: 11\n";
+  EXPECT_EQ(Hbmpc({dir + "/delay.yaml", "--out", dir + "/out", "--quiet"}, dir), 2);
+  const std::string out = Slurp(dir + "/hbmpc.log");
+  EXPECT_NE(out.find("delay.yaml: key 'plan_delay_steps'"), std::string::npos) << out;
+  EXPECT_NE(out.find("clock realtime"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir + "/out/summary.json"));
+  EXPECT_TRUE(NothingLeftBehind(dir));
+}
+
 }  // namespace
 }  // namespace hbmpc

@@ -41,6 +41,17 @@ TEST(LatencyCompensator, DelayEstimateSmoothsPlausibleDelaysAndIgnoresTheRest) {
   EXPECT_EQ(c.PredictedSteps(), 0);
 }
 
+TEST(LatencyCompensator, AKnownDelayIsPredictedFromTheStartAndNotReestimated) {
+  // The lockstep sim's --plan-delay-steps: the planner knows the delay instead of measuring it.
+  const model::ModelPtr m = StandModel();
+  LatencyCompensator c(m.get(), {.fixed_delay_steps = 11});
+  EXPECT_EQ(c.PredictedSteps(), 11);
+  c.ObserveDelay(1.0, 1.030);
+  EXPECT_EQ(c.PredictedSteps(), 11);
+  c.Reset();
+  EXPECT_EQ(c.PredictedSteps(), 11);
+}
+
 // A three-knot linear plan from the sim's current time with feedback on every state coordinate,
 // so that the prediction must reproduce both the interpolation and the feedback.
 plan::Plan FeedbackPlan(const mjModel* m, const mjData* d) {

@@ -167,6 +167,42 @@ TEST(SimServerScenario, LockstepRerunWithTheSameSeedIsBitIdentical) {
   EXPECT_FALSE(BitEqual(runs[0].back().qpos, runs[2].back().qpos));
 }
 
+// The physics steps (of the states published after them) at which the applied plan changed.
+std::vector<int64_t> PlanChanges(const std::vector<Received>& all, int64_t last_step) {
+  std::vector<int64_t> changes;
+  int64_t applied = -1, seen_step = -1;
+  for (const auto& r : all) {
+    const robot_state_t& s = r.state;
+    if (s.physics_step <= seen_step || s.physics_step > last_step) continue;  // resends
+    seen_step = s.physics_step;
+    if (s.applied_plan_seq != applied) changes.push_back(s.physics_step);
+    applied = s.applied_plan_seq;
+  }
+  return changes;
+}
+
+TEST(SimServerScenario, LockstepPlanDelayHoldsEachPlanBackByThatManySteps) {
+  // plan_every 10: the plan answering the state at step b takes over for the step after b + delay,
+  // so the state published after step b + delay + 1 is the first to name it. 13 is longer than
+  // the planning period: the next boundary's state goes out while the plan before is still held.
+  // The scripted planner answers only the awaited states, as mpc_server does in lockstep.
+  for (int delay : {0, 3, 13}) {
+    System system(7704, "lockstep",
+                  {"--plan-every", "10", "--publish-every", "1", "--plan-delay-steps",
+                   std::to_string(delay)},
+                  {"--period-ms", "1e9"});
+    system.RunEpisode(1, 7, 0.2, 60.0);
+    const std::vector<int64_t> changes = PlanChanges(system.states(), 100);
+    ASSERT_GE(changes.size(), 8u) << "delay " << delay;
+    EXPECT_EQ(changes.front(), delay + 1) << "delay " << delay;
+    for (size_t i = 1; i < changes.size(); ++i) {
+      EXPECT_EQ(changes[i] - changes[i - 1], 10) << "delay " << delay << ", change " << i;
+    }
+    EXPECT_EQ(system.SimCounter("delayed_plan_rejected_duplicate"), 0);
+    EXPECT_EQ(system.StopAll(), 0);
+  }
+}
+
 TEST(SimServerScenario, RealtimeKeepsSimTimeWithinOnePercentOfWallTime) {
   System system(7702, "realtime", {"--publish-every", "10"}, {"--period-ms", "20"});
   system.RunEpisode(1, 3, 10.0, 30.0);
