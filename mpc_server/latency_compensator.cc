@@ -11,6 +11,8 @@ LatencyCompensator::LatencyCompensator(const mjModel* model, LatencyCompensatorS
 
 void LatencyCompensator::Reset() {
   applied_ = plan::Plan{};
+  previous_ = plan::Plan{};
+  takeover_time_ = -INFINITY;
   delay_s_ = 0;
   measured_ = false;
 }
@@ -20,6 +22,12 @@ void LatencyCompensator::ObserveDelay(double planned_time, double freshest_time)
   if (!(delay > 0) || delay > settings_.max_delay_s) return;
   delay_s_ = measured_ ? delay_s_ + settings_.smoothing * (delay - delay_s_) : delay;
   measured_ = true;
+}
+
+void LatencyCompensator::SetAppliedPlan(const plan::Plan& plan, double takeover_time) {
+  std::swap(previous_, applied_);
+  applied_ = plan;
+  takeover_time_ = takeover_time;
 }
 
 int LatencyCompensator::PredictedSteps() const {
@@ -37,7 +45,9 @@ int LatencyCompensator::Predict(PlannerState* state) {
   rollout::SetPlannerState(m, *state, d);
   int taken = 0;
   for (; taken < steps; ++taken) {
-    if (!evaluator_.Evaluate(applied_, d->time, d->qpos, d->qvel, d->act, d->ctrl)) break;
+    const bool before_takeover = d->time < takeover_time_ - 0.5 * m->opt.timestep;
+    const plan::Plan& plan = before_takeover && previous_.NumKnots() > 0 ? previous_ : applied_;
+    if (!evaluator_.Evaluate(plan, d->time, d->qpos, d->qvel, d->act, d->ctrl)) break;
     mj_step(m, d);
   }
   if (!rollout::StateIsFinite(m, d)) return 0;  // a prediction that blew up is worse than none

@@ -12,6 +12,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <cmath>
 #include <utility>
 
 #include "model/model.h"
@@ -39,9 +40,12 @@ class LatencyCompensator {
   // once it was published (sim s). Non-positive or implausible delays are ignored.
   void ObserveDelay(double planned_time, double freshest_time);
 
-  // The plan just published, in sim time (what the sim will apply until the next one). Copied
-  // into the plan held, whose buffers are reused.
-  void SetAppliedPlan(const plan::Plan& plan) { applied_ = plan; }
+  // The plan just published, in sim time (what the sim will apply until the next one), and the sim
+  // time the sim starts applying it. A realtime sim adopts a plan on arrival, about where the next
+  // prediction starts, so by default it applies at once; a lockstep sim holding plans back starts
+  // it `delay` after its state, and until then the prediction runs the plan before it (exact while
+  // the delay is under two planning periods). Copied into the plans held, whose buffers are reused.
+  void SetAppliedPlan(const plan::Plan& plan, double takeover_time = -INFINITY);
 
   // Whole physics steps the next prediction will cover.
   int PredictedSteps() const;
@@ -59,6 +63,8 @@ class LatencyCompensator {
   model::DataPtr data_;
   plan::PlanEvaluator evaluator_;
   plan::Plan applied_;
+  plan::Plan previous_;  // the one before applied_, until applied_'s takeover time
+  double takeover_time_ = -INFINITY;
   double delay_s_ = 0;
   bool measured_ = false;
 };

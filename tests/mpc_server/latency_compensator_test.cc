@@ -54,12 +54,12 @@ TEST(LatencyCompensator, AKnownDelayIsPredictedFromTheStartAndNotReestimated) {
 
 // A three-knot linear plan from the sim's current time with feedback on every state coordinate,
 // so that the prediction must reproduce both the interpolation and the feedback.
-plan::Plan FeedbackPlan(const mjModel* m, const mjData* d) {
+plan::Plan FeedbackPlan(const mjModel* m, const mjData* d, uint64_t seed = 5) {
   plan::Plan p;
   p.interpolation = plan::Interpolation::kLinear;
   p.nu = m->nu;
   p.times = {d->time, d->time + 0.05, d->time + 0.1};
-  std::mt19937_64 rng(5);
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> offset(-0.1, 0.1), gain(-2.0, 0.0);
   for (int k = 0; k < 3; ++k) {
     for (int u = 0; u < m->nu; ++u) {
@@ -120,6 +120,53 @@ TEST(LatencyCompensator, PredictsWhatTheSimDoesUnderTheSamePlan) {
   for (int u = 0; u < m->nu; ++u)
     EXPECT_NEAR(state.ctrl[u], d->ctrl[u], 2e-4) << "ctrl[" << u << "]";
   EXPECT_GT(moved, 1e-2);  // the prediction really moved the state, by far more than that
+}
+
+hbmpc_msgs::plan_t PlanMessage(const plan::Plan& plan, const sim::Simulation& sim, int64_t seq) {
+  hbmpc_msgs::plan_t msg{};
+  plan::ToMessage(plan, &msg);
+  msg.seq = seq;
+  msg.answers_state_seq = 0;
+  msg.model_fingerprint = sim.fingerprint();
+  msg.episode_id = 1;
+  msg.planner = "test";
+  return msg;
+}
+
+TEST(LatencyCompensator, BeforeTheNewPlansTakeoverThePredictionRunsThePlanBefore) {
+  // A lockstep sim holding plans back: A still runs for 3 steps, then B takes over.
+  sim::Simulation sim(StandModel());
+  sim.Reset({.episode_id = 1, .seed = 3, .noise = 0.01});
+  const mjModel* m = sim.model();
+  const plan::Plan a = FeedbackPlan(m, sim.data(), 5), b = FeedbackPlan(m, sim.data(), 6);
+  hbmpc_msgs::robot_state_t state_msg{};
+  sim.FillState(&state_msg);
+  PlannerState received;
+  FromStateMessage(state_msg, &received);
+  ASSERT_TRUE(sim.OfferPlan(PlanMessage(a, sim, 1)).accepted);
+  for (int i = 0; i < 3; ++i) sim.Step();
+  ASSERT_TRUE(sim.OfferPlan(PlanMessage(b, sim, 2)).accepted);
+  for (int i = 0; i < 5; ++i) sim.Step();
+
+  LatencyCompensator c(m, {.fixed_delay_steps = 8});
+  c.SetAppliedPlan(a);
+  c.SetAppliedPlan(b, received.time + 3 * m->opt.timestep);
+  PlannerState state = received;
+  ASSERT_EQ(c.Predict(&state), 8);
+  const mjData* d = sim.data();
+  EXPECT_NEAR(state.time, d->time, 1e-12);
+  for (int i = 0; i < m->nq; ++i) EXPECT_NEAR(state.qpos[i], d->qpos[i], 1e-6) << "qpos[" << i << "]";
+  for (int u = 0; u < m->nu; ++u) EXPECT_NEAR(state.ctrl[u], d->ctrl[u], 2e-4) << "ctrl[" << u << "]";
+
+  // B from the start instead is another trajectory, by far more than those tolerances.
+  LatencyCompensator at_once(m, {.fixed_delay_steps = 8});
+  at_once.SetAppliedPlan(a);
+  at_once.SetAppliedPlan(b);
+  PlannerState wrong = received;
+  ASSERT_EQ(at_once.Predict(&wrong), 8);
+  double differs = 0;
+  for (int i = 0; i < m->nq; ++i) differs = std::max(differs, std::abs(wrong.qpos[i] - d->qpos[i]));
+  EXPECT_GT(differs, 1e-4);
 }
 
 TEST(LatencyCompensator, LeavesTheStateAloneWithoutAPlanOrPastItsEnd) {
