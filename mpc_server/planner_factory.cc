@@ -45,6 +45,7 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
         {"horizon", [](S* s, double v) { s->horizon = v; }},
         {"planning_timestep", [](S* s, double v) { s->planning_timestep = v; }},
         {"derivative_skip", [](S* s, double v) { s->derivative_skip = AsInt("derivative_skip", v); }},
+        {"contact_knots", [](S* s, double v) { s->contact_knots = AsInt("contact_knots", v) != 0; }},
         {"num_step_sizes", [](S* s, double v) { s->num_step_sizes = AsInt("num_step_sizes", v); }},
         {"min_step_size", [](S* s, double v) { s->min_step_size = v; }},
         {"max_step_size", [](S* s, double v) { s->max_step_size = v; }},

@@ -52,9 +52,14 @@ Ilqg::Ilqg(const mjModel* model, IlqgSettings settings) : settings_(settings) {
   regularization_ = settings_.regularization_initial;
 
   for (int t = 0; t < steps_ - 1; t += settings_.derivative_skip + 1) {
-    evaluated_knots_.push_back(t);
+    regular_knots_.push_back(t);
   }
-  evaluated_knots_.push_back(steps_ - 1);
+  regular_knots_.push_back(steps_ - 1);
+  evaluated_knots_ = regular_knots_;
+  evaluated_knots_.reserve(steps_);
+  contact_sets_.resize(steps_);
+  previous_evaluated_.resize(steps_);
+  next_evaluated_.resize(steps_);
   knot_times_.resize(steps_);
   knots_.resize(steps_);
   for (KnotModel& knot : knots_) knot.Resize(ndx_, nu_, model_->nsensordata);
@@ -192,9 +197,45 @@ void Ilqg::InterpolateKnot(int t, int before, int after) {
   k.sensor_u = (1 - s) * a.sensor_u + s * b.sensor_u;
 }
 
+void Ilqg::ChooseEvaluatedKnots(planners::ThreadPool* pool) {
+  const mjModel* m = model_;
+  const rollout::Trajectory& nominal = *nominal_;
+  if (settings_.contact_knots && settings_.derivative_skip > 0) {
+    pool->ParallelFor(steps_, [&](int t, int thread) {
+      mjData* d = threads_[thread]->worker.data();
+      rollout::ResetStepInputs(m, d);
+      std::copy_n(nominal.qpos(t), m->nq, d->qpos);
+      mj_fwdPosition(m, d);
+      uint64_t touching = 0;
+      for (int c = 0; c < d->ncon; ++c) {
+        touching |= uint64_t{1} << (d->contact[c].geom1 % 64);
+        touching |= uint64_t{1} << (d->contact[c].geom2 % 64);
+      }
+      contact_sets_[t] = touching;
+    });
+    evaluated_knots_.clear();
+    size_t next_regular = 0;
+    for (int t = 0; t < steps_; ++t) {
+      const bool regular = next_regular < regular_knots_.size() && regular_knots_[next_regular] == t;
+      if (regular) ++next_regular;
+      const bool changes_here = t > 0 && contact_sets_[t] != contact_sets_[t - 1];
+      const bool changes_next = t + 1 < steps_ && contact_sets_[t + 1] != contact_sets_[t];
+      if (regular || changes_here || changes_next) evaluated_knots_.push_back(t);
+    }
+  }
+  // The evaluated knots on either side of each knot, for the interpolation.
+  size_t i = 0;
+  for (int t = 0; t < steps_; ++t) {
+    while (i + 1 < evaluated_knots_.size() && evaluated_knots_[i + 1] <= t) ++i;
+    previous_evaluated_[t] = evaluated_knots_[i];
+    next_evaluated_[t] = evaluated_knots_[std::min(i + 1, evaluated_knots_.size() - 1)];
+  }
+}
+
 void Ilqg::ComputeDerivatives(planners::ThreadPool* pool) {
   const mjModel* m = model_;
   const rollout::Trajectory& nominal = *nominal_;
+  ChooseEvaluatedKnots(pool);
   pool->ParallelFor(static_cast<int>(evaluated_knots_.size()), [&](int i, int thread) {
     const int t = evaluated_knots_[i];
     mjData* d = threads_[thread]->worker.data();
@@ -216,13 +257,9 @@ void Ilqg::ComputeDerivatives(planners::ThreadPool* pool) {
                      k.sensor_x.data(), k.sensor_u.data());
   });
 
-  const int stride = settings_.derivative_skip + 1;
   const double scale = 1.0 / steps_;
   pool->ParallelFor(steps_, [&](int t, int thread) {
-    const int before = (t / stride) * stride;
-    if (before != t && t != steps_ - 1) {
-      InterpolateKnot(t, before, std::min(before + stride, steps_ - 1));
-    }
+    if (previous_evaluated_[t] != t) InterpolateKnot(t, previous_evaluated_[t], next_evaluated_[t]);
     tasks::ResidualInputs in;
     in.sensordata = nominal.sensordata(t);
     in.qpos = nominal.qpos(t);

@@ -23,6 +23,7 @@
 #include <mujoco/mujoco.h>
 
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -70,6 +71,8 @@ class Ilqg : public planners::Planner {
   bool clamped(int t, int row) const { return backward_.clamped(t, row); }
   // The rollout of the plan now held (valid after an Iterate).
   const rollout::Trajectory& held_trajectory() const { return *held_trajectory_; }
+  // The knots whose derivatives the last iteration evaluated (the rest were interpolated).
+  const std::vector<int>& evaluated_knots() const { return evaluated_knots_; }
 
  private:
   struct ThreadScratch;
@@ -79,6 +82,9 @@ class Ilqg : public planners::Planner {
   void InitialPlan(plan::Plan* out) const;
   // Knot times of the horizon from the state's time, accumulated as mj_step advances d->time.
   void FillKnotTimes();
+  // With contact_knots: the regular knots plus both knots around each contact change along the
+  // nominal (contacts from mj_fwdPosition at each knot, as a bit set of the geoms touching).
+  void ChooseEvaluatedKnots(planners::ThreadPool* pool);
   void ComputeDerivatives(planners::ThreadPool* pool);
   void InterpolateKnot(int t, int before, int after);
   // Candidate plan for step size alpha around the nominal trajectory.
@@ -98,7 +104,10 @@ class Ilqg : public planners::Planner {
 
   std::vector<std::unique_ptr<ThreadScratch>> threads_;
   std::vector<double> knot_times_;
-  std::vector<int> evaluated_knots_;  // knots with their own mjd_transitionFD
+  std::vector<int> regular_knots_;    // every (skip + 1)-th and the last
+  std::vector<int> evaluated_knots_;  // knots with their own mjd_transitionFD, ascending
+  std::vector<uint64_t> contact_sets_;  // per knot, for contact_knots
+  std::vector<int> previous_evaluated_, next_evaluated_;  // per knot: the evaluated ones around it
   std::vector<KnotModel> knots_;
   std::vector<double> lower_, upper_;  // du bounds, (steps − 1) × nu
   BackwardPass backward_;

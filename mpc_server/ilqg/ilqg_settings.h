@@ -12,6 +12,9 @@ struct IlqgSettings {
   // Evaluate the dynamics derivatives at every (derivative_skip + 1)-th knot (and the last) and
   // interpolate A, B and the sensor Jacobians linearly in between.
   int derivative_skip = 0;
+  // With skipping: also evaluate them at both knots around each change in the nominal's contact
+  // set (a foot touching down or lifting off), where A and B jump and a line across is worst.
+  bool contact_knots = false;
   // Line search: step sizes log-spaced from max_step_size down to min_step_size, plus the nominal
   // (α = 0). A narrower range with fewer sizes trades rollouts for speed (realtime scenarios).
   int num_step_sizes = 10;

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -234,6 +236,76 @@ TEST(IlqgTest, ControlLimitsHoldAndClampedRowsHaveZeroGains) {
   // hold with feedback.
   EXPECT_GT(clamped_rows, 0);
   EXPECT_GT(free_rows_with_gains, 0);
+}
+
+// The sliding mass thrown at a wall: it touches at some knot of the horizon.
+plan::testing::ModelPtr MassAndWallModel() {
+  return plan::testing::LoadXmlString(R"(
+<mujoco model="mass_and_wall">
+  <option timestep="0.005"/>
+  <worldbody>
+    <geom name="wall" type="box" pos="0.45 0 0" size="0.05 1 1"/>
+    <body name="mass">
+      <joint name="x" type="slide" axis="1 0 0" damping="0.5"/>
+      <joint name="y" type="slide" axis="0 1 0" damping="0.5"/>
+      <geom type="sphere" size="0.05" mass="1"/>
+      <site name="centre"/>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor joint="x" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor joint="y" ctrllimited="true" ctrlrange="-1 1"/>
+  </actuator>
+  <sensor>
+    <framepos objtype="site" objname="centre"/>
+    <framelinvel objtype="site" objname="centre"/>
+  </sensor>
+</mujoco>
+)");
+}
+
+TEST(IlqgTest, ContactKnotsAddBothKnotsAroundEachContactChange) {
+  const auto model = MassAndWallModel();
+  testing::SlidingMassCost cost(kGoalX, kGoalY);
+  IlqgSettings settings = TestSettings();
+  settings.derivative_skip = 4;
+  planners::PlannerState state = RestAt(0.05, 0.0);
+  state.qvel = {2.0, 0.0};
+  // The first iteration's nominal: the state's (empty: zero) controls held, on the planning model.
+  mjModel* m = mj_copyModel(nullptr, model.get());
+  m->opt.timestep = settings.planning_timestep;
+  mjData* d = mj_makeData(m);
+  std::copy(state.qpos.begin(), state.qpos.end(), d->qpos);
+  std::copy(state.qvel.begin(), state.qvel.end(), d->qvel);
+  const int steps = settings.Steps();
+  std::vector<bool> touching(steps);
+  for (int t = 0; t < steps; ++t) {
+    mj_fwdPosition(m, d);
+    touching[t] = d->ncon > 0;
+    mj_step(m, d);
+  }
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  std::set<int> expected;
+  for (int t = 0; t < steps - 1; t += 5) expected.insert(t);
+  expected.insert(steps - 1);
+  const std::set<int> regular = expected;
+  for (int t = 1; t < steps; ++t) {
+    if (touching[t] != touching[t - 1]) expected.insert({t - 1, t});
+  }
+  ASSERT_GT(expected.size(), regular.size()) << "the mass never reached the wall";
+
+  for (bool contact_knots : {false, true}) {
+    settings.contact_knots = contact_knots;
+    Ilqg planner(model.get(), settings);
+    planner.SetCost(&cost);
+    planners::ThreadPool pool(2);
+    planner.SetState(state);
+    planner.Iterate(&pool);
+    const std::vector<int>& knots = planner.evaluated_knots();
+    EXPECT_EQ(std::set<int>(knots.begin(), knots.end()), contact_knots ? expected : regular);
+    EXPECT_TRUE(std::is_sorted(knots.begin(), knots.end()));
+  }
 }
 
 TEST(IlqgTest, PlanIsBitwiseIdenticalWithOneAndTwoThreads) {
