@@ -29,6 +29,7 @@ struct IterationStats {
   int iteration = 0;            // iterations run since the last SetState
   double total_ms = 0;
   double derivatives_ms = 0;    // dynamics and cost derivatives (iLQG)
+  int derivative_knots = 0;     // knots with their own finite-difference derivatives (iLQG)
   double backward_pass_ms = 0;  // iLQG
   double rollouts_ms = 0;       // nominal + line search (iLQG) / candidates (sampling)
   double total_return = 0;      // mean stage cost of the plan now held

@@ -221,6 +221,8 @@ void MpcServer::PlanAndPublish(int iterations) {
     sum.backward_pass_ms += s.backward_pass_ms;
     sum.rollouts_ms += s.rollouts_ms;
     sum.diverged_rollouts += s.diverged_rollouts;
+    ++iterations_run_;
+    derivative_knots_run_ += s.derivative_knots;
   }
   const hbmpc_msgs::robot_state_t& state = planning_;
   planner_->GetPlan(&plan_);
@@ -292,6 +294,10 @@ int MpcServer::Run() {
     Beat();
   }
   heartbeat_.Publish(hbmpc_msgs::heartbeat_t::STOPPING, "exiting");
+  if (iterations_run_ > 0) {
+    spdlog::info("{} iterations, {:.2f} knots with finite-difference derivatives per iteration",
+                 iterations_run_, static_cast<double>(derivative_knots_run_) / iterations_run_);
+  }
   return 0;
 }
 

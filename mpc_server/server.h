@@ -119,6 +119,7 @@ class MpcServer {
   std::optional<WalkGoal> next_walk_goal_;
   int64_t newest_state_seq_ = -1;  // the newest state taken into pending_ this episode
   PlannerState planner_state_;
+  int64_t iterations_run_ = 0, derivative_knots_run_ = 0;  // for the exit log
   std::optional<LatencyCompensator> compensator_;  // with compensate_latency, realtime or delayed lockstep
 };
 

@@ -326,6 +326,7 @@ void Ilqg::PrepareIteration(planners::ThreadPool* pool) {
   stats_.improved = false;
   stats_.step_size = 0;
   stats_.derivatives_ms = 0;
+  stats_.derivative_knots = 0;
   stats_.backward_pass_ms = 0;
 
   if (needs_warm_start_) {
@@ -360,6 +361,7 @@ void Ilqg::PrepareIteration(planners::ThreadPool* pool) {
     ComputeDerivatives(pool);
     const Clock::time_point derivatives_done = Clock::now();
     stats_.derivatives_ms = Milliseconds(nominal_done, derivatives_done);
+    stats_.derivative_knots = static_cast<int>(evaluated_knots_.size());
 
     for (int t = 0; t < steps_ - 1; ++t) {
       const double* u = nominal_->ctrl(t);
