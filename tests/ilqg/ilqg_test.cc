@@ -238,34 +238,8 @@ TEST(IlqgTest, ControlLimitsHoldAndClampedRowsHaveZeroGains) {
   EXPECT_GT(free_rows_with_gains, 0);
 }
 
-// The sliding mass thrown at a wall: it touches at some knot of the horizon.
-plan::testing::ModelPtr MassAndWallModel() {
-  return plan::testing::LoadXmlString(R"(
-<mujoco model="mass_and_wall">
-  <option timestep="0.005"/>
-  <worldbody>
-    <geom name="wall" type="box" pos="0.45 0 0" size="0.05 1 1"/>
-    <body name="mass">
-      <joint name="x" type="slide" axis="1 0 0" damping="0.5"/>
-      <joint name="y" type="slide" axis="0 1 0" damping="0.5"/>
-      <geom type="sphere" size="0.05" mass="1"/>
-      <site name="centre"/>
-    </body>
-  </worldbody>
-  <actuator>
-    <motor joint="x" ctrllimited="true" ctrlrange="-1 1"/>
-    <motor joint="y" ctrllimited="true" ctrlrange="-1 1"/>
-  </actuator>
-  <sensor>
-    <framepos objtype="site" objname="centre"/>
-    <framelinvel objtype="site" objname="centre"/>
-  </sensor>
-</mujoco>
-)");
-}
-
 TEST(IlqgTest, ContactKnotsAddBothKnotsAroundEachContactChange) {
-  const auto model = MassAndWallModel();
+  const auto model = testing::SlidingMassModel(1.0, /*with_wall=*/true);  // thrown at it
   testing::SlidingMassCost cost(kGoalX, kGoalY);
   IlqgSettings settings = TestSettings();
   settings.derivative_skip = 4;

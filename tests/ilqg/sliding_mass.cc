@@ -4,16 +4,20 @@
 
 namespace hbmpc::ilqg::testing {
 
-plan::testing::ModelPtr SlidingMassModel(double control_limit) {
+plan::testing::ModelPtr SlidingMassModel(double control_limit, bool with_wall) {
   const std::string range = std::to_string(-control_limit) + " " + std::to_string(control_limit);
+  const std::string wall = with_wall ? R"(<geom name="wall" type="box" pos="0.45 0 0" size="0.05 1 1"/>)" : "";
+  const std::string collides = with_wall ? "1" : "0";
   return plan::testing::LoadXmlString(R"(
 <mujoco model="sliding_mass">
   <option timestep="0.005"/>
   <worldbody>
+    )" + wall + R"(
     <body name="mass">
       <joint name="x" type="slide" axis="1 0 0" damping="0.5"/>
       <joint name="y" type="slide" axis="0 1 0" damping="0.5"/>
-      <geom type="sphere" size="0.05" mass="1" contype="0" conaffinity="0"/>
+      <geom type="sphere" size="0.05" mass="1" contype=")" + collides + R"(" conaffinity=")" +
+                                      collides + R"("/>
       <site name="centre"/>
     </body>
   </worldbody>

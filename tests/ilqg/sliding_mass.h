@@ -10,8 +10,9 @@
 
 namespace hbmpc::ilqg::testing {
 
-// nq = nv = nu = 2, na = 0, nsensordata = 6, timestep 0.005.
-plan::testing::ModelPtr SlidingMassModel(double control_limit);
+// nq = nv = nu = 2, na = 0, nsensordata = 6, timestep 0.005. with_wall: a wall whose face is at
+// x = 0.4 and a mass that collides with it (radius 0.05: contact from x = 0.35 on).
+plan::testing::ModelPtr SlidingMassModel(double control_limit, bool with_wall = false);
 
 // Terms: "position" (2) = position_xy − goal, smooth_abs p 0.1, weight 1 (non-quadratic, so the
 // Gauss–Newton Hessian is not the exact one); "velocity" (2) = sensed velocity_xy, quadratic,
