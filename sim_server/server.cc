@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "bus/clock.h"
 #include "bus/stop_signal.h"
@@ -82,9 +83,11 @@ void SimServer::OnPlan(const hbmpc_msgs::plan_t& msg) {
     decision.detail = "plan answers state " + std::to_string(msg.answers_state_seq) +
                       ", the newest state published is " + std::to_string(last_state_seq_);
   } else if (config_.clock == Clock::kLockstep && config_.plan_delay_steps > 0) {
-    decision = sim_->CheckPlan(msg);
+    CheckedPlan checked;
+    decision = sim_->CheckPlan(msg, &checked);
     if (decision.accepted) {
-      delayed_plans_.emplace_back(sim_->physics_step() + config_.plan_delay_steps, msg);
+      delayed_plans_.emplace_back(sim_->physics_step() + config_.plan_delay_steps,
+                                  std::move(checked));
     }
   } else {
     decision = sim_->OfferPlan(msg);
@@ -237,7 +240,7 @@ bool SimServer::Finished() const {
 void SimServer::AdoptDelayedPlans() {
   while (!delayed_plans_.empty() && delayed_plans_.front().first <= sim_->physics_step()) {
     // Validated on arrival; what can fail now is the order (a repeat of the plan applied).
-    const PlanDecision decision = sim_->OfferPlan(delayed_plans_.front().second);
+    const PlanDecision decision = sim_->AdoptPlan(&delayed_plans_.front().second);
     if (!decision.accepted) bus_->counters().Increment("delayed_plan_rejected_" + decision.reason);
     delayed_plans_.pop_front();
   }

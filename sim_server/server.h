@@ -106,7 +106,7 @@ class SimServer {
   bool boundary_answered_ = false;
   bool boundary_acknowledged_ = false;
   // Plans held back by plan_delay_steps, each with the physics step it takes over at.
-  std::deque<std::pair<int64_t, hbmpc_msgs::plan_t>> delayed_plans_;
+  std::deque<std::pair<int64_t, CheckedPlan>> delayed_plans_;
   // Latency: wall time each state was published, by state seq (ring of recent ones).
   std::vector<std::pair<int64_t, double>> published_at_;
   int64_t last_applied_plan_ = -1;

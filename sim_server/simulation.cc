@@ -68,7 +68,7 @@ void Simulation::HoldCurrentPosture() {
   }
 }
 
-PlanDecision Simulation::Validate(const hbmpc_msgs::plan_t& msg, plan::Plan* candidate) const {
+PlanDecision Simulation::CheckPlan(const hbmpc_msgs::plan_t& msg, CheckedPlan* out) const {
   PlanDecision decision;
   if (msg.episode_id != episode_id_) {
     decision.reason = "other_episode";
@@ -76,44 +76,46 @@ PlanDecision Simulation::Validate(const hbmpc_msgs::plan_t& msg, plan::Plan* can
                       std::to_string(episode_id_);
     return decision;
   }
-  const plan::PlanCheck check = plan::FromMessage(msg, model_.get(), fingerprint_, candidate);
+  const plan::PlanCheck check = plan::FromMessage(msg, model_.get(), fingerprint_, &out->plan);
   if (!check.ok()) {
     decision.reason = plan::RejectionName(check.rejection);
     decision.detail = check.detail;
     return decision;
   }
+  out->seq = msg.seq;
+  out->answers_state_seq = msg.answers_state_seq;
+  // From the answered state, not the first knot: a realtime planner may start its plan later.
+  out->state_time = static_cast<double>(msg.utime) * 1e-6;
   decision.accepted = true;
   return decision;
 }
 
-PlanDecision Simulation::CheckPlan(const hbmpc_msgs::plan_t& msg) const {
-  plan::Plan scratch;
-  return Validate(msg, &scratch);
-}
-
-PlanDecision Simulation::OfferPlan(const hbmpc_msgs::plan_t& msg) {
-  plan::Plan candidate;
-  PlanDecision decision = Validate(msg, &candidate);
-  if (!decision.accepted) return decision;
-  decision.accepted = false;
-  const bool older = msg.answers_state_seq < plan_answers_seq_;
-  const bool not_newer = msg.answers_state_seq == plan_answers_seq_ && msg.seq <= plan_seq_;
+PlanDecision Simulation::AdoptPlan(CheckedPlan* checked) {
+  PlanDecision decision;
+  const bool older = checked->answers_state_seq < plan_answers_seq_;
+  const bool not_newer =
+      checked->answers_state_seq == plan_answers_seq_ && checked->seq <= plan_seq_;
   if (has_plan_ && (older || not_newer)) {
     decision.reason = older ? "stale" : "duplicate";
-    decision.detail = "plan " + std::to_string(msg.seq) + " answers state " +
-                      std::to_string(msg.answers_state_seq) + "; plan " +
+    decision.detail = "plan " + std::to_string(checked->seq) + " answers state " +
+                      std::to_string(checked->answers_state_seq) + "; plan " +
                       std::to_string(plan_seq_) + " answering state " +
                       std::to_string(plan_answers_seq_) + " is applied";
     return decision;
   }
-  plan_ = std::move(candidate);
+  plan_ = std::move(checked->plan);
   has_plan_ = true;
-  plan_seq_ = msg.seq;
-  plan_answers_seq_ = msg.answers_state_seq;
-  // From the answered state, not the first knot: a realtime planner may start its plan later.
-  plan_state_time_ = static_cast<double>(msg.utime) * 1e-6;
+  plan_seq_ = checked->seq;
+  plan_answers_seq_ = checked->answers_state_seq;
+  plan_state_time_ = checked->state_time;
   decision.accepted = true;
   return decision;
+}
+
+PlanDecision Simulation::OfferPlan(const hbmpc_msgs::plan_t& msg) {
+  CheckedPlan checked;
+  const PlanDecision decision = CheckPlan(msg, &checked);
+  return decision.accepted ? AdoptPlan(&checked) : decision;
 }
 
 bool Simulation::Step() {

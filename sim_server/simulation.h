@@ -30,6 +30,14 @@ struct ResetRequest {
   std::optional<std::array<double, 3>> target;  // mocap marker position, if the scene has one
 };
 
+// A received plan that passed validation, with what adopting it needs from its message.
+struct CheckedPlan {
+  plan::Plan plan;
+  int64_t seq = -1;
+  int64_t answers_state_seq = -1;
+  double state_time = 0;  // sim time of the state it answers (s)
+};
+
 // Why an offered plan was not adopted: a PlanRejection from validation, or one of these.
 struct PlanDecision {
   bool accepted = false;
@@ -53,10 +61,14 @@ class Simulation {
 
   // Validates a received plan and adopts it unless it belongs to another episode, or answers an
   // older state than the current plan, or is a duplicate of it.
+  // CheckPlan, then AdoptPlan.
   PlanDecision OfferPlan(const hbmpc_msgs::plan_t& msg);
-  // OfferPlan's validation alone (episode, model, sizes, finite values), adopting nothing: for a
-  // plan held back before it is offered (the lockstep sim's plan delay).
-  PlanDecision CheckPlan(const hbmpc_msgs::plan_t& msg) const;
+  // OfferPlan's validation alone (episode, model, sizes, finite values), into `out` when it
+  // passes: for a plan held back before it is adopted (the lockstep sim's plan delay).
+  PlanDecision CheckPlan(const hbmpc_msgs::plan_t& msg, CheckedPlan* out) const;
+  // Adopts a checked plan (moved from) unless it answers an older state than the current plan or
+  // is a duplicate of it.
+  PlanDecision AdoptPlan(CheckedPlan* checked);
 
   // One physics step: controls from the plan (or the fallback hold), then mj_step. Returns false,
   // without stepping, once the simulation has diverged.
@@ -77,7 +89,6 @@ class Simulation {
   const std::string& divergence_reason() const { return divergence_reason_; }
 
  private:
-  PlanDecision Validate(const hbmpc_msgs::plan_t& msg, plan::Plan* candidate) const;
   void HoldCurrentPosture();
   void CheckDivergence();
 
