@@ -24,10 +24,12 @@ void LatencyCompensator::ObserveDelay(double planned_time, double freshest_time)
   measured_ = true;
 }
 
-void LatencyCompensator::SetAppliedPlan(const plan::Plan& plan, double takeover_time) {
+void LatencyCompensator::SetAppliedPlan(const plan::Plan& plan, double answered_state_time) {
   std::swap(previous_, applied_);
   applied_ = plan;
-  takeover_time_ = takeover_time;
+  takeover_time_ = settings_.fixed_delay_steps > 0
+                       ? answered_state_time + settings_.fixed_delay_steps * model_->opt.timestep
+                       : -INFINITY;
 }
 
 int LatencyCompensator::PredictedSteps() const {

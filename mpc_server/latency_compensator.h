@@ -41,11 +41,12 @@ class LatencyCompensator {
   void ObserveDelay(double planned_time, double freshest_time);
 
   // The plan just published, in sim time (what the sim will apply until the next one), and the sim
-  // time the sim starts applying it. A realtime sim adopts a plan on arrival, about where the next
-  // prediction starts, so by default it applies at once; a lockstep sim holding plans back starts
-  // it `delay` after its state, and until then the prediction runs the plan before it (exact while
-  // the delay is under two planning periods). Copied into the plans held, whose buffers are reused.
-  void SetAppliedPlan(const plan::Plan& plan, double takeover_time = -INFINITY);
+  // time of the state it answers. A realtime sim adopts a plan on arrival, about where the next
+  // prediction starts, so it counts as applied at once; with a fixed delay the sim starts it that
+  // delay after the answered state, and until then the prediction runs the plan before it (exact
+  // while the delay is under two planning periods). Copied into the plans held, whose buffers are
+  // reused.
+  void SetAppliedPlan(const plan::Plan& plan, double answered_state_time);
 
   // Whole physics steps the next prediction will cover.
   int PredictedSteps() const;
@@ -64,7 +65,7 @@ class LatencyCompensator {
   plan::PlanEvaluator evaluator_;
   plan::Plan applied_;
   plan::Plan previous_;  // the one before applied_, until applied_'s takeover time
-  double takeover_time_ = -INFINITY;
+  double takeover_time_ = -INFINITY;  // sim time the sim starts applying applied_
   double delay_s_ = 0;
   bool measured_ = false;
 };

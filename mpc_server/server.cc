@@ -238,13 +238,7 @@ void MpcServer::PlanAndPublish(int iterations) {
   msg.episode_id = state.episode_id;
   msg.planner = planner_->name();
   bus_->Publish(channels_.plan, &msg);
-  if (compensator_) {
-    // A lockstep sim holding plans back starts this one plan_delay_steps after its state.
-    compensator_->SetAppliedPlan(
-        plan_, config_.plan_delay_steps > 0 && config_.mode == Mode::kLockstep
-                   ? state.time + config_.plan_delay_steps * model_->opt.timestep
-                   : -INFINITY);
-  }
+  if (compensator_) compensator_->SetAppliedPlan(plan_, state.time);
 
   const IterationStats& last = planner_->stats();
   hbmpc_msgs::planner_status_t& status = status_msg_;

@@ -59,7 +59,7 @@ struct HotPath {
     plan_msg.answers_state_seq = received.seq;
     plan_msg.planner = planner->name();
     Encode(plan_msg);
-    compensator->SetAppliedPlan(plan);
+    compensator->SetAppliedPlan(plan, received.time);
     status_msg.utime = received.utime;
     status_msg.planner = planner->name();
     status_msg.total_return = planner->stats().total_return;

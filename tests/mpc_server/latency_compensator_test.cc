@@ -101,7 +101,7 @@ TEST(LatencyCompensator, PredictsWhatTheSimDoesUnderTheSamePlan) {
   const PlannerState received = state;
 
   LatencyCompensator c(m);
-  c.SetAppliedPlan(plan);
+  c.SetAppliedPlan(plan, state.time);
   c.ObserveDelay(0.0, 0.024);  // 12 physics steps
   ASSERT_EQ(c.Predict(&state), 12);
   for (int i = 0; i < 12; ++i) sim.Step();
@@ -149,8 +149,11 @@ TEST(LatencyCompensator, BeforeTheNewPlansTakeoverThePredictionRunsThePlanBefore
   for (int i = 0; i < 5; ++i) sim.Step();
 
   LatencyCompensator c(m, {.fixed_delay_steps = 8});
-  c.SetAppliedPlan(a);
-  c.SetAppliedPlan(b, received.time + 3 * m->opt.timestep);
+  // B answers a state 5 steps before the received one, so with the 8-step delay it takes over 3
+  // steps into the prediction.
+  const double dt = m->opt.timestep;
+  c.SetAppliedPlan(a, received.time - 15 * dt);
+  c.SetAppliedPlan(b, received.time - 5 * dt);
   PlannerState state = received;
   ASSERT_EQ(c.Predict(&state), 8);
   const mjData* d = sim.data();
@@ -160,8 +163,8 @@ TEST(LatencyCompensator, BeforeTheNewPlansTakeoverThePredictionRunsThePlanBefore
 
   // B from the start instead is another trajectory, by far more than those tolerances.
   LatencyCompensator at_once(m, {.fixed_delay_steps = 8});
-  at_once.SetAppliedPlan(a);
-  at_once.SetAppliedPlan(b);
+  at_once.SetAppliedPlan(a, received.time - 18 * dt);
+  at_once.SetAppliedPlan(b, received.time - 8 * dt);
   PlannerState wrong = received;
   ASSERT_EQ(at_once.Predict(&wrong), 8);
   double differs = 0;
@@ -187,7 +190,7 @@ TEST(LatencyCompensator, LeavesTheStateAloneWithoutAPlanOrPastItsEnd) {
   // A plan that ends 4 steps after the state: the prediction stops where the sim would fall back.
   plan::Plan plan = FeedbackPlan(m, sim.data());
   plan.times = {state.time - 0.1, state.time - 0.05, state.time + 0.008};
-  c.SetAppliedPlan(plan);
+  c.SetAppliedPlan(plan, state.time);
   PlannerState partial = state;
   EXPECT_EQ(c.Predict(&partial), 5);  // steps at t, t+2, t+4, t+6 and t+8 ms (the last knot)
   EXPECT_NEAR(partial.time, state.time + 0.010, 1e-12);
