@@ -60,6 +60,7 @@ Ilqg::Ilqg(const mjModel* model, IlqgSettings settings) : settings_(settings) {
   contact_sets_.resize(steps_);
   previous_evaluated_.resize(steps_);
   next_evaluated_.resize(steps_);
+  IndexEvaluatedKnots();
   knot_times_.resize(steps_);
   knots_.resize(steps_);
   for (KnotModel& knot : knots_) knot.Resize(ndx_, nu_, model_->nsensordata);
@@ -200,29 +201,33 @@ void Ilqg::InterpolateKnot(int t, int before, int after) {
 void Ilqg::ChooseEvaluatedKnots(planners::ThreadPool* pool) {
   const mjModel* m = model_;
   const rollout::Trajectory& nominal = *nominal_;
-  if (settings_.contact_knots && settings_.derivative_skip > 0) {
-    pool->ParallelFor(steps_, [&](int t, int thread) {
-      mjData* d = threads_[thread]->worker.data();
-      rollout::ResetStepInputs(m, d);
-      std::copy_n(nominal.qpos(t), m->nq, d->qpos);
-      mj_fwdPosition(m, d);
-      uint64_t touching = 0;
-      for (int c = 0; c < d->ncon; ++c) {
-        touching |= uint64_t{1} << (d->contact[c].geom1 % 64);
-        touching |= uint64_t{1} << (d->contact[c].geom2 % 64);
-      }
-      contact_sets_[t] = touching;
-    });
-    evaluated_knots_.clear();
-    size_t next_regular = 0;
-    for (int t = 0; t < steps_; ++t) {
-      const bool regular = next_regular < regular_knots_.size() && regular_knots_[next_regular] == t;
-      if (regular) ++next_regular;
-      const bool changes_here = t > 0 && contact_sets_[t] != contact_sets_[t - 1];
-      const bool changes_next = t + 1 < steps_ && contact_sets_[t + 1] != contact_sets_[t];
-      if (regular || changes_here || changes_next) evaluated_knots_.push_back(t);
+  // Without contact knots the set is the regular one, indexed once at construction.
+  if (!settings_.contact_knots || settings_.derivative_skip == 0) return;
+  pool->ParallelFor(steps_, [&](int t, int thread) {
+    mjData* d = threads_[thread]->worker.data();
+    rollout::ResetStepInputs(m, d);
+    std::copy_n(nominal.qpos(t), m->nq, d->qpos);
+    mj_fwdPosition(m, d);
+    uint64_t touching = 0;
+    for (int c = 0; c < d->ncon; ++c) {
+      touching |= uint64_t{1} << (d->contact[c].geom1 % 64);
+      touching |= uint64_t{1} << (d->contact[c].geom2 % 64);
     }
+    contact_sets_[t] = touching;
+  });
+  evaluated_knots_.clear();
+  size_t next_regular = 0;
+  for (int t = 0; t < steps_; ++t) {
+    const bool regular = next_regular < regular_knots_.size() && regular_knots_[next_regular] == t;
+    if (regular) ++next_regular;
+    const bool changes_here = t > 0 && contact_sets_[t] != contact_sets_[t - 1];
+    const bool changes_next = t + 1 < steps_ && contact_sets_[t + 1] != contact_sets_[t];
+    if (regular || changes_here || changes_next) evaluated_knots_.push_back(t);
   }
+  IndexEvaluatedKnots();
+}
+
+void Ilqg::IndexEvaluatedKnots() {
   // The evaluated knots on either side of each knot, for the interpolation.
   size_t i = 0;
   for (int t = 0; t < steps_; ++t) {

@@ -85,6 +85,8 @@ class Ilqg : public planners::Planner {
   // With contact_knots: the regular knots plus both knots around each contact change along the
   // nominal (contacts from mj_fwdPosition at each knot, as a bit set of the geoms touching).
   void ChooseEvaluatedKnots(planners::ThreadPool* pool);
+  // previous_evaluated_ and next_evaluated_ from evaluated_knots_.
+  void IndexEvaluatedKnots();
   void ComputeDerivatives(planners::ThreadPool* pool);
   void InterpolateKnot(int t, int before, int after);
   // Candidate plan for step size alpha around the nominal trajectory.
