@@ -130,7 +130,10 @@ def plot_frontier(frontier, path):
     except ImportError:
         print("matplotlib missing: no frontier plot", file=sys.stderr)
         return False
-    fig, ax = plt.subplots(figsize=(6, 4))
+    # Push is judged by success, which a score ratio shows poorly: a panel of its own.
+    push = [p for p in frontier.get("push", []) if p.get("success") is not None]
+    fig, axes = plt.subplots(1, 2 if push else 1, figsize=(11 if push else 6, 4), squeeze=False)
+    ax = axes[0][0]
     for task, points in frontier.items():
         xs = [p["realtime_factor"] for p in points]
         ys = [p["ratio"] for p in points]
@@ -147,6 +150,24 @@ def plot_frontier(frontier, path):
     ax.set_ylabel("realtime score / lockstep score (same seed)")
     ax.set_title("Realtime MPC on this machine: score against speed")
     ax.legend()
+    if push:
+        ax = axes[0][1]
+        by_rate = {}
+        for p in push:
+            by_rate.setdefault(p["realtime_rate"], []).append(p)
+        rates = sorted(by_rate)
+        xs = [statistics.median(q["realtime_factor"] for q in by_rate[r]) for r in rates]
+        ys = [sum(q["success"] for q in by_rate[r]) / len(by_rate[r]) for r in rates]
+        ax.plot(xs, ys, "o-")
+        for x, y, r in zip(xs, ys, rates):
+            n = len(by_rate[r])
+            ax.annotate(f"{round(y * n)}/{n}", (x, y), textcoords="offset points", xytext=(6, 6))
+        ax.axhline(5 / 6, color="grey", lw=0.8, ls=":")
+        ax.axvline(1.0, color="grey", lw=0.8, ls="--")
+        ax.set_ylim(0, 1.05)
+        ax.set_xlabel("real-time factor (sim s per wall s)")
+        ax.set_ylabel("Push: fraction of seeds that succeed")
+        ax.set_title("Push (sampling): success against speed (target 5/6 dotted)")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     return True
@@ -217,7 +238,8 @@ def main():
                     continue
                 frontier.setdefault(task, []).append(
                     {"seed": seed, "realtime_rate": rate, "ratio": ratio,
-                     "realtime_factor": realtime["realtime_factor"]})
+                     "realtime_factor": realtime["realtime_factor"],
+                     "success": realtime["success"], "fell": realtime["fell"]})
                 if rate == 1.0:
                     pairs.append(pair)
                 else:

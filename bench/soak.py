@@ -11,7 +11,8 @@ namespace (the script re-runs itself under scripts/private-bus). The episode is 
 when an episode ends early (a fall), the next task manager starts the next episode (episode id
 and seed one higher) on the same sim, planner and logger, for the time that is left — so the
 long-lived processes see the whole soak whatever the controller does. Full speed uses the planner
-settings of scenarios/walk_realtime.yaml; a rate below 1 slows the sim's clock (sim seconds per
+settings of scenarios/walk_realtime.yaml (repeated here as PLANNER_FLAGS; `--setting` adds or
+overrides one); a rate below 1 slows the sim's clock (sim seconds per
 wall second) for a slower machine. JSON on stdout and in OUT/soak.json.
 """
 
@@ -28,6 +29,9 @@ URL = "udpm://239.255.76.67:7667?ttl=0"  # inside the private namespace
 COST_PARAMETERS = {  # scenarios/walk_schedule.yaml's
     "weight.walk": 40, "walk.p": 0.2, "walk.q": 2, "weight.face_forward": 10,
     "face_forward.p": 0.2, "face_forward.q": 2, "goal.speed_offset": 0.15, "weight.control": 1.0}
+# scenarios/walk_realtime.yaml's planner: keep the two in step.
+PLANNER_FLAGS = ["--setting", "derivative_skip=3", "--setting", "contact_knots=1",
+                 "--split-iteration"]
 LONG_LIVED = ("sim_server", "mpc_server", "logger")
 
 
@@ -71,6 +75,10 @@ def main():
     p.add_argument("--rate", type=float, default=1.0, help="sim seconds per wall second")
     p.add_argument("--bin", default="build/bin")
     p.add_argument("--out", default="out/soak")
+    p.add_argument("--setting", action="append", default=[],
+                   help="planner setting KEY=VALUE on top of walk_realtime.yaml's (repeatable)")
+    p.add_argument("--whole-iterations", action="store_true",
+                   help="no split_iteration (walk_realtime.yaml before 2026-12-15's change)")
     p.add_argument("--sample-seconds", type=float, default=10.0, help="memory sampling period")
     a = p.parse_args()
     if os.environ.get("HBMPC_PRIVATE_BUS") != "1":
@@ -88,6 +96,11 @@ def main():
         if os.path.exists(path):
             os.remove(path)
 
+    planner_flags = [f for f in PLANNER_FLAGS
+                     if not (a.whole_iterations and f == "--split-iteration")]
+    for setting in a.setting:
+        planner_flags += ["--setting", setting]
+
     started = time.monotonic()
     deadline = started + a.minutes * 60
     procs = {
@@ -97,8 +110,8 @@ def main():
     time.sleep(1.0)  # the logger first, so that it sees every message
     procs["mpc_server"] = start(
         [binary("mpc_server"), "--lcm-url", URL, "--scene", "walk", "--planner", "ilqg", "--mode",
-         "realtime", "--threads", "2", "--task", "walk", "--cost", "shaped", "--setting",
-         "derivative_skip=3"], os.path.join(logs, "mpc_server.log"))
+         "realtime", "--threads", "2", "--task", "walk", "--cost", "shaped"] + planner_flags,
+        os.path.join(logs, "mpc_server.log"))
     procs["sim_server"] = start(
         [binary("sim_server"), "--lcm-url", URL, "--scene", "walk", "--clock", "realtime",
          "--realtime-rate", str(a.rate), "--publish-every", "1", "--summary-json",
@@ -156,6 +169,7 @@ def main():
     wall = time.monotonic() - started
 
     report = {"benchmark": "soak", "minutes": a.minutes, "realtime_rate": a.rate,
+              "planner_flags": planner_flags,
               "wall_seconds": wall, "alive_at_end": alive_at_end,
               "exit_codes": {name: procs[name].returncode for name in LONG_LIVED}}
     report["episodes"] = episodes

@@ -46,6 +46,8 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
         {"planning_timestep", [](S* s, double v) { s->planning_timestep = v; }},
         {"derivative_skip", [](S* s, double v) { s->derivative_skip = AsInt("derivative_skip", v); }},
         {"contact_knots", [](S* s, double v) { s->contact_knots = AsInt("contact_knots", v) != 0; }},
+        {"end_link_contacts",
+         [](S* s, double v) { s->end_link_contacts = AsInt("end_link_contacts", v) != 0; }},
         {"num_step_sizes", [](S* s, double v) { s->num_step_sizes = AsInt("num_step_sizes", v); }},
         {"min_step_size", [](S* s, double v) { s->min_step_size = v; }},
         {"max_step_size", [](S* s, double v) { s->max_step_size = v; }},
@@ -74,6 +76,8 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
         {"num_candidates", [](S* s, double v) { s->num_candidates = AsInt("num_candidates", v); }},
         {"noise_std", [](S* s, double v) { s->noise_std = v; }},
         {"seed", [](S* s, double v) { s->seed = static_cast<uint64_t>(AsInt("seed", v)); }},
+        {"end_link_contacts",
+         [](S* s, double v) { s->end_link_contacts = AsInt("end_link_contacts", v) != 0; }},
     };
     return std::make_unique<sampling::SamplingPlanner>(model, Apply(name, setters, settings));
   }

@@ -1,11 +1,12 @@
 #pragma once
 // Builds a planner by name with named settings, so that processes and scenario files configure
 // planners without knowing their types.
-//   ilqg:     horizon, planning_timestep, derivative_skip, num_step_sizes, min_step_size,
-//             regularization_initial, regularization_factor, regularization_min,
-//             regularization_max, max_regularization_retries, finite_difference_eps
+//   ilqg:     horizon, planning_timestep, derivative_skip, contact_knots, end_link_contacts,
+//             num_step_sizes, min_step_size, max_step_size, regularization_initial,
+//             regularization_factor, regularization_min, regularization_max,
+//             max_regularization_retries, finite_difference_eps
 //   sampling: horizon, planning_timestep, num_knots, interpolation (0 zero, 1 linear, 2 cubic),
-//             num_candidates, noise_std, seed
+//             num_candidates, noise_std, seed, end_link_contacts
 
 #include <mujoco/mujoco.h>
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "model/planning_contacts.h"
 #include "mpc_server/ilqg/retime.h"
 #include "mpc_server/thread_pool.h"
 
@@ -46,6 +47,7 @@ Ilqg::Ilqg(const mjModel* model, IlqgSettings settings) : settings_(settings) {
   model_ = mj_copyModel(nullptr, model);
   if (model_ == nullptr) throw std::runtime_error("ilqg: mj_copyModel failed");
   model_->opt.timestep = settings_.planning_timestep;
+  if (settings_.end_link_contacts) model::KeepEndLinkContacts(model_);
   steps_ = settings_.Steps();
   ndx_ = 2 * model_->nv + model_->na;
   nu_ = model_->nu;

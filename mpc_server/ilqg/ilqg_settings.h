@@ -15,6 +15,9 @@ struct IlqgSettings {
   // With skipping: also evaluate them at both knots around each change in the nominal's contact
   // set (a foot touching down or lifting off), where A and B jump and a line across is worst.
   bool contact_knots = false;
+  // Plan on a copy whose only contacts are the feet and hands against the world and free objects
+  // (model::KeepEndLinkContacts): cheaper steps, no self-collision in the prediction.
+  bool end_link_contacts = false;
   // Line search: step sizes log-spaced from max_step_size down to min_step_size, plus the nominal
   // (α = 0). A narrower range with fewer sizes trades rollouts for speed (realtime scenarios).
   int num_step_sizes = 10;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "model/planning_contacts.h"
 #include "mpc_server/sampling/candidate_noise.h"
 #include "mpc_server/thread_pool.h"
 #include "random/rng.h"
@@ -39,10 +40,11 @@ void CheckSettings(const SamplingSettings& s) {
   }
 }
 
-mjModel* CopyWithTimestep(const mjModel* model, double timestep) {
+mjModel* PlanningCopy(const mjModel* model, const SamplingSettings& settings) {
   mjModel* copy = mj_copyModel(nullptr, model);
   if (!copy) throw std::runtime_error("mj_copyModel failed");
-  copy->opt.timestep = timestep;
+  copy->opt.timestep = settings.planning_timestep;
+  if (settings.end_link_contacts) model::KeepEndLinkContacts(copy);
   return copy;
 }
 
@@ -54,7 +56,7 @@ int PlanningSteps(double horizon, double timestep) {
 
 SamplingPlanner::SamplingPlanner(const mjModel* model, const SamplingSettings& settings)
     : settings_((CheckSettings(settings), settings)),
-      model_(CopyWithTimestep(model, settings.planning_timestep)),
+      model_(PlanningCopy(model, settings)),
       steps_(PlanningSteps(settings.horizon, settings.planning_timestep)),
       noise_scales_(model->nu),
       resampler_(model_.get()),

@@ -29,6 +29,9 @@ struct SamplingSettings {
   int num_candidates = 10;  // N ≥ 1, the nominal included
   double noise_std = 0.05;  // × half the control range (absolute for actuators without a range)
   uint64_t seed = 0;
+  // Roll out on a copy whose only contacts are the feet and hands against the world and free
+  // objects (model::KeepEndLinkContacts): ≈ 25 % cheaper steps on the Push scene.
+  bool end_link_contacts = false;
 };
 
 // floor(horizon / timestep + 1): 67 for 1.0 s at 0.015 s, 24 for 0.35 s.

@@ -1,1 +1,3 @@
 # Tests for model/.
+hbmpc_unit_test(planning_contacts_test SOURCES planning_contacts_test.cc
+                LIBS hbmpc_model hbmpc_plan_test_models)

@@ -7,3 +7,6 @@ hbmpc_unit_test(latency_compensator_test SOURCES latency_compensator_test.cc
 
 hbmpc_unit_test(hot_path_allocation_test SOURCES hot_path_allocation_test.cc
                 LIBS hbmpc_mpc_server hbmpc_sim hbmpc_allocation_counter)
+
+hbmpc_unit_test(end_link_contacts_setting_test SOURCES end_link_contacts_setting_test.cc
+                LIBS hbmpc_mpc_server hbmpc_model)

@@ -136,7 +136,7 @@ std::vector<BadConfig> Table() {
        {},
        {"@/setting_of_another_planner.yaml: key 'planner_settings' (planner sampling)",
         "no setting 'derivative_skip'",
-        "allowed: horizon, interpolation, noise_std, num_candidates"}},
+        "allowed: end_link_contacts, horizon, interpolation, noise_std, num_candidates"}},
   };
 }
 
