@@ -1,5 +1,6 @@
 #include "model/planning_contacts.h"
 
+#include <stdexcept>
 #include <vector>
 
 namespace hbmpc::model {
@@ -39,6 +40,14 @@ PlanningContactCounts KeepEndLinkContacts(mjModel* m) {
     m->geom_conaffinity[g] = conaffinity;
   }
   return counts;
+}
+
+ModelPtr PlanningCopy(const mjModel* model, double timestep, bool end_link_contacts) {
+  ModelPtr copy(mj_copyModel(nullptr, model));
+  if (!copy) throw std::runtime_error("mj_copyModel failed for the planning model");
+  copy->opt.timestep = timestep;
+  if (end_link_contacts) KeepEndLinkContacts(copy.get());
+  return copy;
 }
 
 }  // namespace hbmpc::model

@@ -6,6 +6,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "model/model.h"
+
 namespace hbmpc::model {
 
 struct PlanningContactCounts {
@@ -21,5 +23,9 @@ struct PlanningContactCounts {
 // means a tree of more than one body under the world; a single free body is an object.
 // Geoms that did not collide keep contype = conaffinity = 0; explicit <pair>s are untouched.
 PlanningContactCounts KeepEndLinkContacts(mjModel* m);
+
+// A planner's copy of the sim's model: stepping with `timestep`, and with end_link_contacts only
+// the contacts KeepEndLinkContacts keeps. Throws std::runtime_error if MuJoCo cannot copy it.
+ModelPtr PlanningCopy(const mjModel* model, double timestep, bool end_link_contacts);
 
 }  // namespace hbmpc::model

@@ -44,10 +44,7 @@ struct Ilqg::ThreadScratch {
 
 Ilqg::Ilqg(const mjModel* model, IlqgSettings settings) : settings_(settings) {
   ValidateSettings(settings_);
-  model_ = mj_copyModel(nullptr, model);
-  if (model_ == nullptr) throw std::runtime_error("ilqg: mj_copyModel failed");
-  model_->opt.timestep = settings_.planning_timestep;
-  if (settings_.end_link_contacts) model::KeepEndLinkContacts(model_);
+  model_ = model::PlanningCopy(model, settings_.planning_timestep, settings_.end_link_contacts);
   steps_ = settings_.Steps();
   ndx_ = 2 * model_->nv + model_->na;
   nu_ = model_->nu;
@@ -77,9 +74,9 @@ Ilqg::Ilqg(const mjModel* model, IlqgSettings settings) : settings_(settings) {
   }
   // One more than the step sizes: the baseline (step 0) a fresh state is compared against.
   candidates_.resize(n + 1);
-  for (plan::Plan& candidate : candidates_) ReservePlan(model_, steps_, &candidate);
-  ReservePlan(model_, steps_, &held_);
-  ReservePlan(model_, steps_, &warm_);
+  for (plan::Plan& candidate : candidates_) ReservePlan(model_.get(), steps_, &candidate);
+  ReservePlan(model_.get(), steps_, &held_);
+  ReservePlan(model_.get(), steps_, &warm_);
   candidate_returns_.resize(n + 1);
   for (int i = 0; i <= n; ++i) {
     candidate_trajectories_.push_back(std::make_unique<rollout::Trajectory>());
@@ -88,25 +85,23 @@ Ilqg::Ilqg(const mjModel* model, IlqgSettings settings) : settings_(settings) {
   nominal_ = std::make_unique<rollout::Trajectory>();
 }
 
-Ilqg::~Ilqg() {
-  threads_.clear();
-  mj_deleteModel(model_);
-}
+// threads_, declared after model_, are destroyed before the model their data were made for.
+Ilqg::~Ilqg() = default;
 
 void Ilqg::SetCost(const tasks::Cost* cost) {
   if (cost == nullptr) throw std::invalid_argument("ilqg: SetCost needs a cost");
   cost_ = cost;
   const int dim = cost->residual_dim();
-  held_trajectory_->Resize(model_, dim, steps_);
-  nominal_->Resize(model_, dim, steps_);
-  for (auto& trajectory : candidate_trajectories_) trajectory->Resize(model_, dim, steps_);
+  held_trajectory_->Resize(model_.get(), dim, steps_);
+  nominal_->Resize(model_.get(), dim, steps_);
+  for (auto& trajectory : candidate_trajectories_) trajectory->Resize(model_.get(), dim, steps_);
   for (auto& scratch : threads_) {
-    scratch->cost_derivatives = std::make_unique<tasks::CostDerivatives>(model_, cost);
+    scratch->cost_derivatives = std::make_unique<tasks::CostDerivatives>(model_.get(), cost);
   }
 }
 
 void Ilqg::CheckState(const planners::PlannerState& state) const {
-  rollout::CheckPlannerState(model_, state);
+  rollout::CheckPlannerState(model_.get(), state);
   if (!std::isfinite(state.time)) throw std::invalid_argument("ilqg: state time is not finite");
 }
 
@@ -155,7 +150,7 @@ void Ilqg::FillKnotTimes() {
 
 void Ilqg::EnsureThreads(int num_threads) {
   while (static_cast<int>(threads_.size()) < num_threads) {
-    threads_.push_back(std::make_unique<ThreadScratch>(model_, cost_));
+    threads_.push_back(std::make_unique<ThreadScratch>(model_.get(), cost_));
   }
 }
 
@@ -201,7 +196,7 @@ void Ilqg::InterpolateKnot(int t, int before, int after) {
 }
 
 void Ilqg::ChooseEvaluatedKnots(planners::ThreadPool* pool) {
-  const mjModel* m = model_;
+  const mjModel* m = model_.get();
   const rollout::Trajectory& nominal = *nominal_;
   // Without contact knots the set is the regular one, indexed once at construction.
   if (!settings_.contact_knots || settings_.derivative_skip == 0) return;
@@ -240,7 +235,7 @@ void Ilqg::IndexEvaluatedKnots() {
 }
 
 void Ilqg::ComputeDerivatives(planners::ThreadPool* pool) {
-  const mjModel* m = model_;
+  const mjModel* m = model_.get();
   const rollout::Trajectory& nominal = *nominal_;
   ChooseEvaluatedKnots(pool);
   pool->ParallelFor(static_cast<int>(evaluated_knots_.size()), [&](int i, int thread) {
@@ -338,7 +333,7 @@ void Ilqg::PrepareIteration(planners::ThreadPool* pool) {
 
   if (needs_warm_start_) {
     if (has_plan_) {
-      RetimePlan(model_, held_, knot_times_.data(), steps_, &warm_);
+      RetimePlan(model_.get(), held_, knot_times_.data(), steps_, &warm_);
       std::swap(held_, warm_);
     } else {
       InitialPlan(&held_);

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "model/model.h"
 #include "mpc_server/ilqg/backward_pass.h"
 #include "mpc_server/ilqg/ilqg_settings.h"
 #include "mpc_server/ilqg/knot_model.h"
@@ -63,7 +64,7 @@ class Ilqg : public planners::Planner {
   void Reset() override;
 
   const IlqgSettings& settings() const { return settings_; }
-  const mjModel* planning_model() const { return model_; }
+  const mjModel* planning_model() const { return model_.get(); }
   int steps() const { return steps_; }
   double regularization() const { return regularization_; }
   // The last backward pass (knots t < steps − 1): whether control row `row` was clamped by the
@@ -93,7 +94,7 @@ class Ilqg : public planners::Planner {
   void BuildCandidate(double alpha, plan::Plan* out) const;
 
   IlqgSettings settings_;
-  mjModel* model_ = nullptr;
+  model::ModelPtr model_;
   const tasks::Cost* cost_ = nullptr;
   int steps_ = 0, ndx_ = 0, nu_ = 0;
 

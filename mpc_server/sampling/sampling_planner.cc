@@ -40,14 +40,6 @@ void CheckSettings(const SamplingSettings& s) {
   }
 }
 
-mjModel* PlanningCopy(const mjModel* model, const SamplingSettings& settings) {
-  mjModel* copy = mj_copyModel(nullptr, model);
-  if (!copy) throw std::runtime_error("mj_copyModel failed");
-  copy->opt.timestep = settings.planning_timestep;
-  if (settings.end_link_contacts) model::KeepEndLinkContacts(copy);
-  return copy;
-}
-
 }  // namespace
 
 int PlanningSteps(double horizon, double timestep) {
@@ -56,7 +48,7 @@ int PlanningSteps(double horizon, double timestep) {
 
 SamplingPlanner::SamplingPlanner(const mjModel* model, const SamplingSettings& settings)
     : settings_((CheckSettings(settings), settings)),
-      model_(PlanningCopy(model, settings)),
+      model_(model::PlanningCopy(model, settings.planning_timestep, settings.end_link_contacts)),
       steps_(PlanningSteps(settings.horizon, settings.planning_timestep)),
       noise_scales_(model->nu),
       resampler_(model_.get()),

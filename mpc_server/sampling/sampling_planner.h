@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "model/model.h"
 #include "mpc_server/planner.h"
 #include "mpc_server/rollout/rollout.h"
 #include "mpc_server/rollout/trajectory.h"
@@ -65,16 +66,12 @@ class SamplingPlanner final : public planners::Planner {
   const rollout::Trajectory& candidate_trajectory(int i) const { return trajectories_[i]; }
 
  private:
-  struct ModelDeleter {
-    void operator()(mjModel* m) const { mj_deleteModel(m); }
-  };
-
   void SetKnotTimes(double start_time);
   void WriteNominal();  // candidate 0: the plan held, re-timed, or the state's controls
   void RolloutCandidate(int i, int thread);
 
   SamplingSettings settings_;
-  std::unique_ptr<mjModel, ModelDeleter> model_;
+  model::ModelPtr model_;
   int steps_ = 0;
   std::vector<double> noise_scales_;  // nu
 

@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "model/model.h"
+#include "model/planning_contacts.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/evaluator.h"
 #include "plan/plan_check.h"
@@ -246,9 +248,11 @@ TEST(IlqgTest, ContactKnotsAddBothKnotsAroundEachContactChange) {
   planners::PlannerState state = RestAt(0.05, 0.0);
   state.qvel = {2.0, 0.0};
   // The first iteration's nominal: the state's (empty: zero) controls held, on the planning model.
-  mjModel* m = mj_copyModel(nullptr, model.get());
-  m->opt.timestep = settings.planning_timestep;
-  mjData* d = mj_makeData(m);
+  const model::ModelPtr planning =
+      model::PlanningCopy(model.get(), settings.planning_timestep, settings.end_link_contacts);
+  const mjModel* m = planning.get();
+  const model::DataPtr data = model::MakeData(m);
+  mjData* d = data.get();
   std::copy(state.qpos.begin(), state.qpos.end(), d->qpos);
   std::copy(state.qvel.begin(), state.qvel.end(), d->qvel);
   const int steps = settings.Steps();
@@ -258,8 +262,6 @@ TEST(IlqgTest, ContactKnotsAddBothKnotsAroundEachContactChange) {
     touching[t] = d->ncon > 0;
     mj_step(m, d);
   }
-  mj_deleteData(d);
-  mj_deleteModel(m);
   std::set<int> expected;
   for (int t = 0; t < steps - 1; t += 5) expected.insert(t);
   expected.insert(steps - 1);

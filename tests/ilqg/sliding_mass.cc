@@ -6,7 +6,8 @@ namespace hbmpc::ilqg::testing {
 
 plan::testing::ModelPtr SlidingMassModel(double control_limit, bool with_wall) {
   const std::string range = std::to_string(-control_limit) + " " + std::to_string(control_limit);
-  const std::string wall = with_wall ? R"(<geom name="wall" type="box" pos="0.45 0 0" size="0.05 1 1"/>)" : "";
+  const std::string wall =
+      with_wall ? R"(<geom name="wall" type="box" pos="0.45 0 0" size="0.05 1 1"/>)" : "";
   const std::string collides = with_wall ? "1" : "0";
   return plan::testing::LoadXmlString(R"(
 <mujoco model="sliding_mass">
