@@ -157,6 +157,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
                    "--task", s.task, "--cost", s.cost};
     if (s.latency_compensation == "off") planner_cmd.push_back("--no-latency-compensation");
     if (s.split_iteration == "on") planner_cmd.push_back("--split-iteration");
+    if (s.fresh_state == "on") planner_cmd.push_back("--fresh-state");
     if (s.plan_delay_steps > 0) {
       planner_cmd.insert(planner_cmd.end(),
                          {"--plan-delay-steps", std::to_string(s.plan_delay_steps)});

@@ -25,6 +25,8 @@
 //                              # reproducible seed by seed
 //   latency_compensation: on   # realtime: plan from the state rolled forward by the delay | off
 //   split_iteration: off       # realtime: on = take the newest state between an iteration's halves
+//   fresh_state: off           # realtime: on = start each iteration on a state newer than the
+//                              # last plan (waiting for it) instead of the newest one waiting
 //   threads: 0                 # planner threads (0: all hardware threads)
 //   seed: 0
 //   reset_noise: 0.01
@@ -66,6 +68,7 @@ struct Scenario {
   int plan_delay_steps = 0;
   std::string latency_compensation = "on";
   std::string split_iteration = "off";
+  std::string fresh_state = "off";
   int threads = 0;
   int64_t seed = 0;
   double reset_noise = 0.01;

@@ -47,6 +47,9 @@ int main(int argc, char** argv) {
   bool split_iteration = false;
   app.add_flag("--split-iteration", split_iteration,
                "realtime: take the newest state between an iteration's halves (real-time iteration)");
+  bool fresh_state = false;
+  app.add_flag("--fresh-state", fresh_state,
+               "realtime: start each iteration on a state that arrived after the last plan");
   app.add_option("--plan-delay-steps", config.plan_delay_steps,
                  "lockstep: physics steps the sim holds each plan back (its --plan-delay-steps); "
                  "the planner compensates by as many unless --no-latency-compensation")
@@ -61,6 +64,7 @@ int main(int argc, char** argv) {
     config.mode = planners::ParseMode(mode);
     config.compensate_latency = !no_latency_compensation;
     config.split_iteration = split_iteration;
+    config.fresh_state = fresh_state;
     std::map<std::string, double> settings;
     for (const std::string& arg : setting_args) {
       const size_t eq = arg.find('=');

@@ -75,6 +75,8 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
          }},
         {"num_candidates", [](S* s, double v) { s->num_candidates = AsInt("num_candidates", v); }},
         {"noise_std", [](S* s, double v) { s->noise_std = v; }},
+        {"absolute_noise",
+         [](S* s, double v) { s->absolute_noise = AsInt("absolute_noise", v) != 0; }},
         {"seed", [](S* s, double v) { s->seed = static_cast<uint64_t>(AsInt("seed", v)); }},
         {"end_link_contacts",
          [](S* s, double v) { s->end_link_contacts = AsInt("end_link_contacts", v) != 0; }},

@@ -6,7 +6,7 @@
 //             regularization_factor, regularization_min, regularization_max,
 //             max_regularization_retries, finite_difference_eps
 //   sampling: horizon, planning_timestep, num_knots, interpolation (0 zero, 1 linear, 2 cubic),
-//             num_candidates, noise_std, seed, end_link_contacts
+//             num_candidates, noise_std, absolute_noise, seed, end_link_contacts
 
 #include <mujoco/mujoco.h>
 

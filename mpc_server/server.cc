@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -95,6 +96,7 @@ void MpcServer::OnState(const hbmpc_msgs::robot_state_t& msg) {
   }
   pending_ = msg;
   has_pending_ = true;
+  ++states_taken_;
 }
 
 void MpcServer::OnCommand(const episode_command_t& msg) {
@@ -263,6 +265,21 @@ void MpcServer::PlanAndPublish(int iterations) {
   bus_->counters().Increment("plans_published");
 }
 
+void MpcServer::WaitForNextState() {
+  const int64_t taken = states_taken_;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(kFreshStateWaitS);
+  while (states_taken_ == taken && !bus::StopRequested()) {
+    const double left =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      bus_->counters().Increment("fresh_state_timeout");
+      return;
+    }
+    bus_->HandleFor(left);
+  }
+}
+
 void MpcServer::Beat() {
   heartbeat_.Tick(episode_id_ < 0 ? hbmpc_msgs::heartbeat_t::READY
                                   : hbmpc_msgs::heartbeat_t::RUNNING,
@@ -279,6 +296,7 @@ int MpcServer::Run() {
         // How far the sim moved on while this plan was made: the freshest state now.
         bus_->HandlePending();
         if (compensator_ && has_pending_) compensator_->ObserveDelay(planning_.time, pending_.time);
+        if (config_.fresh_state) WaitForNextState();
         if (!has_pending_) {  // keep refining until a newer one
           pending_ = planning_;
           has_pending_ = true;

@@ -39,6 +39,10 @@ enum class Mode { kLockstep, kRealtime };
 // "lockstep" | "realtime"; throws std::invalid_argument naming the allowed values.
 Mode ParseMode(const std::string& name);
 
+// fresh_state's longest wait for the next state: ten 2 ms physics steps, so that a sim running at
+// a quarter of real time (a state every 8 ms of wall time) still answers within it.
+constexpr double kFreshStateWaitS = 0.02;
+
 struct MpcServerConfig {
   Mode mode = Mode::kLockstep;
   int iterations = 1;  // lockstep: iterations per awaited state
@@ -53,6 +57,11 @@ struct MpcServerConfig {
   // newest state between the halves. Off by default: it halves Walk's plan latency but fell more
   // often (docs/research/realtime.md, W10). Ignored in lockstep.
   bool split_iteration = false;
+  // Realtime: start each iteration on the first state that arrives after the last plan was
+  // published, not on one that waited out that plan's iteration (0–1 physics steps old): the
+  // latency drops by that age at the cost of the wait (≤ one state period, at most
+  // kFreshStateWaitS; after that the planner goes on with what it has). Ignored in lockstep.
+  bool fresh_state = false;
   // Lockstep: the sim holds each plan back this many physics steps (sim_server
   // --plan-delay-steps); with compensate_latency the planner then plans from the state rolled
   // forward by exactly that, as a realtime planner does by the delay it measures.
@@ -87,6 +96,9 @@ class MpcServer {
   // mid-iteration, which then becomes planning_) and publishes the plan answering planning_.
   void PlanAndPublish(int iterations);
   void ApplyWalkGoal();
+  // fresh_state: handles the bus until another state has been taken into pending_, or the wait
+  // is over (counted as fresh_state_timeout).
+  void WaitForNextState();
   void Beat();
 
   MpcServerConfig config_;
@@ -118,6 +130,7 @@ class MpcServer {
   };
   std::optional<WalkGoal> next_walk_goal_;
   int64_t newest_state_seq_ = -1;  // the newest state taken into pending_ this episode
+  int64_t states_taken_ = 0;       // states taken into pending_, over all episodes
   PlannerState planner_state_;
   int64_t iterations_run_ = 0, derivative_knots_run_ = 0;  // for the exit log
   std::optional<LatencyCompensator> compensator_;  // with compensate_latency, realtime or delayed lockstep

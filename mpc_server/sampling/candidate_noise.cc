@@ -6,10 +6,11 @@
 
 namespace hbmpc::sampling {
 
-void NoiseScales(const mjModel* m, double noise_std, double* scales) {
+void NoiseScales(const mjModel* m, double noise_std, bool absolute, double* scales) {
   for (int u = 0; u < m->nu; ++u) {
     const double* range = m->actuator_ctrlrange + 2 * u;
-    scales[u] = m->actuator_ctrllimited[u] ? noise_std * 0.5 * (range[1] - range[0]) : noise_std;
+    const bool relative = !absolute && m->actuator_ctrllimited[u];
+    scales[u] = relative ? noise_std * 0.5 * (range[1] - range[0]) : noise_std;
   }
 }
 

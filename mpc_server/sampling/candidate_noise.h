@@ -14,9 +14,10 @@ inline uint64_t CandidateStream(uint64_t iteration, int candidate) {
   return (iteration << 32) | static_cast<uint32_t>(candidate);
 }
 
-// Per-actuator noise standard deviation: noise_std · ½(hi − lo) for ctrl-limited actuators and
-// noise_std itself for the others (they have no range to scale by). Writes m->nu entries.
-void NoiseScales(const mjModel* m, double noise_std, double* scales);
+// Per-actuator noise standard deviation. Relative (MJPC's convention): noise_std · ½(hi − lo) for
+// ctrl-limited actuators and noise_std itself for the others (they have no range to scale by).
+// Absolute: noise_std in ctrl units for every actuator. Writes m->nu entries.
+void NoiseScales(const mjModel* m, double noise_std, bool absolute, double* scales);
 
 // out = nominal + scales ⊙ N(0, 1) per knot and actuator (knot-major draws from Rng(seed)), clamped
 // to ctrlrange for ctrl-limited actuators. nominal and out hold num_knots × nu entries.

@@ -53,7 +53,7 @@ SamplingPlanner::SamplingPlanner(const mjModel* model, const SamplingSettings& s
       noise_scales_(model->nu),
       resampler_(model_.get()),
       candidates_(settings.num_candidates) {
-  NoiseScales(model_.get(), settings_.noise_std, noise_scales_.data());
+  NoiseScales(model_.get(), settings_.noise_std, settings_.absolute_noise, noise_scales_.data());
   const int nu = model_->nu;
   for (plan::Plan& candidate : candidates_) {
     candidate.interpolation = settings_.interpolation;

@@ -29,6 +29,10 @@ struct SamplingSettings {
   plan::Interpolation interpolation = plan::Interpolation::kCubic;
   int num_candidates = 10;  // N ≥ 1, the nominal included
   double noise_std = 0.05;  // × half the control range (absolute for actuators without a range)
+  // noise_std in ctrl units (rad for the H1's position servos) for every actuator. Relative noise
+  // gives the joints with the widest ranges the most: on the H1 a hip pitch 0.14 rad, a hip roll
+  // 0.02, though the rolls and ankles are what keep it standing (docs/research/realtime.md, P24).
+  bool absolute_noise = false;
   uint64_t seed = 0;
   // Roll out on a copy whose only contacts are the feet and hands against the world and free
   // objects (model::KeepEndLinkContacts): ≈ 25 % cheaper steps on the Push scene.
@@ -60,6 +64,7 @@ class SamplingPlanner final : public planners::Planner {
   // For tests and diagnostics: the last iteration's candidates (candidate 0 is the nominal).
   const SamplingSettings& settings() const { return settings_; }
   const mjModel* planning_model() const { return model_.get(); }
+  const std::vector<double>& noise_scales() const { return noise_scales_; }  // σ per actuator
   int steps() const { return steps_; }
   int winner() const { return winner_; }
   const plan::Plan& candidate(int i) const { return candidates_[i]; }

@@ -225,6 +225,48 @@ TEST_F(MpcServerRealtime, AnOvertakenStateNeverReplacesANewerOne) {
   for (const plan_t& p : plans_) EXPECT_NE(p.answers_state_seq, 1);
 }
 
+// fresh_state: every iteration starts on a state that arrived after the previous plan.
+class MpcServerRealtimeFresh : public MpcServerRealtime {
+  std::vector<std::string> ModeArgs() const override {
+    return {"--mode", "realtime", "--fresh-state"};
+  }
+};
+
+// A state every 5 ms, each iteration far shorter: without fresh_state the planner refines each
+// state several times; with it each state is planned once, so no two plans answer the same one
+// (a repeat would need 20 ms without a state, the wait's bound).
+TEST_F(MpcServerRealtimeFresh, PlansEachStateOnceWhileTheyKeepComing) {
+  lcm::LCM raw(url_);
+  constexpr int kStates = 60;
+  for (int seq = 0; seq < kStates; ++seq) {
+    sim_.Step();
+    robot_state_t state = State(seq);
+    state.awaiting_plan = false;
+    raw.publish("HBMPC_STATE", &state);
+    scenario::HandleUntil(bus_, [] { return false; }, 0.005);
+  }
+  scenario::HandleUntil(bus_, [] { return false; }, 0.1);
+  std::map<int64_t, int> plans_per_state;
+  for (const plan_t& p : plans_) ++plans_per_state[p.answers_state_seq];
+  int repeats = 0;
+  // The last state is refined after every 20 ms wait from then on, as the next test checks.
+  for (const auto& [seq, count] : plans_per_state) repeats += seq < kStates - 1 ? count - 1 : 0;
+  EXPECT_GE(plans_per_state.size(), kStates / 3) << "the planner kept up with few states";
+  EXPECT_LE(repeats, 2) << plans_.size() << " plans for " << plans_per_state.size() << " states";
+}
+
+// Without new states it goes on refining the last one, one iteration per wait.
+TEST_F(MpcServerRealtimeFresh, RefinesTheLastStateWhenNoneArrives) {
+  lcm::LCM raw(url_);
+  robot_state_t state = State(0);
+  state.awaiting_plan = false;
+  raw.publish("HBMPC_STATE", &state);
+  ASSERT_TRUE(scenario::HandleUntil(bus_, [&] { return plans_.size() >= 5; }, 10));
+  ASSERT_TRUE(FreshHeartbeat());
+  EXPECT_GE(Counter("fresh_state_timeout"), 4);
+  for (const plan_t& p : plans_) EXPECT_EQ(p.answers_state_seq, 0);
+}
+
 TEST_F(MpcServerScenario, RejectsAndCountsEveryBadMessageAndStillAnswersGoodOnes) {
   lcm::LCM raw(url_);
   std::mt19937 rng(3);

@@ -136,7 +136,8 @@ std::vector<BadConfig> Table() {
        {},
        {"@/setting_of_another_planner.yaml: key 'planner_settings' (planner sampling)",
         "no setting 'derivative_skip'",
-        "allowed: end_link_contacts, horizon, interpolation, noise_std, num_candidates"}},
+        "allowed: absolute_noise, end_link_contacts, horizon, interpolation, noise_std, "
+        "num_candidates"}},
   };
 }
 
