@@ -18,6 +18,12 @@ int AsInt(const std::string& name, double v) {
   return static_cast<int>(v);
 }
 
+// An on/off setting given as an integer (non-zero: on), its name written once.
+template <class Settings>
+typename Setters<Settings>::value_type Flag(const std::string& name, bool Settings::*field) {
+  return {name, [name, field](Settings* s, double v) { s->*field = AsInt(name, v) != 0; }};
+}
+
 template <class Settings>
 Settings Apply(const std::string& planner, const Setters<Settings>& setters,
                const std::map<std::string, double>& values) {
@@ -45,9 +51,8 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
         {"horizon", [](S* s, double v) { s->horizon = v; }},
         {"planning_timestep", [](S* s, double v) { s->planning_timestep = v; }},
         {"derivative_skip", [](S* s, double v) { s->derivative_skip = AsInt("derivative_skip", v); }},
-        {"contact_knots", [](S* s, double v) { s->contact_knots = AsInt("contact_knots", v) != 0; }},
-        {"end_link_contacts",
-         [](S* s, double v) { s->end_link_contacts = AsInt("end_link_contacts", v) != 0; }},
+        Flag<S>("contact_knots", &S::contact_knots),
+        Flag<S>("end_link_contacts", &S::end_link_contacts),
         {"num_step_sizes", [](S* s, double v) { s->num_step_sizes = AsInt("num_step_sizes", v); }},
         {"min_step_size", [](S* s, double v) { s->min_step_size = v; }},
         {"max_step_size", [](S* s, double v) { s->max_step_size = v; }},
@@ -75,11 +80,9 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
          }},
         {"num_candidates", [](S* s, double v) { s->num_candidates = AsInt("num_candidates", v); }},
         {"noise_std", [](S* s, double v) { s->noise_std = v; }},
-        {"absolute_noise",
-         [](S* s, double v) { s->absolute_noise = AsInt("absolute_noise", v) != 0; }},
+        Flag<S>("absolute_noise", &S::absolute_noise),
         {"seed", [](S* s, double v) { s->seed = static_cast<uint64_t>(AsInt("seed", v)); }},
-        {"end_link_contacts",
-         [](S* s, double v) { s->end_link_contacts = AsInt("end_link_contacts", v) != 0; }},
+        Flag<S>("end_link_contacts", &S::end_link_contacts),
     };
     return std::make_unique<sampling::SamplingPlanner>(model, Apply(name, setters, settings));
   }
