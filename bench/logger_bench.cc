@@ -30,14 +30,14 @@
 #include "bus/clock.h"
 #include "bus/logging.h"
 #include "logger/log_file.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/process.h"
 
 namespace {
 
 using namespace hbmpc;
 namespace fs = std::filesystem;
-using scenario::BinPath;
-using scenario::Process;
+using testing::BinPath;
+using testing::Process;
 
 constexpr char kStateChannel[] = "HBMPC_STATE";
 

@@ -33,7 +33,7 @@
 #include "mpc_server/rollout/rollout.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/plan.h"
-#include "tasks/costs/task_cost.h"
+#include "costs/task_cost.h"
 
 namespace {
 
@@ -56,10 +56,10 @@ struct Case {
 };
 
 // The planner's standing start: `home` without noise, servos holding it.
-planners::PlannerState StandingState(const mjModel* m) {
+mpc_server::PlannerState StandingState(const mjModel* m) {
   model::DataPtr d = model::MakeData(m);
   model::ResetToKeyframe(m, d.get(), "home", 0, 0.0);
-  planners::PlannerState s;
+  mpc_server::PlannerState s;
   s.time = d->time;
   s.qpos.assign(d->qpos, d->qpos + m->nq);
   s.qvel.assign(d->qvel, d->qvel + m->nv);
@@ -73,9 +73,9 @@ planners::PlannerState StandingState(const mjModel* m) {
 // The floor of one iteration: `fd_calls` mjd_transitionFD (forward differences, with the sensor
 // matrices, as iLQG calls it) at the plan's knot states, and `rollouts` rollouts of `steps` − 1
 // mj_step plus one mj_forward, split over the pool's threads as the planner splits them.
-double FloorMs(const mjModel* planning_model, const planners::PlannerState& start,
+double FloorMs(const mjModel* planning_model, const mpc_server::PlannerState& start,
                const plan::Plan& plan, int fd_calls, int rollouts, int steps,
-               planners::ThreadPool* pool) {
+               mpc_server::ThreadPool* pool) {
   const mjModel* m = planning_model;
   const int ndx = 2 * m->nv + m->na;
   std::vector<model::DataPtr> datas;
@@ -91,7 +91,7 @@ double FloorMs(const mjModel* planning_model, const planners::PlannerState& star
   auto set_state = [&](mjData* d, int knot) {
     // As the planner prepares a knot: a zero solver warm start, so that the floor's constraint
     // solver does the same number of iterations as the planner's (a stale warm start costs more).
-    rollout::ResetStepInputs(m, d);
+    mpc_server::rollout::ResetStepInputs(m, d);
     const int k = std::min(knot, plan.num_feedback_knots - 1);
     if (k >= 0) {
       std::copy_n(plan.QposRef(k), m->nq, d->qpos);
@@ -117,7 +117,7 @@ double FloorMs(const mjModel* planning_model, const planners::PlannerState& star
   });
   pool->ParallelFor(rollouts, [&](int, int thread) {
     mjData* d = datas[thread].get();
-    rollout::ResetStepInputs(m, d);
+    mpc_server::rollout::ResetStepInputs(m, d);
     std::copy(start.qpos.begin(), start.qpos.end(), d->qpos);
     std::copy(start.qvel.begin(), start.qvel.end(), d->qvel);
     d->time = start.time;
@@ -211,11 +211,11 @@ int main(int argc, char** argv) {
     nlohmann::json row;
     std::map<int, double> median_ms;
     for (int threads : {1, threads_all}) {
-      auto planner = planners::MakePlanner(c.planner, model.get(), c.settings);
-      auto cost = tasks::costs::MakeTaskCost(model.get(), c.task, "shaped");
+      auto planner = mpc_server::MakePlanner(c.planner, model.get(), c.settings);
+      auto cost = costs::MakeTaskCost(model.get(), c.task, "shaped");
       planner->SetCost(cost.get());
-      const planners::PlannerState state = StandingState(model.get());
-      planners::ThreadPool pool(threads);
+      const mpc_server::PlannerState state = StandingState(model.get());
+      mpc_server::ThreadPool pool(threads);
       std::vector<double> total, derivatives, backward, rollouts, floor;
       for (int i = 0; i < iterations + 3; ++i) {
         planner->SetState(state);
@@ -237,7 +237,7 @@ int main(int argc, char** argv) {
         // iLQG: the nominal rollout and one per line-search step size.
         const int step_sizes = c.settings.count("num_step_sizes")
                                    ? static_cast<int>(c.settings.at("num_step_sizes"))
-                                   : ilqg::IlqgSettings{}.num_step_sizes;
+                                   : mpc_server::ilqg::IlqgSettings{}.num_step_sizes;
         const int rollout_count =
             ilqg ? 1 + step_sizes : static_cast<int>(c.settings.at("num_candidates"));
         floor.push_back(FloorMs(planning.get(), state, plan, fd_calls, rollout_count, steps, &pool));
@@ -259,11 +259,11 @@ int main(int argc, char** argv) {
       for (int skip : {1, 2}) {
         auto settings = c.settings;
         settings["derivative_skip"] = skip;
-        auto planner = planners::MakePlanner(c.planner, model.get(), settings);
-        auto cost = tasks::costs::MakeTaskCost(model.get(), c.task, "shaped");
+        auto planner = mpc_server::MakePlanner(c.planner, model.get(), settings);
+        auto cost = costs::MakeTaskCost(model.get(), c.task, "shaped");
         planner->SetCost(cost.get());
-        const planners::PlannerState state = StandingState(model.get());
-        planners::ThreadPool pool(1);
+        const mpc_server::PlannerState state = StandingState(model.get());
+        mpc_server::ThreadPool pool(1);
         std::vector<double> total;
         for (int i = 0; i < iterations + 3; ++i) {
           planner->SetState(state);
@@ -289,19 +289,19 @@ int main(int argc, char** argv) {
       realtime_settings[name] = value;
     }
     model::ModelPtr model = model::LoadModel(model::ResolveScene(c.task));
-    const planners::PlannerState state = StandingState(model.get());
-    planners::ThreadPool pool(threads_all);
+    const mpc_server::PlannerState state = StandingState(model.get());
+    mpc_server::ThreadPool pool(threads_all);
     struct Side {
-      std::unique_ptr<planners::Planner> planner;
-      std::unique_ptr<tasks::Cost> cost;
+      std::unique_ptr<mpc_server::Planner> planner;
+      std::unique_ptr<costs::Cost> cost;
       std::vector<double> total, derivatives, backward, rollouts;
     };
     std::map<std::string, Side> sides;
     for (const auto& [label, settings] :
          {std::pair{"lockstep", c.settings}, std::pair{"realtime", realtime_settings}}) {
       Side& side = sides[label];
-      side.planner = planners::MakePlanner(c.planner, model.get(), settings);
-      side.cost = tasks::costs::MakeTaskCost(model.get(), c.task, "shaped");
+      side.planner = mpc_server::MakePlanner(c.planner, model.get(), settings);
+      side.cost = costs::MakeTaskCost(model.get(), c.task, "shaped");
       side.planner->SetCost(side.cost.get());
     }
     for (int i = 0; i < iterations + 3; ++i) {

@@ -20,7 +20,7 @@
 #include "bus/logging.h"
 #include "model/model.h"
 #include "model/reset.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/process.h"
 
 namespace {
 
@@ -55,12 +55,12 @@ double BareStepsPerSecond(const mjModel* m, int64_t seed, int64_t steps) {
 nlohmann::json ServerRun(const std::string& scene, int64_t seed, double sim_seconds,
                          int publish_every, int port, const std::string& tmp) {
   const std::string url = "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
-  scenario::Process planner({scenario::BinPath("scripted_planner"), "--lcm-url", url, "--scene",
+  testing::Process planner({testing::BinPath("scripted_planner"), "--lcm-url", url, "--scene",
                              scene, "--mode", "constant"},
                             tmp + "/planner.log");
   usleep(300000);  // let the planner subscribe before the sim publishes its first state
   const std::string summary = tmp + "/sim_summary.json";
-  scenario::Process sim({scenario::BinPath("sim_server"), "--lcm-url", url, "--scene", scene,
+  testing::Process sim({testing::BinPath("sim_server"), "--lcm-url", url, "--scene", scene,
                          "--clock", "lockstep", "--plan-every", "100000000", "--publish-every",
                          std::to_string(publish_every), "--autostart", "--seed",
                          std::to_string(seed), "--max-sim-seconds", std::to_string(sim_seconds),

@@ -6,7 +6,7 @@ hbmpc_strict(hbmpc_launcher_core)
 
 add_library(hbmpc_launcher scenario.cc run.cc)
 target_link_libraries(hbmpc_launcher PUBLIC hbmpc_launcher_core hbmpc_bus hbmpc_model
-                      hbmpc_task_manager hbmpc_task_costs hbmpc_mpc_server yaml-cpp nlohmann_json::nlohmann_json
+                      hbmpc_task_manager hbmpc_costs hbmpc_mpc_server yaml-cpp nlohmann_json::nlohmann_json
                       spdlog::spdlog)
 hbmpc_strict(hbmpc_launcher)
 

@@ -21,8 +21,8 @@
 #include "model/model.h"
 #include "mpc_server/planner_factory.h"
 #include "task_manager/protocol.h"
-#include "tasks/costs/task_cost.h"
-#include "tasks/humanoidbench/task_kind.h"
+#include "costs/task_cost.h"
+#include "rewards/task_kind.h"
 
 namespace hbmpc::launcher {
 namespace {
@@ -46,9 +46,9 @@ void CheckFitsTheTask(const Scenario& s, const mjModel* model) {
                                         "uses") +
                         "; use the task's scene (scene: " + s.task + ")");
   }
-  std::unique_ptr<tasks::Cost> cost;
+  std::unique_ptr<costs::Cost> cost;
   try {
-    cost = tasks::costs::MakeTaskCost(model, s.task, s.cost);
+    cost = costs::MakeTaskCost(model, s.task, s.cost);
   } catch (const std::exception& e) {
     throw ScenarioError(s.source + ": key 'cost': '" + s.cost + "' does not fit task " + s.task +
                         " on scene '" + s.scene + "': " + e.what());
@@ -63,7 +63,7 @@ void CheckFitsTheTask(const Scenario& s, const mjModel* model) {
   if (s.planner == "scripted") return;
   // The planner refuses bad settings only once it has started; build it here to say so first.
   try {
-    planners::MakePlanner(s.planner, model, s.planner_settings);
+    mpc_server::MakePlanner(s.planner, model, s.planner_settings);
   } catch (const std::exception& e) {
     throw ScenarioError(s.source + ": key 'planner_settings' (planner " + s.planner + "): " +
                         e.what());
@@ -127,7 +127,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
 
   // The protocol decides how often the sim must publish states for the task manager.
   const auto protocol = task_manager::MakeProtocol(
-      task_manager::ParseProtocol(s.protocol), tasks::humanoidbench::ParseTaskKind(s.task),
+      task_manager::ParseProtocol(s.protocol), rewards::ParseTaskKind(s.task),
       model->opt.timestep, s.episode_seconds, s.physics_steps_per_reward);
   const bool lockstep = s.clock == "lockstep";
   const int cadence = protocol.physics_steps_per_reward;

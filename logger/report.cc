@@ -11,12 +11,11 @@
 #include "task_manager/protocol.h"
 #include "task_manager/server.h"
 #include "task_manager/summary_json.h"
-#include "tasks/humanoidbench/factor_list.h"
+#include "rewards/factor_list.h"
 
 namespace hbmpc::logger {
 namespace {
 
-namespace hb = tasks::humanoidbench;
 namespace tmgr = task_manager;
 using hbmpc_msgs::episode_command_t;
 using hbmpc_msgs::episode_status_t;
@@ -66,8 +65,8 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
   const std::string variant = first_status ? first_status->reward_variant : scenario.reward_variant;
   model::ModelPtr model;
   try {
-    config.episode.task = hb::ParseTaskKind(task);
-    config.episode.reward_variant = hb::ParseRewardVariant(variant);
+    config.episode.task = rewards::ParseTaskKind(task);
+    config.episode.reward_variant = rewards::ParseRewardVariant(variant);
     model = model::LoadModel(model::ResolveScene(scenario.scene.empty() ? task : scenario.scene));
     config.physics_timestep = model->opt.timestep;
     config.episode.protocol =
@@ -130,7 +129,7 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
   nlohmann::json out = tmgr::SummaryToJson(config, episode, report, metadata->git_commit);
   for (const auto name : kNotRecomputable) out.erase(std::string(name));
   out["not_recomputable"] = kNotRecomputable;
-  const hb::FactorList factors = hb::ListFactors(config.episode.task, episode.last());
+  const rewards::FactorList factors = rewards::ListFactors(config.episode.task, episode.last());
   nlohmann::json last_factors = nlohmann::json::object();
   for (size_t i = 0; i < factors.names.size(); ++i)
     last_factors[factors.names[i]] = factors.values[i];

@@ -12,7 +12,7 @@ add_subdirectory(sampling)
 add_library(hbmpc_mpc_server server.cc planner_factory.cc state_message.cc latency_compensator.cc)
 target_include_directories(hbmpc_mpc_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hbmpc_mpc_server PUBLIC hbmpc_ilqg hbmpc_sampling hbmpc_rollout hbmpc_planner_core
-                      hbmpc_task_costs hbmpc_bus hbmpc_state hbmpc_model hbmpc_plan spdlog::spdlog)
+                      hbmpc_costs hbmpc_bus hbmpc_state hbmpc_model hbmpc_plan spdlog::spdlog)
 hbmpc_strict(hbmpc_mpc_server)
 
 add_executable(mpc_server main.cc)

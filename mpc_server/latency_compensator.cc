@@ -4,7 +4,7 @@
 
 #include "mpc_server/rollout/rollout.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 
 LatencyCompensator::LatencyCompensator(const mjModel* model, LatencyCompensatorSettings settings)
     : model_(model), settings_(settings), data_(model::MakeData(model)), evaluator_(model) {}
@@ -61,4 +61,4 @@ int LatencyCompensator::Predict(PlannerState* state) {
   return taken;
 }
 
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

@@ -20,7 +20,7 @@
 #include "plan/evaluator.h"
 #include "plan/plan.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 
 struct LatencyCompensatorSettings {
   double smoothing = 0.3;    // weight of each new delay in the running estimate
@@ -70,4 +70,4 @@ class LatencyCompensator {
   bool measured_ = false;
 };
 
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

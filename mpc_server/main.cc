@@ -16,7 +16,7 @@
 #include "mpc_server/planner_factory.h"
 #include "mpc_server/server.h"
 #include "mpc_server/thread_pool.h"
-#include "tasks/costs/task_cost.h"
+#include "costs/task_cost.h"
 
 int main(int argc, char** argv) {
   using namespace hbmpc;
@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> setting_args;
   std::string lcm_url;
   bus::Channels channels;
-  planners::MpcServerConfig config;
+  mpc_server::MpcServerConfig config;
   app.add_option("--scene", scene, "scene the sim runs (default: the task's)");
   app.add_option("--planner", planner_name, "ilqg | sampling")->capture_default_str();
   app.add_option("--mode", mode, "lockstep | realtime")->capture_default_str();
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   model::RouteMuJoCoMessagesToLog();
 
   try {
-    config.mode = planners::ParseMode(mode);
+    config.mode = mpc_server::ParseMode(mode);
     config.compensate_latency = !no_latency_compensation;
     config.split_iteration = split_iteration;
     config.fresh_state = fresh_state;
@@ -76,15 +76,15 @@ int main(int argc, char** argv) {
       settings[arg.substr(0, eq)] = v;
     }
     model::ModelPtr model = model::LoadModel(model::ResolveScene(scene.empty() ? config.task : scene));
-    std::unique_ptr<planners::Planner> planner = planners::MakePlanner(planner_name, model.get(), settings);
+    std::unique_ptr<mpc_server::Planner> planner = mpc_server::MakePlanner(planner_name, model.get(), settings);
     if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    planners::ThreadPool pool(threads);
+    mpc_server::ThreadPool pool(threads);
     bus::Bus bus(lcm_url);
     bus::InstallStopSignals();
     const mjModel* m = model.get();
-    planners::MpcServer server(config, channels, &bus, m, planner.get(), &pool,
+    mpc_server::MpcServer server(config, channels, &bus, m, planner.get(), &pool,
                                [m](const std::string& task, const std::string& variant) {
-                                 return tasks::costs::MakeTaskCost(m, task, variant);
+                                 return costs::MakeTaskCost(m, task, variant);
                                });
     spdlog::info("mpc_server: {} planner, {} mode, {} threads, bus {}", planner_name, mode, threads,
                  lcm_url);

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "plan/plan.h"
-#include "tasks/cost.h"
+#include "costs/cost.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 
 class ThreadPool;
 
@@ -47,7 +47,7 @@ class Planner {
 
   // The cost the planner minimises; it stays owned by the caller and must outlive the planner.
   // Changing the cost's parameters between iterations is allowed.
-  virtual void SetCost(const tasks::Cost* cost) = 0;
+  virtual void SetCost(const costs::Cost* cost) = 0;
 
   // The state to plan from. The previous plan is kept and re-timed as the warm start.
   virtual void SetState(const PlannerState& state) = 0;
@@ -76,4 +76,4 @@ class Planner {
   virtual void Reset() = 0;
 };
 
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

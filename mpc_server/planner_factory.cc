@@ -7,7 +7,7 @@
 #include "mpc_server/ilqg/ilqg.h"
 #include "mpc_server/sampling/sampling_planner.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 namespace {
 
 template <class Settings>
@@ -89,4 +89,4 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
   throw std::invalid_argument("planner '" + name + "' is not one of ilqg, sampling");
 }
 
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

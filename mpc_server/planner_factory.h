@@ -16,11 +16,11 @@
 
 #include "mpc_server/planner.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 
 // Throws std::invalid_argument for an unknown planner or setting (naming what is allowed) or a
 // value the planner refuses.
 std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* model,
                                      const std::map<std::string, double>& settings);
 
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

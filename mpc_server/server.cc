@@ -17,7 +17,7 @@
 #include "plan/plan_message.h"
 #include "state/accept_state.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 namespace {
 
 using hbmpc_msgs::episode_command_t;
@@ -139,7 +139,7 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
     // Names and values are checked on a scratch cost of the task and variant the command asks
     // for, so that an unknown name after a valid one leaves neither applied.
     if (msg.num_params > 0) {
-      const std::unique_ptr<tasks::Cost> scratch = make_cost_(task, variant);
+      const std::unique_ptr<costs::Cost> scratch = make_cost_(task, variant);
       for (int i = 0; i < msg.num_params; ++i) {
         scratch->SetParameter(msg.param_names[i], msg.param_values[i]);
       }
@@ -313,4 +313,4 @@ int MpcServer::Run() {
   return 0;
 }
 
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

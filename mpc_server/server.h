@@ -31,9 +31,9 @@
 #include "mpc_server/planner.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/plan.h"
-#include "tasks/cost.h"
+#include "costs/cost.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 
 enum class Mode { kLockstep, kRealtime };
 // "lockstep" | "realtime"; throws std::invalid_argument naming the allowed values.
@@ -71,7 +71,7 @@ struct MpcServerConfig {
 // Builds the cost for (task, cost variant) on the planner's model; throws std::invalid_argument
 // naming what is allowed.
 using CostFactory =
-    std::function<std::unique_ptr<tasks::Cost>(const std::string& task, const std::string& variant)>;
+    std::function<std::unique_ptr<costs::Cost>(const std::string& task, const std::string& variant)>;
 
 class MpcServer {
  public:
@@ -112,7 +112,7 @@ class MpcServer {
   bus::Heartbeat heartbeat_;
   bus::RateLimitedLog log_;
 
-  std::unique_ptr<tasks::Cost> cost_;
+  std::unique_ptr<costs::Cost> cost_;
   std::string task_, variant_;
   int64_t episode_id_ = -1;
   // Lockstep: the newest state awaiting a plan; realtime: the newest state. Plain members with a
@@ -136,4 +136,4 @@ class MpcServer {
   std::optional<LatencyCompensator> compensator_;  // with compensate_latency, realtime or delayed lockstep
 };
 
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

@@ -1,6 +1,6 @@
 #include "mpc_server/state_message.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 
 void FromStateMessage(const hbmpc_msgs::robot_state_t& msg, PlannerState* out) {
   out->time = msg.time;
@@ -17,4 +17,4 @@ void FromStateMessage(const hbmpc_msgs::robot_state_t& msg, PlannerState* out) {
   }
 }
 
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

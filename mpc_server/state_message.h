@@ -4,9 +4,9 @@
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "mpc_server/planner.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 
 // msg must have passed state::CheckState against the planner's model.
 void FromStateMessage(const hbmpc_msgs::robot_state_t& msg, PlannerState* out);
 
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 
 ThreadPool::ThreadPool(int num_threads) : num_threads_(num_threads) {
   if (num_threads < 1) {
@@ -88,4 +88,4 @@ void ThreadPool::Drain(int thread) {
   }
 }
 
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

@@ -11,7 +11,7 @@
 #include <type_traits>
 #include <vector>
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 
 class ThreadPool {
  public:
@@ -67,4 +67,4 @@ class ThreadPool {
   std::atomic<int> next_index_{0};
 };
 
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace hbmpc::sim {
+namespace hbmpc::sim_server {
 
 LatencyHistogram::LatencyHistogram()
     : bins_(static_cast<size_t>(std::lround(kRangeMs / kBinMs)), 0) {}
@@ -38,4 +38,4 @@ double LatencyHistogram::Percentile(double p) const {
   return max_;
 }
 
-}  // namespace hbmpc::sim
+}  // namespace hbmpc::sim_server

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace hbmpc::sim {
+namespace hbmpc::sim_server {
 
 class LatencyHistogram {
  public:
@@ -28,4 +28,4 @@ class LatencyHistogram {
   double min_ = 0, max_ = 0;
 };
 
-}  // namespace hbmpc::sim
+}  // namespace hbmpc::sim_server

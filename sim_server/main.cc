@@ -25,9 +25,9 @@ int main(int argc, char** argv) {
   std::string clock = "lockstep";
   std::string lcm_url;
   bus::Channels channels;
-  sim::ServerConfig config;
+  sim_server::ServerConfig config;
   bool autostart = false;
-  sim::ResetRequest reset;
+  sim_server::ResetRequest reset;
   int64_t seed = 0;
   std::string summary_path;
   app.add_option("--scene", scene, "scene name (stand, walk, push) or path to an MJCF file")
@@ -78,18 +78,18 @@ int main(int argc, char** argv) {
   model::RouteMuJoCoMessagesToLog();
 
   try {
-    config.clock = sim::ParseClock(clock);
+    config.clock = sim_server::ParseClock(clock);
     if (autostart) {
       reset.seed = static_cast<uint64_t>(seed);
       config.autostart = reset;
     }
-    sim::Simulation simulation(model::LoadModel(model::ResolveScene(scene)));
+    sim_server::Simulation simulation(model::LoadModel(model::ResolveScene(scene)));
     bus::Bus bus(lcm_url);
     bus::InstallStopSignals();
-    sim::SimServer server(config, channels, &bus, &simulation);
+    sim_server::SimServer server(config, channels, &bus, &simulation);
     spdlog::info("sim_server: scene '{}', clock {}, bus {}", scene, clock, lcm_url);
     const int code = server.Run();
-    const std::string summary = sim::SummaryToJson(server.Summary()).dump();
+    const std::string summary = sim_server::SummaryToJson(server.Summary()).dump();
     std::cout << summary << std::endl;
     if (!summary_path.empty()) std::ofstream(summary_path) << summary << "\n";
     return code;

@@ -12,7 +12,7 @@
 #include "hbmpc_msgs/heartbeat_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 
-namespace hbmpc::sim {
+namespace hbmpc::sim_server {
 namespace {
 
 constexpr size_t kLatencyRing = 4096;
@@ -363,4 +363,4 @@ ServerSummary SimServer::Summary() const {
   return s;
 }
 
-}  // namespace hbmpc::sim
+}  // namespace hbmpc::sim_server

@@ -22,7 +22,7 @@
 #include "sim_server/latency_histogram.h"
 #include "sim_server/simulation.h"
 
-namespace hbmpc::sim {
+namespace hbmpc::sim_server {
 
 enum class Clock { kLockstep, kRealtime, kFree };
 // "lockstep" | "realtime" | "free"; throws std::invalid_argument naming the allowed values.
@@ -116,4 +116,4 @@ class SimServer {
   ServerSummary summary_;
 };
 
-}  // namespace hbmpc::sim
+}  // namespace hbmpc::sim_server

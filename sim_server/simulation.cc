@@ -7,7 +7,7 @@
 #include "model/fingerprint.h"
 #include "model/reset.h"
 
-namespace hbmpc::sim {
+namespace hbmpc::sim_server {
 namespace {
 
 bool AllFinite(const double* x, int n) {
@@ -187,4 +187,4 @@ void Simulation::FillState(hbmpc_msgs::robot_state_t* msg) const {
   msg->sensordata.assign(d->sensordata, d->sensordata + m->nsensordata);
 }
 
-}  // namespace hbmpc::sim
+}  // namespace hbmpc::sim_server

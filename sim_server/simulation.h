@@ -17,7 +17,7 @@
 #include "plan/plan.h"
 #include "plan/plan_message.h"
 
-namespace hbmpc::sim {
+namespace hbmpc::sim_server {
 
 // Matches robot_state_t's CONTROL_* constants.
 enum class ControlSource : int8_t { kIdle = 0, kPlan = 1, kHoldNoPlan = 2, kHoldPlanExpired = 3 };
@@ -110,4 +110,4 @@ class Simulation {
   std::string divergence_reason_;
 };
 
-}  // namespace hbmpc::sim
+}  // namespace hbmpc::sim_server

@@ -1,6 +1,6 @@
 #include "sim_server/summary_json.h"
 
-namespace hbmpc::sim {
+namespace hbmpc::sim_server {
 nlohmann::json SummaryToJson(const ServerSummary& s) {
   return {
       {"physics_steps", s.physics_steps},
@@ -27,4 +27,4 @@ nlohmann::json SummaryToJson(const ServerSummary& s) {
   };
 }
 
-}  // namespace hbmpc::sim
+}  // namespace hbmpc::sim_server

@@ -3,7 +3,7 @@
 add_library(hbmpc_task_manager protocol.cc walk_schedule.cc episode.cc checkpoint.cc server.cc
                               summary_json.cc)
 target_include_directories(hbmpc_task_manager PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hbmpc_task_manager PUBLIC hbmpc_humanoidbench hbmpc_bus hbmpc_model
+target_link_libraries(hbmpc_task_manager PUBLIC hbmpc_rewards hbmpc_bus hbmpc_model
                       hbmpc_state hbmpc_random nlohmann_json::nlohmann_json spdlog::spdlog)
 hbmpc_strict(hbmpc_task_manager)
 

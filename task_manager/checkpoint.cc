@@ -11,13 +11,12 @@
 
 #include "task_manager/protocol.h"
 #include "task_manager/walk_schedule.h"
-#include "tasks/humanoidbench/reward.h"
+#include "rewards/reward.h"
 
 namespace hbmpc::task_manager {
 namespace {
 
 using nlohmann::json;
-namespace hb = tasks::humanoidbench;
 
 constexpr int kFormat = 2;
 
@@ -170,9 +169,9 @@ Checkpoint CheckpointOf(const TaskManagerConfig& config) {
   const EpisodeConfig& e = config.episode;
   Checkpoint c;
   c.episode_id = config.episode_id;
-  c.task = hb::TaskKindName(e.task);
+  c.task = rewards::TaskKindName(e.task);
   c.protocol = ProtocolName(e.protocol.kind);
-  c.reward_variant = hb::RewardVariantName(e.reward_variant);
+  c.reward_variant = rewards::RewardVariantName(e.reward_variant);
   c.seed = e.seed;
   c.physics_steps_per_reward = e.protocol.physics_steps_per_reward;
   c.num_rewards = e.protocol.num_rewards;

@@ -7,8 +7,8 @@
 
 namespace hbmpc::task_manager {
 
-using tasks::humanoidbench::Fell;
-using tasks::humanoidbench::TaskKind;
+using rewards::Fell;
+using rewards::TaskKind;
 
 const char* EndedByName(EndedBy e) {
   switch (e) {

@@ -21,17 +21,17 @@
 
 #include "task_manager/protocol.h"
 #include "task_manager/walk_schedule.h"
-#include "tasks/humanoidbench/reward.h"
+#include "rewards/reward.h"
 
 namespace hbmpc::task_manager {
 
 struct EpisodeConfig {
-  tasks::humanoidbench::TaskKind task = tasks::humanoidbench::TaskKind::kStand;
-  tasks::humanoidbench::RewardVariant reward_variant =
-      tasks::humanoidbench::RewardVariant::kHumanoidBench;
+  rewards::TaskKind task = rewards::TaskKind::kStand;
+  rewards::RewardVariant reward_variant =
+      rewards::RewardVariant::kHumanoidBench;
   Protocol protocol;
   uint64_t seed = 0;
-  double walk_speed = tasks::humanoidbench::kWalkSpeed;
+  double walk_speed = rewards::kWalkSpeed;
   // Walk goals over time (extended protocol); empty: walk_speed along world x throughout.
   std::vector<WalkGoal> walk_schedule;
 };
@@ -61,7 +61,7 @@ struct EpisodeProgress {
   double fall_time = -1;
   double min_pelvis_height = std::numeric_limits<double>::infinity();
   int targets_reached = 0;
-  tasks::humanoidbench::RewardResult last;
+  rewards::RewardResult last;
   std::vector<double> rewards;  // one per scored step
   EndedBy ended_by = EndedBy::kNotEnded;
   std::string reason;
@@ -109,7 +109,7 @@ class Episode {
   int64_t env_step() const { return p_.env_step; }
   double score() const { return p_.score; }
   double score_per_1000() const;
-  const tasks::humanoidbench::RewardResult& last() const { return p_.last; }
+  const rewards::RewardResult& last() const { return p_.last; }
   const std::vector<double>& rewards() const { return p_.rewards; }  // one per protocol step
   bool fell() const { return p_.fall_time >= 0; }
   // Lowest pelvis height (qpos[2], m) over the protocol steps: a robot sitting on the floor stays
@@ -127,8 +127,8 @@ class Episode {
   void SetGoalsFromProgress();
 
   EpisodeConfig config_;
-  tasks::humanoidbench::Reward reward_;
-  tasks::humanoidbench::Goals goals_;
+  rewards::Reward reward_;
+  rewards::Goals goals_;
   std::vector<WalkGoal> walk_schedule_;
   std::vector<int> robot_hinge_dofs_;
   EpisodeProgress p_;  // all the episode's mutable state, so that a checkpoint misses none

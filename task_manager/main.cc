@@ -20,7 +20,6 @@
 
 int main(int argc, char** argv) {
   using namespace hbmpc;
-  namespace hb = tasks::humanoidbench;
   CLI::App app{"task_manager: runs and scores one HumanoidBench episode on an LCM bus"};
   std::string scene, task = "stand", protocol = "humanoidbench", reward_variant = "humanoidbench";
   double episode_seconds = 0;
@@ -78,8 +77,8 @@ int main(int argc, char** argv) {
   spdlog::info("command line: {}", command_line);
 
   try {
-    config.episode.task = hb::ParseTaskKind(task);
-    config.episode.reward_variant = hb::ParseRewardVariant(reward_variant);
+    config.episode.task = rewards::ParseTaskKind(task);
+    config.episode.reward_variant = rewards::ParseRewardVariant(reward_variant);
     config.episode.seed = static_cast<uint64_t>(seed);
     if (!walk_schedule.empty()) {
       config.episode.walk_schedule = task_manager::ParseWalkSchedule(walk_schedule);

@@ -5,7 +5,7 @@
 
 namespace hbmpc::task_manager {
 
-using tasks::humanoidbench::TaskKind;
+using rewards::TaskKind;
 
 ProtocolKind ParseProtocol(const std::string& name) {
   if (name == "humanoidbench") return ProtocolKind::kHumanoidBench;

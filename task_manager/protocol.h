@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <string>
 
-#include "tasks/humanoidbench/task_kind.h"
+#include "rewards/task_kind.h"
 
 namespace hbmpc::task_manager {
 
@@ -33,7 +33,7 @@ struct Protocol {
 // The protocol's defaults for a task. episode_seconds > 0 overrides the length (it must be a whole
 // number of protocol steps); physics_steps_per_reward > 0 overrides the reward cadence. Throws
 // std::invalid_argument with what is allowed.
-Protocol MakeProtocol(ProtocolKind kind, tasks::humanoidbench::TaskKind task,
+Protocol MakeProtocol(ProtocolKind kind, rewards::TaskKind task,
                       double physics_timestep, double episode_seconds = 0,
                       int physics_steps_per_reward = 0);
 

@@ -15,7 +15,7 @@
 #include "model/fingerprint.h"
 #include "state/accept_state.h"
 #include "task_manager/checkpoint.h"
-#include "tasks/humanoidbench/factor_list.h"
+#include "rewards/factor_list.h"
 
 namespace hbmpc::task_manager {
 namespace {
@@ -139,7 +139,7 @@ void TaskManager::SendCommand(int8_t command, const std::array<double, 3>* targe
   c.utime = bus::WallMicros();
   c.episode_id = config_.episode_id;
   c.command = command;
-  c.task = std::string(tasks::humanoidbench::TaskKindName(config_.episode.task));
+  c.task = std::string(rewards::TaskKindName(config_.episode.task));
   c.cost = config_.cost;
   c.keyframe = config_.keyframe;
   c.seed = static_cast<int64_t>(config_.episode.seed);
@@ -169,18 +169,18 @@ void TaskManager::PublishStatus(int64_t state_seq, int64_t state_utime) {
                                          : episode_status_t::PHASE_IDLE);
   s.ended_by = static_cast<int8_t>(episode_.ended_by());
   s.reason = episode_.reason();
-  s.task = std::string(tasks::humanoidbench::TaskKindName(config_.episode.task));
+  s.task = std::string(rewards::TaskKindName(config_.episode.task));
   s.protocol = ProtocolName(config_.episode.protocol.kind);
   s.cost = config_.cost;
   s.planner = report_.planner;
-  s.reward_variant = std::string(tasks::humanoidbench::RewardVariantName(config_.episode.reward_variant));
+  s.reward_variant = std::string(rewards::RewardVariantName(config_.episode.reward_variant));
   s.env_step = episode_.env_step();
   s.num_env_steps = config_.episode.protocol.num_rewards;
   s.reward = episode_.last().reward;
   s.score = episode_.score();
   s.walk_speed = episode_.walk_goal().speed;
   s.walk_direction = episode_.walk_goal().direction_rad();
-  const auto factors = tasks::humanoidbench::ListFactors(config_.episode.task, episode_.last());
+  const auto factors = rewards::ListFactors(config_.episode.task, episode_.last());
   s.num_factors = static_cast<int32_t>(factors.names.size());
   s.factor_names = factors.names;
   s.factor_values = factors.values;
@@ -316,7 +316,7 @@ int TaskManager::Run() {
     SaveCheckpoint();  // a restart from here on must not reset the sim again
     SendCommand(episode_command_t::START);
     spdlog::info("episode {} started: {} / {} protocol, {} steps", config_.episode_id,
-                 tasks::humanoidbench::TaskKindName(config_.episode.task),
+                 rewards::TaskKindName(config_.episode.task),
                  ProtocolName(config_.episode.protocol.kind), config_.episode.protocol.num_rewards);
   }
 

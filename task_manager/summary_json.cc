@@ -31,11 +31,11 @@ nlohmann::json SummaryToJson(const TaskManagerConfig& config, const Episode& epi
   const EpisodeConfig& e = config.episode;
   nlohmann::json messages = report.messages;
   return {
-      {"task", tasks::humanoidbench::TaskKindName(e.task)},
+      {"task", rewards::TaskKindName(e.task)},
       {"protocol", ProtocolName(e.protocol.kind)},
       {"cost", config.cost},
       {"planner", report.planner},
-      {"reward_variant", tasks::humanoidbench::RewardVariantName(e.reward_variant)},
+      {"reward_variant", rewards::RewardVariantName(e.reward_variant)},
       {"seed", e.seed},
       {"clock", config.clock},
       {"episode_id", config.episode_id},

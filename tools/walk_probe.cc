@@ -20,12 +20,12 @@
 #include "mpc_server/thread_pool.h"
 #include "plan/plan_message.h"
 #include "sim_server/simulation.h"
-#include "tasks/costs/task_cost.h"
-#include "tasks/humanoidbench/reward.h"
+#include "costs/task_cost.h"
+#include "rewards/reward.h"
 
 namespace {
 
-using hbmpc::tasks::humanoidbench::Factor;
+using hbmpc::rewards::Factor;
 
 std::map<std::string, double> ParseAssignments(const std::vector<std::string>& args) {
   std::map<std::string, double> out;
@@ -42,7 +42,7 @@ struct WindowMeans {
   double vx = 0, vy = 0, yaw = 0, head = 0, reward = 0, small_control = 0, move = 0, stand = 0;
 
   void Add(double v, double v_y, double yaw_deg, double h,
-           const hbmpc::tasks::humanoidbench::RewardResult& r) {
+           const hbmpc::rewards::RewardResult& r) {
     ++count;
     vx += v;
     vy += v_y;
@@ -86,18 +86,18 @@ int main(int argc, char** argv) {
   app.add_option("--param", param_args, "cost parameter name=value");
   CLI11_PARSE(app, argc, argv);
 
-  const tasks::humanoidbench::TaskKind kind = tasks::humanoidbench::ParseTaskKind(task);
-  sim::Simulation simulation(model::LoadModel(model::ResolveScene(task)));
+  const rewards::TaskKind kind = rewards::ParseTaskKind(task);
+  sim_server::Simulation simulation(model::LoadModel(model::ResolveScene(task)));
   const mjModel* m = simulation.model();
-  std::unique_ptr<tasks::Cost> cost = tasks::costs::MakeTaskCost(m, task, cost_variant);
+  std::unique_ptr<costs::Cost> cost = costs::MakeTaskCost(m, task, cost_variant);
   for (const auto& [name, value] : ParseAssignments(param_args)) cost->SetParameter(name, value);
-  std::unique_ptr<planners::Planner> planner =
-      planners::MakePlanner(planner_name, m, ParseAssignments(setting_args));
+  std::unique_ptr<mpc_server::Planner> planner =
+      mpc_server::MakePlanner(planner_name, m, ParseAssignments(setting_args));
   planner->SetCost(cost.get());
   if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  planners::ThreadPool pool(threads);
-  const tasks::humanoidbench::Reward reward(m, kind);
-  const tasks::humanoidbench::Goals goals;
+  mpc_server::ThreadPool pool(threads);
+  const rewards::Reward reward(m, kind);
+  const rewards::Goals goals;
   const int pelvis_vel = mj_name2id(m, mjOBJ_SENSOR, "pelvis_subtreelinvel");
   const int head = mj_name2id(m, mjOBJ_SENSOR, "head_pos");
   const int pelvis_x = mj_name2id(m, mjOBJ_SENSOR, "pelvis_xaxis");
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
 
   simulation.Reset({.episode_id = 1, .seed = seed, .noise = 0.01});
   const mjData* d = simulation.data();
-  planners::PlannerState state;
+  mpc_server::PlannerState state;
   hbmpc_msgs::plan_t msg{};
   plan::Plan plan;
   WindowMeans means;
@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
       means.Print(d->time);
       means = {};
     }
-    if (tasks::humanoidbench::Fell(std::span<const double>(d->qpos, m->nq))) {
+    if (rewards::Fell(std::span<const double>(d->qpos, m->nq))) {
       std::printf("fell at t %.2f\n", d->time);
       break;
     }

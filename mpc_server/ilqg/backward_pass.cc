@@ -1,6 +1,6 @@
 #include "mpc_server/ilqg/backward_pass.h"
 
-namespace hbmpc::ilqg {
+namespace hbmpc::mpc_server::ilqg {
 
 void BackwardPass::Resize(int steps, int ndx, int nu, const BoxQpOptions& options) {
   if (steps == steps_ && ndx == ndx_ && nu == nu_) return;
@@ -96,4 +96,4 @@ bool BackwardPass::Run(const std::vector<KnotModel>& knots, const double* lower,
   return true;
 }
 
-}  // namespace hbmpc::ilqg
+}  // namespace hbmpc::mpc_server::ilqg

@@ -15,7 +15,7 @@
 #include "mpc_server/ilqg/box_qp.h"
 #include "mpc_server/ilqg/knot_model.h"
 
-namespace hbmpc::ilqg {
+namespace hbmpc::mpc_server::ilqg {
 
 class BackwardPass {
  public:
@@ -50,4 +50,4 @@ class BackwardPass {
   Eigen::MatrixXd vxx_a_, vxx_b_, free_rhs_, work_xx_;
 };
 
-}  // namespace hbmpc::ilqg
+}  // namespace hbmpc::mpc_server::ilqg

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace hbmpc::ilqg {
+namespace hbmpc::mpc_server::ilqg {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -278,4 +278,4 @@ BoxQpStatus BoxQp::Solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
   return status_;
 }
 
-}  // namespace hbmpc::ilqg
+}  // namespace hbmpc::mpc_server::ilqg

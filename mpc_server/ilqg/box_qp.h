@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-namespace hbmpc::ilqg {
+namespace hbmpc::mpc_server::ilqg {
 
 struct BoxQpOptions {
   int max_iterations = 100;
@@ -116,4 +116,4 @@ class BoxQp {
   Eigen::VectorXd free_work_;  // values gathered on the free rows
 };
 
-}  // namespace hbmpc::ilqg
+}  // namespace hbmpc::mpc_server::ilqg

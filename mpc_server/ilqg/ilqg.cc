@@ -11,7 +11,7 @@
 #include "mpc_server/ilqg/retime.h"
 #include "mpc_server/thread_pool.h"
 
-namespace hbmpc::ilqg {
+namespace hbmpc::mpc_server::ilqg {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -35,11 +35,11 @@ void ReservePlan(const mjModel* m, int steps, plan::Plan* plan) {
 }  // namespace
 
 struct Ilqg::ThreadScratch {
-  ThreadScratch(const mjModel* m, const tasks::Cost* cost) : worker(m) {
-    if (cost != nullptr) cost_derivatives = std::make_unique<tasks::CostDerivatives>(m, cost);
+  ThreadScratch(const mjModel* m, const costs::Cost* cost) : worker(m) {
+    if (cost != nullptr) cost_derivatives = std::make_unique<costs::CostDerivatives>(m, cost);
   }
   rollout::RolloutWorker worker;
-  std::unique_ptr<tasks::CostDerivatives> cost_derivatives;
+  std::unique_ptr<costs::CostDerivatives> cost_derivatives;
 };
 
 Ilqg::Ilqg(const mjModel* model, IlqgSettings settings) : settings_(settings) {
@@ -88,7 +88,7 @@ Ilqg::Ilqg(const mjModel* model, IlqgSettings settings) : settings_(settings) {
 // threads_, declared after model_, are destroyed before the model their data were made for.
 Ilqg::~Ilqg() = default;
 
-void Ilqg::SetCost(const tasks::Cost* cost) {
+void Ilqg::SetCost(const costs::Cost* cost) {
   if (cost == nullptr) throw std::invalid_argument("ilqg: SetCost needs a cost");
   cost_ = cost;
   const int dim = cost->residual_dim();
@@ -96,16 +96,16 @@ void Ilqg::SetCost(const tasks::Cost* cost) {
   nominal_->Resize(model_.get(), dim, steps_);
   for (auto& trajectory : candidate_trajectories_) trajectory->Resize(model_.get(), dim, steps_);
   for (auto& scratch : threads_) {
-    scratch->cost_derivatives = std::make_unique<tasks::CostDerivatives>(model_.get(), cost);
+    scratch->cost_derivatives = std::make_unique<costs::CostDerivatives>(model_.get(), cost);
   }
 }
 
-void Ilqg::CheckState(const planners::PlannerState& state) const {
+void Ilqg::CheckState(const mpc_server::PlannerState& state) const {
   rollout::CheckPlannerState(model_.get(), state);
   if (!std::isfinite(state.time)) throw std::invalid_argument("ilqg: state time is not finite");
 }
 
-void Ilqg::SetState(const planners::PlannerState& state) {
+void Ilqg::SetState(const mpc_server::PlannerState& state) {
   CheckState(state);
   state_ = state;
   has_state_ = true;
@@ -115,7 +115,7 @@ void Ilqg::SetState(const planners::PlannerState& state) {
   stats_.iteration = 0;
 }
 
-void Ilqg::SetFreshState(const planners::PlannerState& state) {
+void Ilqg::SetFreshState(const mpc_server::PlannerState& state) {
   if (!prepared_) {
     SetState(state);  // nothing prepared to keep: an ordinary new state
     return;
@@ -195,7 +195,7 @@ void Ilqg::InterpolateKnot(int t, int before, int after) {
   k.sensor_u = (1 - s) * a.sensor_u + s * b.sensor_u;
 }
 
-void Ilqg::ChooseEvaluatedKnots(planners::ThreadPool* pool) {
+void Ilqg::ChooseEvaluatedKnots(mpc_server::ThreadPool* pool) {
   const mjModel* m = model_.get();
   const rollout::Trajectory& nominal = *nominal_;
   // Without contact knots the set is the regular one, indexed once at construction.
@@ -234,7 +234,7 @@ void Ilqg::IndexEvaluatedKnots() {
   }
 }
 
-void Ilqg::ComputeDerivatives(planners::ThreadPool* pool) {
+void Ilqg::ComputeDerivatives(mpc_server::ThreadPool* pool) {
   const mjModel* m = model_.get();
   const rollout::Trajectory& nominal = *nominal_;
   ChooseEvaluatedKnots(pool);
@@ -254,7 +254,7 @@ void Ilqg::ComputeDerivatives(planners::ThreadPool* pool) {
     mj_forward(m, d);
     KnotModel& k = knots_[t];
     // Forward differences: in MuJoCo 2.2.2 the centred sensor derivatives with respect to the
-    // controls come out with the wrong sign (tests/cost_base checks this).
+    // controls come out with the wrong sign (tests/costs checks this).
     mjd_transitionFD(m, d, settings_.finite_difference_eps, 0, k.A.data(), k.B.data(),
                      k.sensor_x.data(), k.sensor_u.data());
   });
@@ -262,7 +262,7 @@ void Ilqg::ComputeDerivatives(planners::ThreadPool* pool) {
   const double scale = 1.0 / steps_;
   pool->ParallelFor(steps_, [&](int t, int thread) {
     if (previous_evaluated_[t] != t) InterpolateKnot(t, previous_evaluated_[t], next_evaluated_[t]);
-    tasks::ResidualInputs in;
+    costs::ResidualInputs in;
     in.sensordata = nominal.sensordata(t);
     in.qpos = nominal.qpos(t);
     in.qvel = nominal.qvel(t);
@@ -270,7 +270,7 @@ void Ilqg::ComputeDerivatives(planners::ThreadPool* pool) {
     in.ctrl = nominal.ctrl(t);
     in.time = nominal.time(t);
     KnotModel& k = knots_[t];
-    tasks::CostDerivatives& derivatives = *threads_[thread]->cost_derivatives;
+    costs::CostDerivatives& derivatives = *threads_[thread]->cost_derivatives;
     derivatives.ComputeResidualJacobians(in, k.sensor_x.data(), k.sensor_u.data());
     derivatives.ComputeStageDerivatives(scale);
     k.cost = derivatives.value();
@@ -312,12 +312,12 @@ void Ilqg::BuildCandidate(double alpha, plan::Plan* out) const {
   }
 }
 
-void Ilqg::Iterate(planners::ThreadPool* pool) {
+void Ilqg::Iterate(mpc_server::ThreadPool* pool) {
   PrepareIteration(pool);
   FinishIteration(pool);
 }
 
-void Ilqg::PrepareIteration(planners::ThreadPool* pool) {
+void Ilqg::PrepareIteration(mpc_server::ThreadPool* pool) {
   if (cost_ == nullptr) throw std::logic_error("ilqg: Iterate before SetCost");
   if (!has_state_) throw std::logic_error("ilqg: Iterate before SetState");
   const Clock::time_point start = Clock::now();
@@ -392,7 +392,7 @@ void Ilqg::PrepareIteration(planners::ThreadPool* pool) {
   }
 }
 
-void Ilqg::FinishIteration(planners::ThreadPool* pool) {
+void Ilqg::FinishIteration(mpc_server::ThreadPool* pool) {
   if (!prepared_) throw std::logic_error("ilqg: FinishIteration before PrepareIteration");
   prepared_ = false;
   const Clock::time_point finish_start = Clock::now();
@@ -463,4 +463,4 @@ void Ilqg::FinishIteration(planners::ThreadPool* pool) {
   stats_.total_ms = Milliseconds(prepare_start_, Clock::now());
 }
 
-}  // namespace hbmpc::ilqg
+}  // namespace hbmpc::mpc_server::ilqg

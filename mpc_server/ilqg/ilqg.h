@@ -6,7 +6,7 @@
 //  2. Nominal rollout of the held plan (rollout::Rollout, the sim's plan evaluation): x̄_t, ū_t.
 //  3. Derivatives at the knots in parallel: mjd_transitionFD (forward differences; the dynamics
 //     A, B and the sensor Jacobians), every (skip + 1)-th knot and the last, linear in between;
-//     then Gauss–Newton cost derivatives (tasks/cost_derivatives.h) with weights / T.
+//     then Gauss–Newton cost derivatives (costs/cost_derivatives.h) with weights / T.
 //  4. Backward pass (backward_pass.h) with μ raised ×factor and retried on failure.
 //  5. Line search: the policies u = ū_t + α du_t + K_t (x ⊖ x̄_t), clamped, expressed as plans
 //     with feedback at every knot, rolled out in parallel for the log-spaced step sizes; the
@@ -36,11 +36,11 @@
 #include "mpc_server/rollout/rollout.h"
 #include "mpc_server/rollout/trajectory.h"
 #include "plan/plan.h"
-#include "tasks/cost_derivatives.h"
+#include "costs/cost_derivatives.h"
 
-namespace hbmpc::ilqg {
+namespace hbmpc::mpc_server::ilqg {
 
-class Ilqg : public planners::Planner {
+class Ilqg : public mpc_server::Planner {
  public:
   // Copies `model` (which need not outlive the planner) and sets the copy's timestep to
   // settings.planning_timestep. Throws std::invalid_argument for bad settings.
@@ -48,19 +48,19 @@ class Ilqg : public planners::Planner {
   ~Ilqg() override;
 
   std::string name() const override { return "ilqg"; }
-  void SetCost(const tasks::Cost* cost) override;
-  void SetState(const planners::PlannerState& state) override;
+  void SetCost(const costs::Cost* cost) override;
+  void SetState(const mpc_server::PlannerState& state) override;
   // Throws std::logic_error before SetCost and SetState.
-  void Iterate(planners::ThreadPool* pool) override;
-  void PrepareIteration(planners::ThreadPool* pool) override;
+  void Iterate(mpc_server::ThreadPool* pool) override;
+  void PrepareIteration(mpc_server::ThreadPool* pool) override;
   // After PrepareIteration: the line search starts from `state`, against the step-0 plan rolled
   // out from it. Before any preparation it is SetState. Both throw std::invalid_argument for a
   // state that does not fit the model or has a non-finite time.
-  void SetFreshState(const planners::PlannerState& state) override;
+  void SetFreshState(const mpc_server::PlannerState& state) override;
   // Throws std::logic_error without a PrepareIteration before it.
-  void FinishIteration(planners::ThreadPool* pool) override;
+  void FinishIteration(mpc_server::ThreadPool* pool) override;
   void GetPlan(plan::Plan* out) const override;
-  const planners::IterationStats& stats() const override { return stats_; }
+  const mpc_server::IterationStats& stats() const override { return stats_; }
   void Reset() override;
 
   const IlqgSettings& settings() const { return settings_; }
@@ -78,27 +78,27 @@ class Ilqg : public planners::Planner {
  private:
   struct ThreadScratch;
 
-  void CheckState(const planners::PlannerState& state) const;
+  void CheckState(const mpc_server::PlannerState& state) const;
   void EnsureThreads(int num_threads);
   void InitialPlan(plan::Plan* out) const;
   // Knot times of the horizon from the state's time, accumulated as mj_step advances d->time.
   void FillKnotTimes();
   // With contact_knots: the regular knots plus both knots around each contact change along the
   // nominal (contacts from mj_fwdPosition at each knot, as a bit set of the geoms touching).
-  void ChooseEvaluatedKnots(planners::ThreadPool* pool);
+  void ChooseEvaluatedKnots(mpc_server::ThreadPool* pool);
   // previous_evaluated_ and next_evaluated_ from evaluated_knots_.
   void IndexEvaluatedKnots();
-  void ComputeDerivatives(planners::ThreadPool* pool);
+  void ComputeDerivatives(mpc_server::ThreadPool* pool);
   void InterpolateKnot(int t, int before, int after);
   // Candidate plan for step size alpha around the nominal trajectory.
   void BuildCandidate(double alpha, plan::Plan* out) const;
 
   IlqgSettings settings_;
   model::ModelPtr model_;
-  const tasks::Cost* cost_ = nullptr;
+  const costs::Cost* cost_ = nullptr;
   int steps_ = 0, ndx_ = 0, nu_ = 0;
 
-  planners::PlannerState state_;
+  mpc_server::PlannerState state_;
   bool has_state_ = false;
   bool needs_warm_start_ = false;
   bool has_plan_ = false;
@@ -121,7 +121,7 @@ class Ilqg : public planners::Planner {
   std::vector<std::unique_ptr<rollout::Trajectory>> candidate_trajectories_;
   std::vector<double> candidate_returns_;
 
-  planners::IterationStats stats_;
+  mpc_server::IterationStats stats_;
 
   // Between PrepareIteration and FinishIteration.
   bool prepared_ = false;
@@ -132,4 +132,4 @@ class Ilqg : public planners::Planner {
   std::chrono::steady_clock::time_point prepare_start_;
 };
 
-}  // namespace hbmpc::ilqg
+}  // namespace hbmpc::mpc_server::ilqg

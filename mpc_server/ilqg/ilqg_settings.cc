@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace hbmpc::ilqg {
+namespace hbmpc::mpc_server::ilqg {
 namespace {
 
 void Require(bool ok, const std::string& message) {
@@ -39,4 +39,4 @@ void ValidateSettings(const IlqgSettings& s) {
   Require(s.max_regularization_retries >= 0, "max_regularization_retries must be >= 0");
 }
 
-}  // namespace hbmpc::ilqg
+}  // namespace hbmpc::mpc_server::ilqg

@@ -3,7 +3,7 @@
 
 #include "mpc_server/ilqg/box_qp.h"
 
-namespace hbmpc::ilqg {
+namespace hbmpc::mpc_server::ilqg {
 
 struct IlqgSettings {
   double planning_timestep = 0.015;     // the planner's model copy steps with this (s)
@@ -38,4 +38,4 @@ struct IlqgSettings {
 // knots, negative skip, bad step sizes or regularisation bounds).
 void ValidateSettings(const IlqgSettings& settings);
 
-}  // namespace hbmpc::ilqg
+}  // namespace hbmpc::mpc_server::ilqg

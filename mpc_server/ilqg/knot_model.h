@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-namespace hbmpc::ilqg {
+namespace hbmpc::mpc_server::ilqg {
 
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -31,4 +31,4 @@ struct KnotModel {
   }
 };
 
-}  // namespace hbmpc::ilqg
+}  // namespace hbmpc::mpc_server::ilqg

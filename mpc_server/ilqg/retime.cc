@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace hbmpc::ilqg {
+namespace hbmpc::mpc_server::ilqg {
 namespace {
 
 void Blend(const double* a, const double* b, int n, double s, double* out) {
@@ -77,4 +77,4 @@ void RetimePlan(const mjModel* m, const plan::Plan& in, const double* times, int
   }
 }
 
-}  // namespace hbmpc::ilqg
+}  // namespace hbmpc::mpc_server::ilqg

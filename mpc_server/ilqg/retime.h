@@ -9,7 +9,7 @@
 
 #include "plan/plan.h"
 
-namespace hbmpc::ilqg {
+namespace hbmpc::mpc_server::ilqg {
 
 // `in` must carry feedback at every knot (num_feedback_knots == NumKnots(), with the model's nq,
 // nv, na), as iLQG's plans do. `out` gets the same layout at `num_times` knots `times`; its
@@ -18,4 +18,4 @@ namespace hbmpc::ilqg {
 void RetimePlan(const mjModel* m, const plan::Plan& in, const double* times, int num_times,
                 plan::Plan* out);
 
-}  // namespace hbmpc::ilqg
+}  // namespace hbmpc::mpc_server::ilqg

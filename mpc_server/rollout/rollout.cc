@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace hbmpc::rollout {
+namespace hbmpc::mpc_server::rollout {
 namespace {
 
 void CheckSize(const char* what, const std::vector<double>& values, int expected,
@@ -45,12 +45,12 @@ bool RecordState(const mjModel* m, const mjData* d, int t, Trajectory* trajector
 
 // Records u_t, the sensordata d holds for (x_t, u_t), the residual and the stage cost; false when
 // any of it is not finite or MuJoCo warned.
-bool RecordStage(const mjModel* m, const mjData* d, const tasks::Cost& cost, int t,
+bool RecordStage(const mjModel* m, const mjData* d, const costs::Cost& cost, int t,
                  Trajectory* trajectory) {
   if (AnyWarning(d)) return false;
   std::copy_n(d->ctrl, m->nu, trajectory->mutable_ctrl(t));
   std::copy_n(d->sensordata, m->nsensordata, trajectory->mutable_sensordata(t));
-  tasks::ResidualInputs in;
+  costs::ResidualInputs in;
   in.sensordata = trajectory->sensordata(t);
   in.qpos = trajectory->qpos(t);
   in.qvel = trajectory->qvel(t);
@@ -72,7 +72,7 @@ double Diverge(int t, Trajectory* trajectory) {
 
 }  // namespace
 
-void CheckPlannerState(const mjModel* m, const planners::PlannerState& state) {
+void CheckPlannerState(const mjModel* m, const mpc_server::PlannerState& state) {
   CheckSize("qpos", state.qpos, m->nq, false);
   CheckSize("qvel", state.qvel, m->nv, false);
   CheckSize("act", state.act, m->na, true);
@@ -100,7 +100,7 @@ bool StateIsFinite(const mjModel* m, const mjData* d) {
          AllFinite(d->act, m->na);
 }
 
-void SetPlannerState(const mjModel* m, const planners::PlannerState& state, mjData* d) {
+void SetPlannerState(const mjModel* m, const mpc_server::PlannerState& state, mjData* d) {
   CheckPlannerState(m, state);
   ResetStepInputs(m, d);
   d->time = state.time;
@@ -121,8 +121,8 @@ void SetPlannerState(const mjModel* m, const planners::PlannerState& state, mjDa
 }
 
 double Rollout(const mjModel* m, mjData* d, plan::PlanEvaluator* evaluator,
-               const planners::PlannerState& state, const plan::Plan& policy,
-               const tasks::Cost& cost, Trajectory* trajectory) {
+               const mpc_server::PlannerState& state, const plan::Plan& policy,
+               const costs::Cost& cost, Trajectory* trajectory) {
   if (trajectory->nq() != m->nq || trajectory->nv() != m->nv || trajectory->na() != m->na ||
       trajectory->nu() != m->nu || trajectory->nsensordata() != m->nsensordata ||
       trajectory->residual_dim() != cost.residual_dim()) {
@@ -161,4 +161,4 @@ RolloutWorker::RolloutWorker(const mjModel* m) : model_(m), data_(mj_makeData(m)
   if (!data_) throw std::runtime_error("mj_makeData failed");
 }
 
-}  // namespace hbmpc::rollout
+}  // namespace hbmpc::mpc_server::rollout

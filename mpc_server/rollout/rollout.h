@@ -24,16 +24,16 @@
 #include "mpc_server/rollout/trajectory.h"
 #include "plan/evaluator.h"
 #include "plan/plan.h"
-#include "tasks/cost.h"
+#include "costs/cost.h"
 
-namespace hbmpc::rollout {
+namespace hbmpc::mpc_server::rollout {
 
 // Puts the planned-from state into d and resets every other input of mj_step to mj_resetData's
 // values (solver warm start, applied forces, userdata, warnings), so that nothing a previous
 // rollout left in d reaches this one and results do not depend on which mjData ran them. Empty
 // act/ctrl are zero, empty mocap arrays the model's mocap body poses. Throws std::invalid_argument
 // when a non-empty array does not match the model's size (qpos and qvel must always match).
-void SetPlannerState(const mjModel* m, const planners::PlannerState& state, mjData* d);
+void SetPlannerState(const mjModel* m, const mpc_server::PlannerState& state, mjData* d);
 
 // Clears what a previous use of d could pass on to the next mj_step or mjd_transitionFD (warnings,
 // solver warm start, applied forces, userdata, mocap poses back to the model's): what
@@ -45,14 +45,14 @@ void ResetStepInputs(const mjModel* m, mjData* d);
 bool StateIsFinite(const mjModel* m, const mjData* d);
 
 // The size checks SetPlannerState makes, for planners that validate a state when it arrives.
-void CheckPlannerState(const mjModel* m, const planners::PlannerState& state);
+void CheckPlannerState(const mjModel* m, const mpc_server::PlannerState& state);
 
 // Rolls `policy` out from `state` for trajectory->steps() knots (see above) and returns the
 // return. `trajectory` must be sized for m and cost.residual_dim() (Trajectory::Resize); throws
 // std::invalid_argument otherwise. Allocates nothing. `policy` must fit m (plan::ValidatePlan).
 double Rollout(const mjModel* m, mjData* d, plan::PlanEvaluator* evaluator,
-               const planners::PlannerState& state, const plan::Plan& policy,
-               const tasks::Cost& cost, Trajectory* trajectory);
+               const mpc_server::PlannerState& state, const plan::Plan& policy,
+               const costs::Cost& cost, Trajectory* trajectory);
 
 // The per-thread scratch a rollout needs: its own mjData and PlanEvaluator. Planners keep one per
 // pool thread. The model must outlive the worker.
@@ -60,8 +60,8 @@ class RolloutWorker {
  public:
   explicit RolloutWorker(const mjModel* m);
 
-  double Rollout(const planners::PlannerState& state, const plan::Plan& policy,
-                 const tasks::Cost& cost, Trajectory* trajectory) {
+  double Rollout(const mpc_server::PlannerState& state, const plan::Plan& policy,
+                 const costs::Cost& cost, Trajectory* trajectory) {
     return rollout::Rollout(model_, data_.get(), &evaluator_, state, policy, cost, trajectory);
   }
 
@@ -78,4 +78,4 @@ class RolloutWorker {
   plan::PlanEvaluator evaluator_;
 };
 
-}  // namespace hbmpc::rollout
+}  // namespace hbmpc::mpc_server::rollout

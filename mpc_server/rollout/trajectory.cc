@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace hbmpc::rollout {
+namespace hbmpc::mpc_server::rollout {
 
 void Trajectory::Resize(const mjModel* m, int residual_dim, int steps) {
   if (steps < 1) {
@@ -34,4 +34,4 @@ void Trajectory::Resize(const mjModel* m, int residual_dim, int steps) {
   diverged_at_ = -1;
 }
 
-}  // namespace hbmpc::rollout
+}  // namespace hbmpc::mpc_server::rollout

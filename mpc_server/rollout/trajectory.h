@@ -7,7 +7,7 @@
 
 #include <vector>
 
-namespace hbmpc::rollout {
+namespace hbmpc::mpc_server::rollout {
 
 class Trajectory {
  public:
@@ -64,4 +64,4 @@ class Trajectory {
   int diverged_at_ = -1;
 };
 
-}  // namespace hbmpc::rollout
+}  // namespace hbmpc::mpc_server::rollout

@@ -4,7 +4,7 @@
 
 #include "random/rng.h"
 
-namespace hbmpc::sampling {
+namespace hbmpc::mpc_server::sampling {
 
 void NoiseScales(const mjModel* m, double noise_std, bool absolute, double* scales) {
   for (int u = 0; u < m->nu; ++u) {
@@ -38,4 +38,4 @@ void ClampActions(const mjModel* m, int num_knots, double* actions) {
   }
 }
 
-}  // namespace hbmpc::sampling
+}  // namespace hbmpc::mpc_server::sampling

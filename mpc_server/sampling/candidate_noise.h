@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-namespace hbmpc::sampling {
+namespace hbmpc::mpc_server::sampling {
 
 // The random::DeriveSeed stream of candidate `candidate` (< 2³²) at planner iteration `iteration`.
 inline uint64_t CandidateStream(uint64_t iteration, int candidate) {
@@ -27,4 +27,4 @@ void PerturbActions(const mjModel* m, const double* nominal, int num_knots, cons
 // Clamps num_knots × nu actions to ctrlrange for ctrl-limited actuators.
 void ClampActions(const mjModel* m, int num_knots, double* actions);
 
-}  // namespace hbmpc::sampling
+}  // namespace hbmpc::mpc_server::sampling

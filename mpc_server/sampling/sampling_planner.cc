@@ -11,7 +11,7 @@
 #include "mpc_server/thread_pool.h"
 #include "random/rng.h"
 
-namespace hbmpc::sampling {
+namespace hbmpc::mpc_server::sampling {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -67,7 +67,7 @@ SamplingPlanner::SamplingPlanner(const mjModel* model, const SamplingSettings& s
 
 SamplingPlanner::~SamplingPlanner() = default;
 
-void SamplingPlanner::SetCost(const tasks::Cost* cost) {
+void SamplingPlanner::SetCost(const costs::Cost* cost) {
   cost_ = cost;
   if (!cost) return;
   if (trajectories_.empty() || trajectories_[0].residual_dim() != cost->residual_dim()) {
@@ -76,7 +76,7 @@ void SamplingPlanner::SetCost(const tasks::Cost* cost) {
   }
 }
 
-void SamplingPlanner::SetState(const planners::PlannerState& state) {
+void SamplingPlanner::SetState(const mpc_server::PlannerState& state) {
   rollout::CheckPlannerState(model_.get(), state);
   // Assignment keeps the vectors' capacity: no allocation once the sizes have been seen.
   state_.time = state.time;
@@ -94,7 +94,7 @@ void SamplingPlanner::Reset() {
   has_plan_ = false;
   winner_ = 0;
   iterations_since_reset_ = 0;
-  stats_ = planners::IterationStats();
+  stats_ = mpc_server::IterationStats();
   stats_.total_return = std::numeric_limits<double>::infinity();
 }
 
@@ -147,7 +147,7 @@ void SamplingPlanner::RolloutCandidate(int i, int thread) {
   workers_[thread]->Rollout(state_, candidate, *cost_, &trajectories_[i]);
 }
 
-void SamplingPlanner::Iterate(planners::ThreadPool* pool) {
+void SamplingPlanner::Iterate(mpc_server::ThreadPool* pool) {
   if (!cost_) throw std::logic_error("SamplingPlanner::Iterate: no cost set");
   if (!has_state_) throw std::logic_error("SamplingPlanner::Iterate: no state set");
   const Clock::time_point start = Clock::now();
@@ -197,4 +197,4 @@ void SamplingPlanner::Iterate(planners::ThreadPool* pool) {
   stats_.total_ms = MillisecondsSince(start);
 }
 
-}  // namespace hbmpc::sampling
+}  // namespace hbmpc::mpc_server::sampling

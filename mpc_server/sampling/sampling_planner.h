@@ -20,7 +20,7 @@
 #include "plan/evaluator.h"
 #include "plan/plan.h"
 
-namespace hbmpc::sampling {
+namespace hbmpc::mpc_server::sampling {
 
 struct SamplingSettings {
   double horizon = 1.0;              // s; the rollouts have floor(horizon / timestep + 1) knots
@@ -42,7 +42,7 @@ struct SamplingSettings {
 // floor(horizon / timestep + 1): 67 for 1.0 s at 0.015 s, 24 for 0.35 s.
 int PlanningSteps(double horizon, double timestep);
 
-class SamplingPlanner final : public planners::Planner {
+class SamplingPlanner final : public mpc_server::Planner {
  public:
   // Copies the model (with the planning timestep). Throws std::invalid_argument for settings out
   // of range.
@@ -51,14 +51,14 @@ class SamplingPlanner final : public planners::Planner {
 
   std::string name() const override { return "sampling"; }
   // Allocates when the residual dimension changes (the trajectories are resized).
-  void SetCost(const tasks::Cost* cost) override;
+  void SetCost(const costs::Cost* cost) override;
   // Throws std::invalid_argument when the state does not fit the model.
-  void SetState(const planners::PlannerState& state) override;
+  void SetState(const mpc_server::PlannerState& state) override;
   // Needs a cost and a state (std::logic_error otherwise). A null pool runs inline. Allocates only
   // when the pool has more threads than any before (one mjData per thread).
-  void Iterate(planners::ThreadPool* pool) override;
+  void Iterate(mpc_server::ThreadPool* pool) override;
   void GetPlan(plan::Plan* out) const override;
-  const planners::IterationStats& stats() const override { return stats_; }
+  const mpc_server::IterationStats& stats() const override { return stats_; }
   void Reset() override;
 
   // For tests and diagnostics: the last iteration's candidates (candidate 0 is the nominal).
@@ -80,8 +80,8 @@ class SamplingPlanner final : public planners::Planner {
   int steps_ = 0;
   std::vector<double> noise_scales_;  // nu
 
-  const tasks::Cost* cost_ = nullptr;
-  planners::PlannerState state_;
+  const costs::Cost* cost_ = nullptr;
+  mpc_server::PlannerState state_;
   bool has_state_ = false;
 
   std::vector<std::unique_ptr<rollout::RolloutWorker>> workers_;  // one per pool thread
@@ -92,7 +92,7 @@ class SamplingPlanner final : public planners::Planner {
   bool has_plan_ = false;
   int winner_ = 0;
   uint64_t iterations_since_reset_ = 0;  // the noise streams' iteration index
-  planners::IterationStats stats_;
+  mpc_server::IterationStats stats_;
 };
 
-}  // namespace hbmpc::sampling
+}  // namespace hbmpc::mpc_server::sampling

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace hbmpc::tasks::costs::testing {
+namespace hbmpc::costs::testing {
 
 H1Scene::H1Scene(const std::string& scene)
     : m(model::LoadModel(model::ResolveScene(scene))), d(model::MakeData(m.get())) {
@@ -49,4 +49,4 @@ int TermOffset(const Cost& cost, const std::string& name) {
   throw std::out_of_range("no cost term '" + name + "'");
 }
 
-}  // namespace hbmpc::tasks::costs::testing
+}  // namespace hbmpc::costs::testing

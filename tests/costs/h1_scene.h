@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "model/model.h"
-#include "tasks/cost.h"
+#include "costs/cost.h"
 
-namespace hbmpc::tasks::costs::testing {
+namespace hbmpc::costs::testing {
 
 struct H1Scene {
   // Loads the project scene ("stand", "walk", "push") and puts it at `home` (qpos, ctrl, mocap),
@@ -38,4 +38,4 @@ std::vector<double> ResidualAt(const Cost& cost, const mjModel* m, const Residua
 // Offset of a term's first entry in the residual; throws std::out_of_range for an unknown name.
 int TermOffset(const Cost& cost, const std::string& name);
 
-}  // namespace hbmpc::tasks::costs::testing
+}  // namespace hbmpc::costs::testing

@@ -13,11 +13,11 @@
 
 #include "model/reset.h"
 #include "random/rng.h"
-#include "tasks/cost_derivatives.h"
-#include "tasks/costs/task_cost.h"
+#include "costs/cost_derivatives.h"
+#include "costs/task_cost.h"
 #include "tests/costs/h1_scene.h"
 
-namespace hbmpc::tasks::costs {
+namespace hbmpc::costs {
 namespace {
 
 using testing::H1Scene;
@@ -164,4 +164,4 @@ TEST_P(ResidualJacobian, ChainRuleMatchesTheWholePipeline) {
 INSTANTIATE_TEST_SUITE_P(Tasks, ResidualJacobian, ::testing::Values("stand", "walk", "push"));
 
 }  // namespace
-}  // namespace hbmpc::tasks::costs
+}  // namespace hbmpc::costs

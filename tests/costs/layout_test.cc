@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "tasks/costs/task_cost.h"
+#include "costs/task_cost.h"
 #include "tests/costs/h1_scene.h"
 
-namespace hbmpc::tasks::costs {
+namespace hbmpc::costs {
 namespace {
 
 using testing::H1Scene;
@@ -142,4 +142,4 @@ INSTANTIATE_TEST_SUITE_P(Tasks, LayoutTest,
                          TaskName);
 
 }  // namespace
-}  // namespace hbmpc::tasks::costs
+}  // namespace hbmpc::costs

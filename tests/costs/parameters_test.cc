@@ -6,13 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "tasks/costs/h1_task_cost.h"
-#include "tasks/costs/push_cost.h"
-#include "tasks/costs/task_cost.h"
+#include "costs/h1_task_cost.h"
+#include "costs/push_cost.h"
+#include "costs/task_cost.h"
 #include "tests/costs/h1_scene.h"
 #include "tests/plan/test_models.h"
 
-namespace hbmpc::tasks::costs {
+namespace hbmpc::costs {
 namespace {
 
 using testing::H1Scene;
@@ -138,4 +138,4 @@ TEST(SetTarget, OnlyPushHasOneAndItMustBeFinite) {
 }
 
 }  // namespace
-}  // namespace hbmpc::tasks::costs
+}  // namespace hbmpc::costs

@@ -7,13 +7,13 @@
 #include <span>
 #include <vector>
 
-#include "tasks/costs/h1_task_cost.h"
-#include "tasks/costs/push_cost.h"
-#include "tasks/costs/task_cost.h"
-#include "tasks/humanoidbench/reward.h"
+#include "costs/h1_task_cost.h"
+#include "costs/push_cost.h"
+#include "costs/task_cost.h"
+#include "rewards/reward.h"
 #include "tests/costs/h1_scene.h"
 
-namespace hbmpc::tasks::costs {
+namespace hbmpc::costs {
 namespace {
 
 using testing::H1Scene;
@@ -163,19 +163,19 @@ TEST_P(EveryTask, MoveFeetIsComVelocityMinusMeanFootVelocity) {
 
 TEST_P(EveryTask, HbIsMaxRewardMinusTheHumanoidBenchReward) {
   H1Scene scene(GetParam());
-  const auto kind = humanoidbench::ParseTaskKind(GetParam());
+  const auto kind = rewards::ParseTaskKind(GetParam());
   const auto cost = MakeTaskCost(scene.m.get(), GetParam(), "hb");
   scene.d->qvel[0] = 0.7;  // move so that Stand's and Walk's velocity factors are not trivial
   scene.Forward();
-  const humanoidbench::Reward reward(scene.m.get(), kind);
-  humanoidbench::Goals goals;
+  const rewards::Reward reward(scene.m.get(), kind);
+  rewards::Goals goals;
   goals.push_target = {0.85, 0.0, 1.0};  // the push keyframe's marker
   const double r_hb =
       reward
           .Compute(std::span<const double>(scene.d->sensordata, scene.m->nsensordata),
                    std::span<const double>(scene.d->ctrl, scene.m->nu), goals)
           .reward;
-  const double r_max = kind == humanoidbench::TaskKind::kPush ? 1000.0 : 1.0;
+  const double r_max = kind == rewards::TaskKind::kPush ? 1000.0 : 1.0;
   const std::vector<double> r = ResidualAt(*cost, scene.m.get(), scene.Inputs());
   EXPECT_DOUBLE_EQ(r[0], r_max - r_hb);
   EXPECT_GT(r[0], 0.0);
@@ -381,4 +381,4 @@ TEST(PushResidual, BasePositionAndRobotOnlyJointVelocity) {
 }
 
 }  // namespace
-}  // namespace hbmpc::tasks::costs
+}  // namespace hbmpc::costs

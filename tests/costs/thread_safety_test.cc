@@ -5,11 +5,11 @@
 #include <vector>
 
 #include "model/reset.h"
-#include "tasks/costs/task_cost.h"
+#include "costs/task_cost.h"
 #include "tests/costs/h1_scene.h"
 #include "tests/support/allocation_counter.h"
 
-namespace hbmpc::tasks::costs {
+namespace hbmpc::costs {
 namespace {
 
 using testing::H1Scene;
@@ -70,4 +70,4 @@ TEST_P(ResidualConcurrency, TwoThreadsComputeIdenticalResiduals) {
 INSTANTIATE_TEST_SUITE_P(Tasks, ResidualConcurrency, ::testing::Values("stand", "walk", "push"));
 
 }  // namespace
-}  // namespace hbmpc::tasks::costs
+}  // namespace hbmpc::costs

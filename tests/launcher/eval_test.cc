@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "tests/scenario_support/process.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -30,12 +30,12 @@ std::string Slurp(const fs::path& path) {
 
 // Runs a shell line with its output in log; returns the exit status.
 int Shell(const std::string& line, const fs::path& log) {
-  scenario::Process p({"/bin/bash", "-c", line}, log.string());
+  testing::Process p({"/bin/bash", "-c", line}, log.string());
   return p.Wait(600).value_or(-1);
 }
 
 std::string Eval(const std::string& args) {
-  return scenario::BinPath("hbmpc") + " eval " + (Root() / "campaign.yaml").string() + " " + args;
+  return testing::BinPath("hbmpc") + " eval " + (Root() / "campaign.yaml").string() + " " + args;
 }
 
 // The task is no axis here, so the ids leave it out.
@@ -120,7 +120,7 @@ TEST_F(HbmpcEval, ListedCommandsRunOnTheirOwn) {
   std::vector<std::string> commands;
   for (std::string line; std::getline(lines, line);) commands.push_back(line);
   ASSERT_EQ(commands.size(), 1u) << Slurp(Root() / "list.log");  // the 2nd of 4 runs
-  EXPECT_EQ(commands[0].find(scenario::BinPath("hbmpc") + " run /"), 0u) << commands[0];
+  EXPECT_EQ(commands[0].find(testing::BinPath("hbmpc") + " run /"), 0u) << commands[0];
   // Run from another folder, so nothing relative to this test's folder can help it.
   ASSERT_EQ(Shell("cd / && " + commands[0], Root() / "listed.log"), 0)
       << Slurp(Root() / "listed.log");
@@ -161,7 +161,7 @@ TEST_F(HbmpcEval, AFailedRunIsCountedNamedAndLeftNotDone) {
   fs::create_directories(dir);
   std::ofstream(dir / "campaign.yaml")
       << "name: failing\nbase: ../base.yaml\naxes: {scene: [stand, nowhere]}\n";
-  const std::string line = scenario::BinPath("hbmpc") + " eval " +
+  const std::string line = testing::BinPath("hbmpc") + " eval " +
                            (dir / "campaign.yaml").string() + " --out " + (dir / "out").string() +
                            " --quiet";
   EXPECT_EQ(Shell(line, dir / "eval.log"), 1) << Slurp(dir / "eval.log");
@@ -181,7 +181,7 @@ TEST_F(HbmpcEval, AFailedRunIsCountedNamedAndLeftNotDone) {
 TEST(HbmpcSmokeCampaign, RunsEveryTaskAndCostIntoOneReport) {
   const fs::path out = Root() / "smoke";
   fs::create_directories(Root());
-  const std::string line = scenario::BinPath("hbmpc") + " eval " HBMPC_SOURCE_DIR
+  const std::string line = testing::BinPath("hbmpc") + " eval " HBMPC_SOURCE_DIR
                            "/campaigns/smoke.yaml --out " + out.string() + " --quiet";
   ASSERT_EQ(Shell(line, Root() / "smoke.log"), 0) << Slurp(Root() / "smoke.log");
   const std::string report = Slurp(out / "report.md");

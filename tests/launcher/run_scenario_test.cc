@@ -8,7 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "tests/scenario_support/process.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -24,9 +24,9 @@ std::string TempDir(const std::string& name) {
 
 // Runs `hbmpc run` and returns its exit status; stdout+stderr go to DIR/hbmpc.log.
 int Hbmpc(const std::vector<std::string>& args, const std::string& dir) {
-  std::vector<std::string> argv = {scenario::BinPath("hbmpc"), "run"};
+  std::vector<std::string> argv = {testing::BinPath("hbmpc"), "run"};
   argv.insert(argv.end(), args.begin(), args.end());
-  scenario::Process p(argv, dir + "/hbmpc.log");
+  testing::Process p(argv, dir + "/hbmpc.log");
   return p.Wait(300).value_or(-1);
 }
 

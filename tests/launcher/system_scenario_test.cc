@@ -26,7 +26,7 @@
 
 #include "logger/decoded_log.h"
 #include "model/model.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -48,12 +48,12 @@ std::string Slurp(const fs::path& path) {
 
 // Writes DIR/scenario.yaml and starts `hbmpc run` on it (results in DIR/out, output in
 // DIR/hbmpc.log).
-std::unique_ptr<scenario::Process> StartRun(const fs::path& dir, const std::string& yaml) {
+std::unique_ptr<testing::Process> StartRun(const fs::path& dir, const std::string& yaml) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "scenario.yaml") << yaml;
-  return std::make_unique<scenario::Process>(
-      std::vector<std::string>{scenario::BinPath("hbmpc"), "run", (dir / "scenario.yaml").string(),
+  return std::make_unique<testing::Process>(
+      std::vector<std::string>{testing::BinPath("hbmpc"), "run", (dir / "scenario.yaml").string(),
                                "--out", (dir / "out").string(), "--quiet"},
       (dir / "hbmpc.log").string());
 }
@@ -361,7 +361,7 @@ TEST(SystemScenario, TwoRunsAtTheSameTimeDoNotInterfere) {
   ASSERT_NE(alone["one"]["rewards"], alone["two"]["rewards"]) << "the seeds must tell runs apart";
 
   const fs::path together = Root() / "together";
-  std::map<std::string, std::unique_ptr<scenario::Process>> runs;
+  std::map<std::string, std::unique_ptr<testing::Process>> runs;
   for (const auto& [name, text] : yaml) runs[name] = StartRun(together / name, text);
   std::map<std::string, std::set<int32_t>> sim_pids;
   std::map<std::string, Span> spans;

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "logger/decoded_log.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -42,7 +42,7 @@ TEST(WalkSchedule, PlansForEveryLaterStateAreMadeForTheNewGoal) {
       << "task: walk\nprotocol: extended\nepisode_seconds: 0.3\nplanner: ilqg\n"
          "planner_settings: {horizon: 0.1}\nthreads: 1\nclock: lockstep\n"
          "walk_schedule: '0:1:0,0.1:0.6:30'\n";
-  scenario::Process run({scenario::BinPath("hbmpc"), "run", (dir / "walk.yaml").string(), "--out",
+  testing::Process run({testing::BinPath("hbmpc"), "run", (dir / "walk.yaml").string(), "--out",
                          (dir / "out").string(), "--quiet"},
                         (dir / "hbmpc.log").string());
   ASSERT_EQ(run.Wait(300).value_or(-1), 0) << Slurp((dir / "hbmpc.log").string());

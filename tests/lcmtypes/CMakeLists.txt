@@ -1,34 +1,12 @@
-# Tests for lcmtypes/ and wire/ (schema parser, wire check, encoded sizes), the types jar and tools/lcm-spy.
+# Tests for lcmtypes/: encoded sizes, the types jar (C++-encoded messages decoded in Java) and
+# tools/lcm-spy.
 
-add_library(hbmpc_lcmtypes_known_messages STATIC known_messages.cc memory_limit.cc)
-target_include_directories(hbmpc_lcmtypes_known_messages PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hbmpc_lcmtypes_known_messages PUBLIC hbmpc_msgs)
-hbmpc_strict(hbmpc_lcmtypes_known_messages)
-
-hbmpc_unit_test(lcm_schema_parser_test SOURCES lcm_schema_parser_test.cc LIBS hbmpc_lcm_schema)
-hbmpc_unit_test(wire_schema_emitter_test SOURCES wire_schema_emitter_test.cc LIBS hbmpc_lcm_schema)
-hbmpc_unit_test(wire_check_test SOURCES wire_check_test.cc
-                LIBS hbmpc_wire hbmpc_lcmtypes_known_messages)
-hbmpc_unit_test(wire_fuzz_test SOURCES wire_fuzz_test.cc
-                LIBS hbmpc_wire hbmpc_lcmtypes_known_messages hbmpc_random)
 hbmpc_unit_test(encoded_size_test SOURCES encoded_size_test.cc LIBS hbmpc_msgs)
-
-# A struct with every construct the schema generator supports, through lcm-gen and the generator.
-hbmpc_add_lcm_types(hbmpc_wire_sample PACKAGE hbmpc_wire_sample FILES every_construct_t.lcm CPP_ONLY)
-hbmpc_add_lcm_wire_schemas(hbmpc_wire_sample_schemas
-  GENERATOR lcm_schema_gen
-  PACKAGE hbmpc_wire_sample
-  FILES every_construct_t.lcm)
-hbmpc_unit_test(wire_sample_test SOURCES wire_sample_test.cc
-                LIBS hbmpc_wire hbmpc_wire_sample hbmpc_wire_sample_schemas hbmpc_lcm_schema
-                     hbmpc_lcmtypes_known_messages)
-target_compile_definitions(wire_sample_test
-  PRIVATE HBMPC_SAMPLE_LCM="${CMAKE_CURRENT_SOURCE_DIR}/every_construct_t.lcm")
 
 # Java: C++-encoded messages decoded by the types jar, and tools/lcm-spy's classpath.
 add_executable(lcmtypes_java_fixture java_fixture_writer.cc)
 set_target_properties(lcmtypes_java_fixture PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-target_link_libraries(lcmtypes_java_fixture PRIVATE hbmpc_lcmtypes_known_messages)
+target_link_libraries(lcmtypes_java_fixture PRIVATE hbmpc_known_messages)
 hbmpc_strict(lcmtypes_java_fixture)
 
 set(java_tests lcmtypes_java_decode lcm_spy_types lcm_spy_headless lcm_spy_errors)

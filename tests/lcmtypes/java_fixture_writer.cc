@@ -8,7 +8,7 @@
 #include <iostream>
 #include <string>
 
-#include "tests/lcmtypes/known_messages.h"
+#include "tests/support/known_messages.h"
 
 namespace {
 

@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 using recording::ReadText;
 using recording::RunToEnd;
 using recording::TestDir;
-using scenario::BinPath;
+using hbmpc::testing::BinPath;
 
 struct BadFile {
   std::string name;
@@ -58,7 +58,7 @@ class LoggerCommandLine : public ::testing::Test {
   // Runs every reading subcommand on the file and checks the exit and the message.
   static void ExpectEverySubcommandRefuses(const BadFile& file) {
     const std::string log = Path(file.name);
-    const std::string url = scenario::TestBusUrl(7841);
+    const std::string url = hbmpc::testing::TestBusUrl(7841);
     const std::vector<std::vector<std::string>> commands = {
         {"report", log},
         {"export", log, "--out", (*dir_ / ("csv_" + file.name)).string()},

@@ -26,8 +26,8 @@ namespace {
 using recording::ReadText;
 using recording::TestDir;
 using recording::WaitForLogger;
-using scenario::BinPath;
-using scenario::Process;
+using hbmpc::testing::BinPath;
+using hbmpc::testing::Process;
 namespace fs = std::filesystem;
 
 constexpr char kProbeChannel[] = "FLUSH_PROBE";
@@ -52,7 +52,7 @@ int64_t ProbesOnDisk(const std::string& path) {
 Staleness Measure(const std::string& name, int port, const std::vector<std::string>& flags,
                   double seconds) {
   const fs::path dir = TestDir(name);
-  const std::string url = scenario::TestBusUrl(port);
+  const std::string url = hbmpc::testing::TestBusUrl(port);
   const std::string path = (dir / "run.lcmlog").string();
   std::vector<std::string> argv = {BinPath("logger"), "--lcm-url", url, "record", path};
   argv.insert(argv.end(), flags.begin(), flags.end());

@@ -28,8 +28,8 @@
 #include "logger/decoded_log.h"
 #include "logger/report.h"
 #include "tests/logger/recording_support.h"
-#include "tests/scenario_support/bus_wait.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/bus_wait.h"
+#include "tests/support/process.h"
 
 namespace hbmpc::logger {
 namespace {
@@ -42,8 +42,8 @@ using hbmpc_msgs::robot_state_t;
 using recording::ReadText;
 using recording::RunToEnd;
 using recording::TestDir;
-using scenario::BinPath;
-using scenario::Process;
+using hbmpc::testing::BinPath;
+using hbmpc::testing::Process;
 
 std::string HostName() {
   char host[256] = {};
@@ -356,7 +356,7 @@ TEST_F(RecordedRun, ResimReproducesEveryStateBitForBit) {
 
   const std::string output = (*dir_ / "resim.log").string();
   EXPECT_EQ(
-      RunToEnd({BinPath("logger"), "--lcm-url", scenario::TestBusUrl(7811), "resim", log_path()},
+      RunToEnd({BinPath("logger"), "--lcm-url", hbmpc::testing::TestBusUrl(7811), "resim", log_path()},
                output, 300),
       0)
       << ReadText(output);
@@ -383,7 +383,7 @@ TEST_F(RecordedRun, CheckPassesAndLcmLogplayerDeliversEveryEvent) {
   std::map<std::string, int64_t> want = log_->per_channel;
   want.erase(kSelfTest);
   ASSERT_GE(want.size(), 6u);
-  const std::string url = scenario::TestBusUrl(7812);
+  const std::string url = hbmpc::testing::TestBusUrl(7812);
   // A large socket buffer: what is tested is the player, not how fast this process reads.
   lcm::LCM lcm(url + "&recv_buf_size=8388608");
   ASSERT_TRUE(lcm.good());
@@ -433,7 +433,7 @@ struct Recording {
 Recording RecordEpisode(const std::string& name, int stop_signal, int port,
                         const std::string& git_commit) {
   const fs::path dir = TestDir(name);
-  const std::string url = scenario::TestBusUrl(port);
+  const std::string url = hbmpc::testing::TestBusUrl(port);
   const std::string path = (dir / "run.lcmlog").string();
   Recording r;
   // Several lines and characters YAML quotes: kept verbatim.
@@ -449,7 +449,7 @@ Recording RecordEpisode(const std::string& name, int stop_signal, int port,
   bus.Subscribe<hbmpc_msgs::heartbeat_t>(
       "HBMPC_HEARTBEAT", "hb",
       [&](const hbmpc_msgs::heartbeat_t& h) { logger_up |= h.process == "logger"; });
-  EXPECT_TRUE(scenario::HandleUntil(
+  EXPECT_TRUE(hbmpc::testing::HandleUntil(
       bus, [&] { return logger_up; }, 10));
   r.up_utime = bus::WallMicros();
   Process planner({BinPath("scripted_planner"), "--lcm-url", url, "--scene", "stand"},

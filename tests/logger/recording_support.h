@@ -12,8 +12,8 @@
 
 #include "bus/bus.h"
 #include "hbmpc_msgs/heartbeat_t.hpp"
-#include "tests/scenario_support/bus_wait.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/bus_wait.h"
+#include "tests/support/process.h"
 
 namespace hbmpc::logger::recording {
 
@@ -28,7 +28,7 @@ inline fs::path TestDir(const std::string& name) {
 }
 
 inline int RunToEnd(std::vector<std::string> argv, const std::string& log, double timeout_s = 120) {
-  scenario::Process p(std::move(argv), log);
+  hbmpc::testing::Process p(std::move(argv), log);
   const auto status = p.Wait(timeout_s);
   return status ? *status : -1;
 }
@@ -46,7 +46,7 @@ inline bool WaitForLogger(const std::string& url, double timeout_s = 10) {
   bus.Subscribe<hbmpc_msgs::heartbeat_t>(
       "HBMPC_HEARTBEAT", "logger_hb",
       [&](const hbmpc_msgs::heartbeat_t& h) { up |= h.process == "logger"; });
-  return scenario::HandleUntil(
+  return hbmpc::testing::HandleUntil(
       bus, [&] { return up; }, timeout_s);
 }
 

@@ -21,8 +21,8 @@ using recording::ReadText;
 using recording::RunToEnd;
 using recording::TestDir;
 using recording::WaitForLogger;
-using scenario::BinPath;
-using scenario::Process;
+using hbmpc::testing::BinPath;
+using hbmpc::testing::Process;
 namespace fs = std::filesystem;
 
 using Payloads = std::map<std::string, std::vector<std::vector<uint8_t>>>;
@@ -42,7 +42,7 @@ struct Receiver {
 
 // A realtime episode (2 s of sim time) recorded into `path`; false if any process failed.
 bool RecordRealtimeEpisode(const fs::path& dir, const std::string& path, int port) {
-  const std::string url = scenario::TestBusUrl(port);
+  const std::string url = hbmpc::testing::TestBusUrl(port);
   Process recorder({BinPath("logger"), "--lcm-url", url, "record", path, "--run-id", "replay"},
                    (dir / "logger.log").string());
   if (!WaitForLogger(url)) return false;
@@ -76,7 +76,7 @@ TEST(Replay, DeliversEveryEventByteForByteAtTheLogsPaceScaledBySpeed) {
   // Long enough that playing at speed 1 instead of 4 could not pass the timing check below.
   ASSERT_GT(log_span_s, 1.5);
 
-  const std::string url = scenario::TestBusUrl(7822);
+  const std::string url = hbmpc::testing::TestBusUrl(7822);
   // A large socket buffer: what is tested is the replay, not how fast this process reads.
   lcm::LCM lcm(url + "&recv_buf_size=8388608");
   ASSERT_TRUE(lcm.good());

@@ -10,3 +10,10 @@ hbmpc_unit_test(hot_path_allocation_test SOURCES hot_path_allocation_test.cc
 
 hbmpc_unit_test(end_link_contacts_setting_test SOURCES end_link_contacts_setting_test.cc
                 LIBS hbmpc_mpc_server hbmpc_model)
+
+hbmpc_unit_test(thread_pool_test SOURCES thread_pool_test.cc
+                LIBS hbmpc_planner_core hbmpc_allocation_counter)
+
+add_subdirectory(rollout)
+add_subdirectory(ilqg)
+add_subdirectory(sampling)

@@ -12,7 +12,7 @@
 #include "mpc_server/planner_factory.h"
 #include "mpc_server/sampling/sampling_planner.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 namespace {
 
 class EndLinkContactsSetting : public ::testing::Test {
@@ -73,4 +73,4 @@ TEST_F(EndLinkContactsSetting, FactoryTakesItForBothPlannersAsAnInteger) {
 }
 
 }  // namespace
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

@@ -1,8 +1,8 @@
 // The planner's hot path on the real H1 tasks does not allocate once warm: everything mpc_server
 // does between receiving a state and handing the encoded plan and status to LCM — the state into
 // the planner, the latency prediction, the iterations, the plan out, both messages filled and
-// encoded — reuses storage sized by the first plan. (The toy-system tests in tests/ilqg and
-// tests/sampling check Iterate alone; this is the whole path on the models the project plans on.)
+// encoded — reuses storage sized by the first plan. (The toy-system tests in tests/mpc_server/ilqg and
+// tests/mpc_server/sampling check Iterate alone; this is the whole path on the models the project plans on.)
 
 #include <gtest/gtest.h>
 
@@ -24,10 +24,10 @@
 #include "plan/plan.h"
 #include "plan/plan_message.h"
 #include "sim_server/simulation.h"
-#include "tasks/costs/task_cost.h"
+#include "costs/task_cost.h"
 #include "tests/support/allocation_counter.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 namespace {
 
 // The storage mpc_server keeps between plans (server.h), and one pass over it as
@@ -46,7 +46,7 @@ struct HotPath {
     ASSERT_EQ(msg.encode(encoded.data(), 0, size), size);
   }
 
-  void Pass(const hbmpc_msgs::robot_state_t& received, Planner* planner, tasks::Cost* cost,
+  void Pass(const hbmpc_msgs::robot_state_t& received, Planner* planner, costs::Cost* cost,
             LatencyCompensator* compensator, ThreadPool* pool, int iterations) {
     FromStateMessage(received, &state);
     compensator->Predict(&state);
@@ -70,8 +70,8 @@ struct HotPath {
 };
 
 // Three warm passes on successive sim states, then three counted ones.
-void ExpectWarmPassesDoNotAllocate(const std::string& task, Planner* planner, tasks::Cost* cost,
-                                   sim::Simulation* sim) {
+void ExpectWarmPassesDoNotAllocate(const std::string& task, Planner* planner, costs::Cost* cost,
+                                   sim_server::Simulation* sim) {
   planner->SetCost(cost);
   ThreadPool pool(2);
   LatencyCompensator compensator(sim->model());
@@ -97,20 +97,20 @@ void ExpectWarmPassesDoNotAllocate(const std::string& task, Planner* planner, ta
 }
 
 TEST(PlanningHotPath, IlqgStandDoesNotAllocateOnceWarm) {
-  sim::Simulation sim(model::LoadModel(model::ResolveScene("stand")));
+  sim_server::Simulation sim(model::LoadModel(model::ResolveScene("stand")));
   sim.Reset({.episode_id = 1, .seed = 0, .noise = 0.01});
-  const auto cost = tasks::costs::MakeTaskCost(sim.model(), "stand", "shaped");
+  const auto cost = costs::MakeTaskCost(sim.model(), "stand", "shaped");
   ilqg::Ilqg planner(sim.model());
   ExpectWarmPassesDoNotAllocate("stand", &planner, cost.get(), &sim);
 }
 
 TEST(PlanningHotPath, SamplingPushDoesNotAllocateOnceWarm) {
-  sim::Simulation sim(model::LoadModel(model::ResolveScene("push")));
+  sim_server::Simulation sim(model::LoadModel(model::ResolveScene("push")));
   sim.Reset({.episode_id = 1, .seed = 0, .noise = 0.01});
-  const auto cost = tasks::costs::MakeTaskCost(sim.model(), "push", "shaped");
+  const auto cost = costs::MakeTaskCost(sim.model(), "push", "shaped");
   sampling::SamplingPlanner planner(sim.model(), sampling::SamplingSettings{});
   ExpectWarmPassesDoNotAllocate("push", &planner, cost.get(), &sim);
 }
 
 }  // namespace
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

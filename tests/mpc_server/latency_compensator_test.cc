@@ -14,7 +14,7 @@
 #include "plan/plan_message.h"
 #include "sim_server/simulation.h"
 
-namespace hbmpc::planners {
+namespace hbmpc::mpc_server {
 namespace {
 
 model::ModelPtr StandModel() { return model::LoadModel(model::ResolveScene("stand")); }
@@ -80,7 +80,7 @@ plan::Plan FeedbackPlan(const mjModel* m, const mjData* d, uint64_t seed = 5) {
 }
 
 TEST(LatencyCompensator, PredictsWhatTheSimDoesUnderTheSamePlan) {
-  sim::Simulation sim(StandModel());
+  sim_server::Simulation sim(StandModel());
   sim.Reset({.episode_id = 1, .seed = 3, .noise = 0.01});
   const mjModel* m = sim.model();
   const plan::Plan plan = FeedbackPlan(m, sim.data());
@@ -122,7 +122,7 @@ TEST(LatencyCompensator, PredictsWhatTheSimDoesUnderTheSamePlan) {
   EXPECT_GT(moved, 1e-2);  // the prediction really moved the state, by far more than that
 }
 
-hbmpc_msgs::plan_t PlanMessage(const plan::Plan& plan, const sim::Simulation& sim, int64_t seq) {
+hbmpc_msgs::plan_t PlanMessage(const plan::Plan& plan, const sim_server::Simulation& sim, int64_t seq) {
   hbmpc_msgs::plan_t msg{};
   plan::ToMessage(plan, &msg);
   msg.seq = seq;
@@ -135,7 +135,7 @@ hbmpc_msgs::plan_t PlanMessage(const plan::Plan& plan, const sim::Simulation& si
 
 TEST(LatencyCompensator, BeforeTheNewPlansTakeoverThePredictionRunsThePlanBefore) {
   // A lockstep sim holding plans back: A still runs for 3 steps, then B takes over.
-  sim::Simulation sim(StandModel());
+  sim_server::Simulation sim(StandModel());
   sim.Reset({.episode_id = 1, .seed = 3, .noise = 0.01});
   const mjModel* m = sim.model();
   const plan::Plan a = FeedbackPlan(m, sim.data(), 5), b = FeedbackPlan(m, sim.data(), 6);
@@ -173,7 +173,7 @@ TEST(LatencyCompensator, BeforeTheNewPlansTakeoverThePredictionRunsThePlanBefore
 }
 
 TEST(LatencyCompensator, LeavesTheStateAloneWithoutAPlanOrPastItsEnd) {
-  sim::Simulation sim(StandModel());
+  sim_server::Simulation sim(StandModel());
   sim.Reset({.episode_id = 1, .seed = 3, .noise = 0.01});
   const mjModel* m = sim.model();
   hbmpc_msgs::robot_state_t state_msg{};
@@ -197,4 +197,4 @@ TEST(LatencyCompensator, LeavesTheStateAloneWithoutAPlanOrPastItsEnd) {
 }
 
 }  // namespace
-}  // namespace hbmpc::planners
+}  // namespace hbmpc::mpc_server

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "tests/reliability/run_dir.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -159,10 +159,10 @@ TEST(BadConfig, EveryBadScenarioIsExitTwoWithAMessageNamingWhatIsWrongAndStartsN
     if (!c.yaml.empty()) std::ofstream(scenario) << WithDir(c.yaml, root);
     const std::string out = root + "/out_" + c.name;
     std::vector<std::string> argv = {
-        scenario::BinPath("hbmpc"), "run", scenario, "--out", out, "--quiet"};
+        testing::BinPath("hbmpc"), "run", scenario, "--out", out, "--quiet"};
     argv.insert(argv.end(), c.extra_args.begin(), c.extra_args.end());
     const std::string log = root + "/" + c.name + ".log";
-    scenario::Process hbmpc(argv, log);
+    testing::Process hbmpc(argv, log);
     EXPECT_EQ(hbmpc.Wait(60).value_or(-1), 2) << Slurp(log);
     const std::string message = Slurp(log);
     for (const std::string& part : c.message_parts) {

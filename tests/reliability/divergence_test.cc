@@ -6,10 +6,10 @@
 // test writes a copy of the Stand scene whose only change is the timestep, 0.1 s instead of 0.002
 // s. Euler integration of the H1's stiff position actuators and contacts is unstable at that step,
 // and MuJoCo raises its bad-acceleration warning within about ten physics steps, which
-// sim::Simulation::CheckDivergence turns into a diverged state. The control case runs the same
+// sim_server::Simulation::CheckDivergence turns into a diverged state. The control case runs the same
 // generated scene with the original timestep and must not diverge, so it is the timestep that does
 // it. (That the planners discard diverging rollouts is unit-tested in
-// tests/sampling/sampling_planner_test.cc, where every rollout starts above mjMAXVAL.)
+// tests/mpc_server/sampling/sampling_planner_test.cc, where every rollout starts above mjMAXVAL.)
 
 #include <gtest/gtest.h>
 
@@ -28,8 +28,8 @@
 #include "logger/report.h"
 #include "model/model.h"
 #include "tests/reliability/run_dir.h"
-#include "tests/scenario_support/bus_wait.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/bus_wait.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -40,8 +40,8 @@ using hbmpc_msgs::robot_state_t;
 using reliability::FreshDir;
 using reliability::NothingLeftBehind;
 using reliability::Slurp;
-using scenario::BinPath;
-using scenario::Process;
+using testing::BinPath;
+using testing::Process;
 
 // The Stand scene with another timestep, written into dir (its include made relative to dir, since
 // MuJoCo 2.2.2 resolves includes against the scene's folder).
@@ -152,7 +152,7 @@ TEST(Divergence, AnUnstableTimestepEndsTheEpisodeDivergedAndHbmpcRunReportsIt) {
 // cannot reach its end: it stops there and exits 1 instead of waiting for a RESET forever.
 TEST(Divergence, ABoundedSimRunEndsAtTheDivergenceWithExitOne) {
   const std::string dir = FreshDir("divergence_bounded");
-  Process sim({BinPath("sim_server"), "--lcm-url", scenario::TestBusUrl(7893), "--scene",
+  Process sim({BinPath("sim_server"), "--lcm-url", testing::TestBusUrl(7893), "--scene",
                StandSceneWithTimestep(dir, "0.1"), "--clock", "free", "--autostart",
                "--max-sim-seconds", "3"},
               dir + "/sim.log");

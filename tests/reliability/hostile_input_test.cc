@@ -31,9 +31,9 @@
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "tests/reliability/run_dir.h"
-#include "tests/scenario_support/bus_wait.h"
-#include "tests/scenario_support/heartbeat_counter.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/bus_wait.h"
+#include "tests/support/heartbeat_counter.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -45,10 +45,10 @@ using hbmpc_msgs::robot_state_t;
 using reliability::FreshDir;
 using reliability::NothingLeftBehind;
 using reliability::Slurp;
-using scenario::BinPath;
-using scenario::Counter;
-using scenario::HandleUntil;
-using scenario::Process;
+using testing::BinPath;
+using testing::Counter;
+using testing::HandleUntil;
+using testing::Process;
 
 // Resident memory of a process (MB), from /proc.
 double RssMb(int pid) {
@@ -113,7 +113,7 @@ int64_t CountersStartingWith(const heartbeat_t& h, const std::string& prefix) {
 
 TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   const std::string dir = FreshDir("hostile");
-  const std::string url = scenario::TestBusUrl(7896);
+  const std::string url = testing::TestBusUrl(7896);
   bus::Bus bus(url);
   std::map<std::string, heartbeat_t> beats;
   std::optional<robot_state_t> last_state;

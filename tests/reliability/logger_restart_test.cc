@@ -28,8 +28,8 @@
 #include "logger/decoded_log.h"
 #include "logger/report.h"
 #include "tests/reliability/run_dir.h"
-#include "tests/scenario_support/bus_wait.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/bus_wait.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -39,9 +39,9 @@ using hbmpc_msgs::robot_state_t;
 using reliability::FreshDir;
 using reliability::NothingLeftBehind;
 using reliability::Slurp;
-using scenario::BinPath;
-using scenario::HandleUntil;
-using scenario::Process;
+using testing::BinPath;
+using testing::HandleUntil;
+using testing::Process;
 
 // The scripted planner's Stand falls at about 1.4 s; the logger is killed well before that, and
 // the fall (a result) ends the episode.
@@ -49,7 +49,7 @@ constexpr double kRate = 0.5, kKillAt = 0.7, kEpisodeSeconds = 4.0, kRestartDela
 
 TEST(LoggerRestart, KilledMidEpisodeAndRestartedTheTwoFilesReportTheWholeEpisodeWithTheGap) {
   const std::string dir = FreshDir("logger_restart");
-  const std::string url = scenario::TestBusUrl(7931);
+  const std::string url = testing::TestBusUrl(7931);
   // What the launcher would hand the logger: the resolved scenario, which report scores under.
   std::ofstream(dir + "/scenario.yaml")
       << "task: stand\nplanner: scripted\nclock: realtime\nepisode_seconds: " << kEpisodeSeconds

@@ -1,5 +1,5 @@
 // Fault scenario 6 (issue 8): message loss and disorder. The sim and the task manager on one bus,
-// mpc_server (iLQG) on another, and between them a seeded fault injector (tests/fixtures/
+// mpc_server (iLQG) on another, and between them a seeded fault injector (tests/support/
 // lossy_relay.cc) that drops 5 % of states and plans, sends 5 % twice and holds 5 % back behind the
 // next one. Realtime Stand at a slowed clock, 4 s. Checked: the robot still stands, no stale or
 // duplicate plan is ever applied — the plans refused as duplicates or stale are exactly those
@@ -21,9 +21,9 @@
 #include "hbmpc_msgs/heartbeat_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "tests/reliability/run_dir.h"
-#include "tests/scenario_support/bus_wait.h"
-#include "tests/scenario_support/heartbeat_counter.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/bus_wait.h"
+#include "tests/support/heartbeat_counter.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -32,15 +32,15 @@ using hbmpc_msgs::heartbeat_t;
 using reliability::FreshDir;
 using reliability::NothingLeftBehind;
 using reliability::Slurp;
-using scenario::BinPath;
-using scenario::Counter;
-using scenario::HandleUntil;
-using scenario::Process;
+using testing::BinPath;
+using testing::Counter;
+using testing::HandleUntil;
+using testing::Process;
 
 TEST(MessageLoss, StaleAndDuplicatePlansAreNeverAppliedAndStandHoldsAtFivePercent) {
   const std::string dir = FreshDir("loss");
-  const std::string robot_url = scenario::TestBusUrl(7897);
-  const std::string planner_url = scenario::TestBusUrl(7898);
+  const std::string robot_url = testing::TestBusUrl(7897);
+  const std::string planner_url = testing::TestBusUrl(7898);
   bus::Bus robot_bus(robot_url), planner_bus(planner_url);
   std::map<std::string, heartbeat_t> robot_beats, planner_beats;
   robot_bus.Subscribe<heartbeat_t>(
@@ -164,7 +164,7 @@ TEST(MessageLoss, StaleAndDuplicatePlansAreNeverAppliedAndStandHoldsAtFivePercen
 // its state_duplicate is exactly the sim's state_resent, and nothing counts as lost.
 TEST(MessageLoss, LockstepResendsAreTheRepeatsThePlannerCounts) {
   const std::string dir = FreshDir("resend");
-  const std::string url = scenario::TestBusUrl(7899);
+  const std::string url = testing::TestBusUrl(7899);
   bus::Bus bus(url);
   std::map<std::string, heartbeat_t> beats;
   bus.Subscribe<heartbeat_t>(

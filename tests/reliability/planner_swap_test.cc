@@ -30,9 +30,9 @@
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "logger/decoded_log.h"
 #include "tests/reliability/run_dir.h"
-#include "tests/scenario_support/bus_wait.h"
-#include "tests/scenario_support/heartbeat_counter.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/bus_wait.h"
+#include "tests/support/heartbeat_counter.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -44,10 +44,10 @@ using hbmpc_msgs::robot_state_t;
 using reliability::FreshDir;
 using reliability::NothingLeftBehind;
 using reliability::Slurp;
-using scenario::BinPath;
-using scenario::Counter;
-using scenario::HandleUntil;
-using scenario::Process;
+using testing::BinPath;
+using testing::Counter;
+using testing::HandleUntil;
+using testing::Process;
 
 constexpr double kRate = 0.25, kSwapAt = 1.5, kEpisodeSeconds = 3.5;
 constexpr double kHeadHeight = 1.6;  // the cost's default is 1.65
@@ -81,7 +81,7 @@ std::vector<std::string> Planner(const std::string& url, const std::string& name
 
 TEST(PlannerSwap, IlqgStoppedMidStandAndSamplingStartedTheEpisodeGoesOnUnderBoth) {
   const std::string dir = FreshDir("planner_swap");
-  const std::string url = scenario::TestBusUrl(7921);
+  const std::string url = testing::TestBusUrl(7921);
   bus::Bus bus(url);
   double sim_time = -1;
   bool logger_up = false;

@@ -27,9 +27,9 @@
 #include "hbmpc_msgs/planner_status_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "tests/reliability/run_dir.h"
-#include "tests/scenario_support/bus_wait.h"
-#include "tests/scenario_support/heartbeat_counter.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/bus_wait.h"
+#include "tests/support/heartbeat_counter.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -40,10 +40,10 @@ using hbmpc_msgs::robot_state_t;
 using reliability::FreshDir;
 using reliability::NothingLeftBehind;
 using reliability::Slurp;
-using scenario::BinPath;
-using scenario::Counter;
-using scenario::HandleUntil;
-using scenario::Process;
+using testing::BinPath;
+using testing::Counter;
+using testing::HandleUntil;
+using testing::Process;
 
 // The task manager aborts an episode after 3 silent sim periods, and on the loaded 2-core machine
 // the sim has been starved for 0.3 s. A fallback still shows at once: a heartbeat goes out
@@ -89,7 +89,7 @@ class StandSystem {
   };
 
   StandSystem(int port, const std::string& dir, const Options& options)
-      : url_(scenario::TestBusUrl(port)),
+      : url_(testing::TestBusUrl(port)),
         dir_(dir),
         planner_name_(options.planner),
         planner_settings_(options.planner_settings),

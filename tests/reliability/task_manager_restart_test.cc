@@ -22,8 +22,8 @@
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "tests/reliability/run_dir.h"
-#include "tests/scenario_support/bus_wait.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/bus_wait.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -33,9 +33,9 @@ using hbmpc_msgs::episode_status_t;
 using reliability::FreshDir;
 using reliability::NothingLeftBehind;
 using reliability::Slurp;
-using scenario::BinPath;
-using scenario::HandleUntil;
-using scenario::Process;
+using testing::BinPath;
+using testing::HandleUntil;
+using testing::Process;
 
 constexpr double kEpisodeSeconds = 4.0;  // 200 protocol steps
 constexpr int64_t kSteps = 200;
@@ -45,7 +45,7 @@ constexpr int64_t kSteps = 200;
 class LockstepStand {
  public:
   LockstepStand(int port, std::string dir)
-      : url_(scenario::TestBusUrl(port)), dir_(dir), bus_(url_) {
+      : url_(testing::TestBusUrl(port)), dir_(dir), bus_(url_) {
     bus_.Subscribe<episode_status_t>(
         "HBMPC_EPISODE_STATUS", "status",
         [this](const episode_status_t& s) { env_step_ = std::max(env_step_, s.env_step); }, 10000);
@@ -213,7 +213,7 @@ TEST(TaskManagerRestart, ACheckpointOfAnotherEpisodeUnderTheSameIdIsRefused) {
     EXPECT_EQ(a.sim().Stop(), 0);
   }
   const std::string saved = Slurp(checkpoint);
-  Process other({BinPath("task_manager"), "--lcm-url", scenario::TestBusUrl(7913), "--task",
+  Process other({BinPath("task_manager"), "--lcm-url", testing::TestBusUrl(7913), "--task",
                  "stand", "--episode-seconds", std::to_string(kEpisodeSeconds), "--seed", "6",
                  "--wait-for", "sim_server", "--ready-timeout", "1", "--checkpoint", checkpoint},
                 dir + "/other.log");

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-namespace hbmpc::sim {
+namespace hbmpc::sim_server {
 namespace {
 
 double ExactPercentile(std::vector<double> v, double p) {
@@ -55,4 +55,4 @@ TEST(LatencyHistogram, BeyondTheRangeCountsAndReportsTheLargest) {
 }
 
 }  // namespace
-}  // namespace hbmpc::sim
+}  // namespace hbmpc::sim_server

@@ -16,8 +16,8 @@
 #include "hbmpc_msgs/heartbeat_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
-#include "tests/scenario_support/bus_wait.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/bus_wait.h"
+#include "tests/support/process.h"
 
 namespace hbmpc {
 namespace {
@@ -26,9 +26,9 @@ using hbmpc_msgs::episode_command_t;
 using hbmpc_msgs::heartbeat_t;
 using hbmpc_msgs::plan_t;
 using hbmpc_msgs::robot_state_t;
-using scenario::BinPath;
-using scenario::HandleUntil;
-using scenario::Process;
+using testing::BinPath;
+using testing::HandleUntil;
+using testing::Process;
 
 struct Received {
   robot_state_t state;
@@ -40,7 +40,7 @@ class System {
  public:
   System(int port, const std::string& clock, const std::vector<std::string>& sim_flags = {},
          const std::vector<std::string>& planner_flags = {})
-      : url_(scenario::TestBusUrl(port)), bus_(url_) {
+      : url_(testing::TestBusUrl(port)), bus_(url_) {
     bus_.Subscribe<robot_state_t>("HBMPC_STATE", "state", [this](const robot_state_t& s) {
       states_.push_back({s, bus::MonotonicSeconds()});
     }, 10000);
@@ -296,7 +296,7 @@ TEST(SimServerScenario, MalformedMessagesOnEveryChannelAreCountedAndSurvived) {
   }
 
   // Still alive, still stepping under accepted plans, and every rejection counted.
-  scenario::HandleUntil(lcm_bus, [] { return false; }, 1.5);
+  testing::HandleUntil(lcm_bus, [] { return false; }, 1.5);
   ASSERT_TRUE(system.FreshSimHeartbeat(3.0));
   EXPECT_TRUE(system.sim().Running());
   EXPECT_EQ(system.SimCounter("plan_undecodable"), kRandom + kTruncated);

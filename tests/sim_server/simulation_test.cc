@@ -10,7 +10,7 @@
 #include "model/model.h"
 #include "plan/plan_message.h"
 
-namespace hbmpc::sim {
+namespace hbmpc::sim_server {
 namespace {
 
 using hbmpc_msgs::plan_t;
@@ -194,4 +194,4 @@ TEST(Simulation, TwoSimulationsUnderTheSamePlanStayBitIdentical) {
 }
 
 }  // namespace
-}  // namespace hbmpc::sim
+}  // namespace hbmpc::sim_server

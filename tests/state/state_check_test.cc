@@ -21,7 +21,7 @@ class StateCheckTest : public ::testing::Test {
   StateCheck Check(const hbmpc_msgs::robot_state_t& s) {
     return CheckState(s, sim_.model(), sim_.fingerprint());
   }
-  sim::Simulation sim_;
+  sim_server::Simulation sim_;
   hbmpc_msgs::robot_state_t good_{};
 };
 
@@ -32,7 +32,7 @@ TEST_F(StateCheckTest, RejectsAnotherModel) {
   s.model_fingerprint ^= 4;
   EXPECT_EQ(Check(s).rejection, StateRejection::kWrongModel);
   // A stand-scene state is not a push-scene state.
-  sim::Simulation stand(model::LoadModel(model::ResolveScene("stand")));
+  sim_server::Simulation stand(model::LoadModel(model::ResolveScene("stand")));
   hbmpc_msgs::robot_state_t other{};
   stand.FillState(&other);
   EXPECT_EQ(Check(other).rejection, StateRejection::kWrongModel);

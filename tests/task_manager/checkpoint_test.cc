@@ -22,7 +22,7 @@
 namespace hbmpc::task_manager {
 namespace {
 
-using tasks::humanoidbench::TaskKind;
+using rewards::TaskKind;
 
 // One state of a recorded trajectory, as the sim would publish it.
 struct State {

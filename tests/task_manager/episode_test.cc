@@ -14,7 +14,7 @@
 namespace hbmpc::task_manager {
 namespace {
 
-using tasks::humanoidbench::TaskKind;
+using rewards::TaskKind;
 
 TEST(Protocol, DefaultsFollowHumanoidBenchAndThePaper) {
   const Protocol stand = MakeProtocol(ProtocolKind::kHumanoidBench, TaskKind::kStand, 0.002);
@@ -220,7 +220,7 @@ TEST(Episode, WalkScheduleAnnouncesEachGoalOnceAndScoresAgainstIt) {
   moving.data->qvel[1] = 0.5;
   mj_forward(moving.model.get(), moving.data.get());
   Episode m(moving.model.get(), c);
-  using tasks::humanoidbench::Factor;
+  using rewards::Factor;
   m.OnState(10, 0.02, moving.qpos(), moving.qvel(), moving.sensors(), moving.ctrl());
   EXPECT_NEAR(m.last()[Factor::kMove], 1.0 / 6.0, 1e-9);
   m.OnState(150, 0.30, moving.qpos(), moving.qvel(), moving.sensors(), moving.ctrl());

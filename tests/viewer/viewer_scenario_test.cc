@@ -20,8 +20,8 @@
 #include <thread>
 
 #include "logger/decoded_log.h"
-#include "tests/scenario_support/bus_wait.h"
-#include "tests/scenario_support/process.h"
+#include "tests/support/bus_wait.h"
+#include "tests/support/process.h"
 #include "viewer/image.h"
 #include "viewer/log_renderer.h"
 #include "viewer/log_timeline.h"
@@ -30,8 +30,8 @@ namespace hbmpc::viewer {
 namespace {
 
 namespace fs = std::filesystem;
-using scenario::BinPath;
-using scenario::Process;
+using testing::BinPath;
+using testing::Process;
 
 // Bounds far from both sides: the first and last 160x120 frames of this run measured a variance of
 // about 2700 (floor checker, robot, table) and a mean absolute difference of about 12 per channel
@@ -214,7 +214,7 @@ TEST_F(ViewerOnARecordedRun, WithoutOpenGlTheErrorSaysWhatToInstall) {
 TEST_F(ViewerOnARecordedRun, WithoutADisplayTheLiveViewerSaysWhatToDo) {
   const fs::path dir = TestDir("no_display");
   ScopedEnv no_x("DISPLAY", nullptr), no_wayland("WAYLAND_DISPLAY", nullptr);
-  EXPECT_EQ(RunToEnd({BinPath("viewer"), "--lcm-url", scenario::TestBusUrl(7931)},
+  EXPECT_EQ(RunToEnd({BinPath("viewer"), "--lcm-url", testing::TestBusUrl(7931)},
                      dir / "viewer.log", 30),
             1);
   const std::string out = ReadText(dir / "viewer.log");
@@ -282,7 +282,7 @@ int64_t EventsReplayed(const fs::path& replay_log) {
 TEST_F(ViewerOnARecordedRun, LiveViewerDrawsAReplayedRunUnderXvfbAndNeverPublishes) {
   if (!OnPath("xvfb-run")) GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb)";
   const fs::path dir = TestDir("live");
-  const std::string url = scenario::TestBusUrl(7933);
+  const std::string url = testing::TestBusUrl(7933);
   const fs::path snapshot = dir / "live.png";
   BusListener listener(url);
   Process viewer({"/usr/bin/xvfb-run", "-a", "-s", "-screen 0 640x480x24", BinPath("viewer"),

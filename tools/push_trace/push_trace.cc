@@ -20,7 +20,7 @@
 #include "sim_server/simulation.h"
 #include "task_manager/episode.h"
 #include "task_manager/protocol.h"
-#include "tasks/costs/task_cost.h"
+#include "costs/task_cost.h"
 
 namespace {
 
@@ -67,26 +67,26 @@ int main(int argc, char** argv) {
   model::ModelPtr model = model::LoadModel(model::ResolveScene(scene));
   const mjModel* m = model.get();
   task_manager::EpisodeConfig episode_config;
-  episode_config.task = tasks::humanoidbench::TaskKind::kPush;
+  episode_config.task = rewards::TaskKind::kPush;
   episode_config.seed = seed;
   episode_config.protocol =
       task_manager::MakeProtocol(task_manager::ParseProtocol(protocol_name), episode_config.task,
                                  m->opt.timestep, episode_seconds, 0);
   task_manager::Episode episode(m, episode_config);
 
-  sim::Simulation simulation(model::LoadModel(model::ResolveScene(scene)));
-  sim::ResetRequest reset;
+  sim_server::Simulation simulation(model::LoadModel(model::ResolveScene(scene)));
+  sim_server::ResetRequest reset;
   reset.episode_id = 1;
   reset.seed = seed;
   reset.target = episode.target();
   simulation.Reset(reset);
 
-  auto cost = tasks::costs::MakeTaskCost(m, "push", cost_variant);
+  auto cost = costs::MakeTaskCost(m, "push", cost_variant);
   for (const auto& [name, value] : ParsePairs(cost_pairs)) cost->SetParameter(name, value);
-  auto planner = planners::MakePlanner(planner_name, m, ParsePairs(settings_pairs));
+  auto planner = mpc_server::MakePlanner(planner_name, m, ParsePairs(settings_pairs));
   planner->SetCost(cost.get());
   planner->Reset();
-  planners::ThreadPool pool(threads);
+  mpc_server::ThreadPool pool(threads);
 
   FILE* trace = trace_path.empty() ? nullptr : std::fopen(trace_path.c_str(), "w");
   if (trace) {
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
 
   hbmpc_msgs::robot_state_t state;
   hbmpc_msgs::plan_t plan_msg{};
-  planners::PlannerState planner_state;
+  mpc_server::PlannerState planner_state;
   plan::Plan plan;
   int64_t state_seq = 0, plan_seq = 0;
   double plan_return = 0;
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
       simulation.FillState(&state);
       state.seq = state_seq++;
       if (state.nmocap > 0) cost->SetTarget(state.mocap_pos[0].data());
-      planners::FromStateMessage(state, &planner_state);
+      mpc_server::FromStateMessage(state, &planner_state);
       planner->SetState(planner_state);
       for (int i = 0; i < iterations; ++i) planner->Iterate(&pool);
       plan_return = planner->stats().total_return;
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
       plan_msg.answers_state_seq = state.seq;
       plan_msg.model_fingerprint = simulation.fingerprint();
       plan_msg.episode_id = 1;
-      const sim::PlanDecision decision = simulation.OfferPlan(plan_msg);
+      const sim_server::PlanDecision decision = simulation.OfferPlan(plan_msg);
       if (!decision.accepted) {
         std::fprintf(stderr, "plan rejected: %s %s\n", decision.reason.c_str(),
                      decision.detail.c_str());
