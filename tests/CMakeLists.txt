@@ -46,3 +46,7 @@ add_subdirectory(viewer)
 add_subdirectory(rewards)
 add_subdirectory(costs)
 add_subdirectory(reliability)
+
+# Formatting: every tracked C++ file as .clang-format says (scripts/check-format; --fix mends).
+add_test(NAME format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)
+set_tests_properties(format_check PROPERTIES LABELS style TIMEOUT 300)

@@ -1,6 +1,7 @@
 #pragma once
-// The H1 facts the asset tests check against, copied from shared/reference/h1.md (sections 1.2-1.5)
-// so the tests do not depend on the reference folder. Changing a number here needs a reason there.
+// The H1 facts the asset tests check against (the robot's published kinematics, inertia, joints and
+// actuators), kept here so that a clone holds everything the tests need. Changing a number here
+// needs a source for it.
 
 #include <array>
 #include <string_view>
