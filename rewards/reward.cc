@@ -86,13 +86,34 @@ double Reward::SmallControl(std::span<const double> sensordata,
 }
 
 RewardResult Reward::Compute(std::span<const double> sensordata, std::span<const double> ctrl,
+                             std::span<const double> qpos, const Goals& goals) const {
+  if (kind_ != TaskKind::kPush || variant_ != RewardVariant::kHumanoidBench) {
+    return Compute(sensordata, ctrl, goals);
+  }
+  CheckSizes(sensordata, ctrl);
+  if (static_cast<int>(qpos.size()) != sensors_.nq) ThrowSize("qpos", qpos.size(), sensors_.nq);
+  return ComputeWithBox(sensordata, ctrl, qpos.data() + sensors_.box_qpos, goals);
+}
+
+RewardResult Reward::Compute(std::span<const double> sensordata, std::span<const double> ctrl,
                              const Goals& goals) const {
+  CheckSizes(sensordata, ctrl);
+  const double* box = kind_ == TaskKind::kPush ? sensordata.data() + sensors_.box_pos : nullptr;
+  return ComputeWithBox(sensordata, ctrl, box, goals);
+}
+
+void Reward::CheckSizes(std::span<const double> sensordata, std::span<const double> ctrl) const {
   if (static_cast<int>(sensordata.size()) != sensors_.nsensordata) {
     ThrowSize("sensordata", sensordata.size(), sensors_.nsensordata);
   }
   if (variant_ == RewardVariant::kMjpcPort && static_cast<int>(ctrl.size()) != sensors_.nu) {
     ThrowSize("ctrl", ctrl.size(), sensors_.nu);
   }
+}
+
+RewardResult Reward::ComputeWithBox(std::span<const double> sensordata,
+                                    std::span<const double> ctrl, const double* box,
+                                    const Goals& goals) const {
   RewardResult result;
   result.factors.fill(std::numeric_limits<double>::quiet_NaN());
   const double* s = sensordata.data();
@@ -102,7 +123,6 @@ RewardResult Reward::Compute(std::span<const double> sensordata, std::span<const
     if (std::isnan(target[0]) || std::isnan(target[1]) || std::isnan(target[2])) {
       throw std::invalid_argument("humanoidbench push reward: the push target is not set");
     }
-    const double* box = s + sensors_.box_pos;
     const double goal_dist = Distance3(box, target);
     const double hand_dist = Distance3(s + sensors_.left_hand_pos, box);
     const double success = goal_dist < kPushSuccessDistance ? 1.0 : 0.0;

@@ -23,12 +23,20 @@
 //   mjpc_port:     f_i = ctrl_i (the servo target, rad), v = 0.1, as the paper's port computed it.
 //     Assumptions, since only that difference is documented: margin 10, the quadratic sigmoid, the
 //     (0, 0) bounds, the mean over all actuators and (4 + mean)/5 are kept; every other factor
-//     and constant is unchanged; Push has no small_control, so both variants give the same Push
-//     reward. Because |ctrl| ≤ 4.45 rad ≪ 10, this small_control stays within [0.96, 1] (≈ 0.9998
-//     at `home`): in the port it barely penalises anything.
+//     and constant is unchanged. Because |ctrl| ≤ 4.45 rad ≪ 10, this small_control stays within
+//     [0.96, 1] (≈ 0.9998 at `home`): in the port it barely penalises anything.
 //
 // Sensordata must be what MuJoCo computed at the state being scored; HumanoidBench scores the
 // sensordata of the last physics step of a control step (one physics step behind qpos).
+// Where Push reads the box (the score's Compute, with qpos):
+//   humanoidbench: from qpos of the box's free joint after the last physics step, as the benchmark
+//     reads `data.qpos` after stepping; the hand still from sensordata (site_xpos, computed at the
+//     start of that step). goal_dist, hand_dist, the success bonus and the end of the episode all
+//     use this reading.
+//   mjpc_port: from the box_pos sensor, one physics step earlier, as the port's residual read it.
+// A box moving at v m/s makes the two readings differ by v · 0.002 m in goal_dist (≈ 2e-3 at
+// 1 m/s), and a box that crosses 5 cm in the last physics step succeeds one step earlier under
+// humanoidbench.
 // Thread-safety: every const member may be called from many threads at once; Compute does not
 // allocate.
 
@@ -110,9 +118,18 @@ class Reward {
   const SensorMap& sensors() const { return sensors_; }
   double max_reward() const { return MaxReward(kind_); }
 
-  // sensordata: the model's nsensordata values. ctrl: nu values, read only by the mjpc_port
-  // variant (may be empty otherwise). Throws std::invalid_argument on a size mismatch, a walk
-  // speed ≤ 0 or a NaN push target. NaN sensordata gives a NaN reward.
+  // The score of a step, as HumanoidBench computes it from the state after the step: qpos (nq
+  // values) is that state, sensordata (nsensordata values) was computed at the start of the step
+  // (robot_state_t carries both so). ctrl: nu values, read only by the mjpc_port variant (may be
+  // empty otherwise). qpos is read only by Push under humanoidbench, for the box (may be empty
+  // otherwise). Throws std::invalid_argument on a size mismatch, a walk speed ≤ 0 or a NaN push
+  // target. NaN inputs give a NaN reward.
+  RewardResult Compute(std::span<const double> sensordata, std::span<const double> ctrl,
+                       std::span<const double> qpos, const Goals& goals) const;
+
+  // Every input from sensordata, the box from its box_pos sensor: for a sensordata and a qpos of
+  // the same state (a rollout step's x_t, or mj_forward), where the sensor equals the box's qpos
+  // bit for bit (a free body's xpos is copied from qpos). The planner's hb term calls this one.
   RewardResult Compute(std::span<const double> sensordata, std::span<const double> ctrl,
                        const Goals& goals) const;
 
@@ -122,6 +139,11 @@ class Reward {
 
  private:
   double SmallControl(std::span<const double> sensordata, std::span<const double> ctrl) const;
+  // Throws std::invalid_argument when sensordata (or, for mjpc_port, ctrl) has the wrong size.
+  void CheckSizes(std::span<const double> sensordata, std::span<const double> ctrl) const;
+  // Sizes checked. box: the box position to score Push with (3 values); unused by Stand and Walk.
+  RewardResult ComputeWithBox(std::span<const double> sensordata, std::span<const double> ctrl,
+                              const double* box, const Goals& goals) const;
 
   TaskKind kind_;
   RewardVariant variant_;

@@ -36,6 +36,21 @@ int Resolve(const mjModel* m, const std::string& name, mjtSensor type, int dim, 
   return m->sensor_adr[id];
 }
 
+// The qpos address of body `box`'s free joint; kNotInModel (and, when required, a problem) when
+// there is no such body or it is not a free body.
+int ResolveBoxQpos(const mjModel* m, bool required, std::string* problems) {
+  const int body = mj_name2id(m, mjOBJ_BODY, "box");
+  if (body < 0) {
+    if (required) *problems += "\n  missing body 'box'";
+    return kNotInModel;
+  }
+  if (m->body_jntnum[body] != 1 || m->jnt_type[m->body_jntadr[body]] != mjJNT_FREE) {
+    if (required) *problems += "\n  body 'box' must have exactly one joint, a free joint";
+    return kNotInModel;
+  }
+  return m->jnt_qposadr[m->body_jntadr[body]];
+}
+
 }  // namespace
 
 SensorMap ResolveSensors(const mjModel* m, TaskKind kind) {
@@ -44,6 +59,7 @@ SensorMap ResolveSensors(const mjModel* m, TaskKind kind) {
   std::string problems;
   SensorMap map;
   map.nsensordata = m->nsensordata;
+  map.nq = m->nq;
   map.nu = m->nu;
   map.head_pos = Resolve(m, "head_pos", mjSENS_FRAMEPOS, 3, -1, posture_task, &problems);
   map.torso_zaxis = Resolve(m, "torso_zaxis", mjSENS_FRAMEZAXIS, 3, -1, posture_task, &problems);
@@ -51,6 +67,7 @@ SensorMap ResolveSensors(const mjModel* m, TaskKind kind) {
       Resolve(m, "pelvis_subtreelinvel", mjSENS_SUBTREELINVEL, 3, -1, posture_task, &problems);
   map.left_hand_pos = Resolve(m, "left_hand_pos", mjSENS_FRAMEPOS, 3, -1, push_task, &problems);
   map.box_pos = Resolve(m, "box_pos", mjSENS_FRAMEPOS, 3, -1, push_task, &problems);
+  map.box_qpos = ResolveBoxQpos(m, push_task, &problems);
   map.actuator_force.reserve(m->nu);
   for (int i = 0; i < m->nu; ++i) {
     const char* actuator = mj_id2name(m, mjOBJ_ACTUATOR, i);

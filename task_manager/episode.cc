@@ -131,7 +131,7 @@ Episode::Update Episode::OnState(int64_t physics_step, double time, std::span<co
     SetGoalsFromProgress();
     update.new_walk_goal = walk_schedule_[walk_goal];
   }
-  p_.last = reward_.Compute(sensordata, ctrl, goals_);
+  p_.last = reward_.Compute(sensordata, ctrl, qpos, goals_);
   p_.score += p_.last.reward;
   p_.rewards.push_back(p_.last.reward);
   double squared = 0;

@@ -5,9 +5,10 @@
 //
 // Protocol step n (n ≥ 1) is scored from the state at physics step n · physics_steps_per_reward,
 // using the sensordata that state carries (computed by the physics step before it, as
-// HumanoidBench reads its rewards). Push rewards use the target this episode drew — the one it
-// commanded — not the marker position a state shows, so that the score does not depend on when
-// the sim applied a re-spawned target.
+// HumanoidBench reads its rewards); Push under the humanoidbench variant reads the box from the
+// state's qpos instead, as the benchmark does (rewards/reward.h). Push rewards use the target this
+// episode drew — the one it commanded — not the marker position a state shows, so that the score
+// does not depend on when the sim applied a re-spawned target.
 
 #include <mujoco/mujoco.h>
 

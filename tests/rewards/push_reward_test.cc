@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "rewards/reward.h"
 #include "tests/rewards/scene_fixture.h"
@@ -111,15 +113,69 @@ TEST_F(PushRewardTest, FallingDoesNotEndPush) {
   EXPECT_FALSE(push_.Terminated(scene_.qpos(), r));
 }
 
-// Push has no small_control, so the variants must agree exactly, even with large servo forces.
-TEST_F(PushRewardTest, VariantsAgree) {
+// Push has no small_control, and on a state whose sensors were computed at its own qpos the box
+// sensor and the box's qpos agree, so the variants must agree exactly, even with large servo
+// forces, whether the score reads qpos or not.
+TEST_F(PushRewardTest, VariantsAgreeOnOneState) {
   scene_.SetServoForces(7.0);
   PlaceBox(0.86, 0.01, 1.0);
-  const RewardResult a = Score(push_);
-  const RewardResult b = Score(push_port_);
+  const RewardResult a = push_.Compute(scene_.sensordata(), scene_.ctrl(), scene_.qpos(), goals_);
+  const RewardResult b =
+      push_port_.Compute(scene_.sensordata(), scene_.ctrl(), scene_.qpos(), goals_);
   EXPECT_EQ(a.reward, b.reward);
   EXPECT_EQ(a[Factor::kGoalDist], b[Factor::kGoalDist]);
   EXPECT_EQ(a[Factor::kHandDist], b[Factor::kHandDist]);
+  EXPECT_EQ(a.reward, Score(push_).reward);
+}
+
+// The last physics step of a control step, worked by hand. Target (0.89, 0, 1). At the start of
+// the step the box is at x 0.8395 (the sensors, hand included, are computed there); it slides at
+// 0.5 m/s, so after the step's 0.002 s it is at x 0.8405 (qpos). HumanoidBench reads the box
+// from qpos: goal_dist 0.0495 < 0.05, success, r = 1000 − 0.0495 − 0.1·‖hand − box_after‖, and
+// the episode ends. The port reads the box sensor: goal_dist 0.0505, no success,
+// r = −0.0505 − 0.1·‖hand − box_before‖, and it goes on.
+TEST_F(PushRewardTest, HumanoidBenchReadsTheBoxAfterTheStepThePortItsSensorBefore) {
+  goals_.push_target = {0.89, 0.0, 1.0};
+  PlaceBox(0.8395, 0.0, 1.0);
+  const std::vector<double> sensordata(scene_.sensordata().begin(), scene_.sensordata().end());
+  const double* hand = scene_.Site("left_hand");
+  const double box_before[3] = {0.8395, 0.0, 1.0};
+  const double box_after[3] = {0.8405, 0.0, 1.0};
+  const double hand_after = Distance(hand, box_after);
+  const double hand_before = Distance(hand, box_before);
+  ASSERT_GT(std::abs(hand_after - hand_before), 1e-4);  // the hand term differs too
+  std::vector<double> qpos_after(scene_.qpos().begin(), scene_.qpos().end());
+  qpos_after[static_cast<size_t>(push_.sensors().box_qpos)] = 0.8405;
+
+  const RewardResult hb = push_.Compute(sensordata, scene_.ctrl(), qpos_after, goals_);
+  EXPECT_NEAR(hb[Factor::kGoalDist], 0.0495, 1e-12);
+  EXPECT_NEAR(hb[Factor::kHandDist], hand_after, 1e-12);
+  EXPECT_EQ(hb[Factor::kSuccess], 1.0);
+  EXPECT_NEAR(hb.reward, 1000.0 - 0.0495 - 0.1 * hand_after, 1e-9);
+  EXPECT_TRUE(push_.Terminated(qpos_after, hb));
+
+  const RewardResult port = push_port_.Compute(sensordata, scene_.ctrl(), qpos_after, goals_);
+  EXPECT_NEAR(port[Factor::kGoalDist], 0.0505, 1e-12);
+  EXPECT_NEAR(port[Factor::kHandDist], hand_before, 1e-12);
+  EXPECT_EQ(port[Factor::kSuccess], 0.0);
+  EXPECT_NEAR(port.reward, -0.0505 - 0.1 * hand_before, 1e-12);
+  EXPECT_FALSE(push_port_.Terminated(qpos_after, port));
+
+  // Without qpos (the planner's form) both read the sensor.
+  EXPECT_EQ(push_.Compute(sensordata, scene_.ctrl(), goals_).reward, port.reward);
+}
+
+// Reading qpos, the score checks its size and names it.
+TEST_F(PushRewardTest, RefusesAQposOfTheWrongSize) {
+  const std::vector<double> short_qpos(scene_.qpos().begin(), scene_.qpos().end() - 1);
+  try {
+    push_.Compute(scene_.sensordata(), scene_.ctrl(), short_qpos, goals_);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("qpos has 32 values, the model has 33"),
+              std::string::npos)
+        << error.what();
+  }
 }
 
 TEST_F(PushRewardTest, GoalFollowsTheTargetGiven) {
@@ -138,7 +194,8 @@ TEST_F(PushRewardTest, MaxRewardIsTheBonus) { EXPECT_EQ(push_.max_reward(), 1000
 TEST_F(PushRewardTest, ComputeDoesNotAllocate) {
   double sum = 0;
   hbmpc::testing::CountAllocations allocations;
-  sum += Score(push_).reward + Score(push_port_).reward;
+  sum += Score(push_).reward + Score(push_port_).reward +
+         push_.Compute(scene_.sensordata(), scene_.ctrl(), scene_.qpos(), goals_).reward;
   EXPECT_EQ(allocations.count(), 0);
   EXPECT_LT(sum, 0.0);
 }

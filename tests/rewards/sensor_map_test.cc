@@ -34,6 +34,8 @@ TEST(SensorMapTest, PushSceneResolvesTheBox) {
   EXPECT_EQ(map.box_pos, 76);
   EXPECT_EQ(map.left_hand_pos, 28);
   EXPECT_EQ(map.nsensordata, 79);
+  EXPECT_EQ(map.box_qpos, 26);  // the box's free joint follows the robot's 26 qpos
+  EXPECT_EQ(map.nq, 33);
 }
 
 TEST(SensorMapTest, PushOnTheStandSceneNamesTheMissingBox) {
@@ -44,6 +46,7 @@ TEST(SensorMapTest, PushOnTheStandSceneNamesTheMissingBox) {
   } catch (const std::runtime_error& error) {
     const std::string message = error.what();
     EXPECT_NE(message.find("missing sensor 'box_pos'"), std::string::npos) << message;
+    EXPECT_NE(message.find("missing body 'box'"), std::string::npos) << message;
     EXPECT_EQ(message.find("left_hand_pos"), std::string::npos) << message;
   }
 }
@@ -82,6 +85,32 @@ TEST(SensorMapTest, ErrorNamesEveryMissingOrMismatchedSensor) {
     }
     // Push does not read these, so they must not be demanded for stand.
     EXPECT_EQ(message.find("box_pos"), std::string::npos) << message;
+  }
+}
+
+// HumanoidBench reads the Push box from its free joint's qpos: a box on a hinge has no such qpos.
+TEST(SensorMapTest, PushNeedsAFreeBox) {
+  const plan::testing::ModelPtr m = plan::testing::LoadXmlString(R"(
+<mujoco>
+  <worldbody>
+    <site name="left_hand"/>
+    <body name="box">
+      <joint name="hinge" type="hinge"/>
+      <geom size="0.1" mass="1"/>
+    </body>
+  </worldbody>
+  <sensor>
+    <framepos name="left_hand_pos" objtype="site" objname="left_hand"/>
+    <framepos name="box_pos" objtype="xbody" objname="box"/>
+  </sensor>
+</mujoco>)");
+  try {
+    ResolveSensors(m.get(), TaskKind::kPush);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("body 'box' must have exactly one joint, a free joint"),
+              std::string::npos)
+        << error.what();
   }
 }
 

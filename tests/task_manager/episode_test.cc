@@ -166,6 +166,38 @@ TEST(Episode, PushEndsAtSuccessUnderHumanoidBench) {
   EXPECT_EQ(e.targets_reached(), 1);
 }
 
+// The state of a control step whose last physics step moved the box 1 mm towards the target,
+// across 5 cm: the sensors (computed at the start of that step) see it 5.05 cm away, the state's
+// qpos 4.95 cm. HumanoidBench reads qpos, so its episode ends there with the bonus; the port
+// reads the sensor, so its episode goes on without it (worked in tests/rewards/push_reward_test).
+TEST(Episode, PushSuccessReadsTheBoxAsEachVariantDoes) {
+  Scene s("push");
+  EpisodeConfig hb_config = Config(TaskKind::kPush, ProtocolKind::kHumanoidBench);
+  EpisodeConfig port_config = hb_config;
+  port_config.reward_variant = rewards::RewardVariant::kMjpcPort;
+  Episode hb(s.model.get(), hb_config);
+  Episode port(s.model.get(), port_config);
+  auto before = hb.target();
+  before[0] -= 0.0505;
+  PlaceBox(&s, before);
+  std::vector<double> qpos_after(s.qpos().begin(), s.qpos().end());
+  const int box = s.model->jnt_qposadr[model::RequireId(s.model.get(), mjOBJ_JOINT, "box_free")];
+  qpos_after[box] += 0.001;
+
+  const auto u = hb.OnState(10, 0.02, qpos_after, s.qvel(), s.sensors(), s.ctrl());
+  EXPECT_TRUE(u.ended);
+  EXPECT_EQ(hb.ended_by(), EndedBy::kSuccess);
+  EXPECT_EQ(hb.targets_reached(), 1);
+  EXPECT_NEAR(hb.last()[rewards::Factor::kGoalDist], 0.0495, 1e-12);
+  EXPECT_GT(hb.score(), 999.0);
+
+  const auto v = port.OnState(10, 0.02, qpos_after, s.qvel(), s.sensors(), s.ctrl());
+  EXPECT_FALSE(v.ended);
+  EXPECT_EQ(port.targets_reached(), 0);
+  EXPECT_NEAR(port.last()[rewards::Factor::kGoalDist], 0.0505, 1e-12);
+  EXPECT_LT(port.score(), 0.0);
+}
+
 TEST(Episode, ExtendedPushRespawnsTargetsAndCountsEachOnce) {
   Scene s("push");
   Episode e(s.model.get(), Config(TaskKind::kPush, ProtocolKind::kExtended, 60));
