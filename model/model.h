@@ -20,7 +20,7 @@ using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 // The folder holding the project's scenes: $HBMPC_ASSETS if set, else the source tree's assets/.
 std::string AssetsDir();
 
-// "stand", "walk", "push" -> <assets>/scenes/<name>.xml; anything with a '/' or ".xml" is a path.
+// Command lines only (a path is fine there; a name from a message: ShippedScene, scenes.h).
 std::string ResolveScene(const std::string& name_or_path);
 
 // Compiles an MJCF (or .mjb) file. Throws std::runtime_error naming the file and MuJoCo's message.

@@ -14,6 +14,7 @@
 
 #include "bus/bus.h"
 #include "bus/clock.h"
+#include "bus/rate_limited_log.h"
 #include "bus/stop_signal.h"
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
@@ -21,6 +22,7 @@
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "model/fingerprint.h"
 #include "model/model.h"
+#include "model/scenes.h"
 #include "plan/plan_message.h"
 #include "viewer/overlay.h"
 #include "viewer/planned_trace.h"
@@ -102,10 +104,26 @@ struct Scene {
   std::unique_ptr<PlannedTrace> trace;
 };
 
-std::unique_ptr<Scene> LoadScene(const std::string& name, const LiveOptions& o) {
+// A name from a message, fit to quote in a log line: at most 64 bytes, anything but printable
+// ASCII shown as '?', so that a hostile one can neither flood the log nor write to the terminal.
+std::string Quoted(const std::string& name) {
+  constexpr size_t kMax = 64;
+  std::string out = "'";
+  for (size_t i = 0; i < name.size() && i < kMax; ++i) {
+    const unsigned char c = static_cast<unsigned char>(name[i]);
+    out += c >= 0x20 && c < 0x7f ? static_cast<char>(c) : '?';
+  }
+  out += name.size() > kMax ? "'…" : "'";
+  return out;
+}
+
+// path: the scene file, from model::ShippedScene for a task named on the bus, from
+// model::ResolveScene for --scene only.
+std::unique_ptr<Scene> LoadScene(const std::string& name, const std::string& path,
+                                 const LiveOptions& o) {
   auto s = std::make_unique<Scene>();
   s->name = name;
-  s->model = model::LoadModel(model::ResolveScene(name));
+  s->model = model::LoadModel(path);
   s->data = model::MakeData(s->model.get());
   s->fingerprint = model::InterfaceFingerprint(s->model.get());
   s->renderer = std::make_unique<SceneRenderer>(s->model.get(), o.width, o.height, o.camera);
@@ -153,9 +171,24 @@ int RunLiveViewer(const LiveOptions& o) {
         while (recent.size() > 2 && recent.front().time < m.time - 1.0) recent.pop_front();
       },
       kQueue);
+  // The status's task picks the scene to draw: only a shipped scene's name is taken; any other
+  // (a path, an unknown name) is counted and the message ignored, so the last good status and the
+  // scene drawn stay as they were.
+  bus::RateLimitedLog rejections;
   bus.Subscribe<hbmpc_msgs::episode_status_t>(
       o.channels.episode_status, "status",
-      [&](const hbmpc_msgs::episode_status_t& m) { status = m; }, kQueue);
+      [&](const hbmpc_msgs::episode_status_t& m) {
+        if (!model::ShippedScene(m.task)) {
+          bus.counters().Increment("status_rejected_unknown_task");
+          rejections.Warn("status_rejected_unknown_task",
+                          "ignored an episode status naming task " + Quoted(m.task) +
+                              ", which is none of the shipped scenes (" +
+                              model::ShippedSceneNames() + ")");
+          return;
+        }
+        status = m;
+      },
+      kQueue);
   bus.Subscribe<hbmpc_msgs::planner_status_t>(
       o.channels.planner_status, "planner_status",
       [&](const hbmpc_msgs::planner_status_t& m) { planner_status = m; }, kQueue);
@@ -176,7 +209,7 @@ int RunLiveViewer(const LiveOptions& o) {
 
   bus::InstallStopSignals();
   std::unique_ptr<Scene> scene;
-  if (!o.scene.empty()) scene = LoadScene(o.scene, o);
+  if (!o.scene.empty()) scene = LoadScene(o.scene, model::ResolveScene(o.scene), o);
   std::vector<Trace> traces;
   const double started = bus::MonotonicSeconds();
   double next_frame = started;
@@ -192,13 +225,12 @@ int RunLiveViewer(const LiveOptions& o) {
 
     // Follow the episode to its task's scene unless told which scene to draw.
     if (o.scene.empty() && status && (!scene || scene->name != status->task)) {
-      try {
-        scene = LoadScene(status->task, o);
-      } catch (const std::runtime_error& e) {
-        throw std::runtime_error("the episode's task '" + status->task + "' names no scene to " +
-                                 "draw (" + e.what() + "); pass --scene");
+      // The subscription let through only shipped names, so the lookup cannot fail here.
+      const std::optional<std::string> path = model::ShippedScene(status->task);
+      if (path) {
+        scene = LoadScene(status->task, *path, o);
+        traces.clear();
       }
-      traces.clear();
     }
     if (!scene) {
       // Nothing to draw until an episode names its task; keep the window responsive meanwhile.
@@ -253,6 +285,13 @@ int RunLiveViewer(const LiveOptions& o) {
                   o.channels.episode_status, o.wait_s);
     exit_status = 1;
   }
+  // What was received and ignored, for whoever reads the log: the viewer publishes nothing, so this
+  // line stands in for the rejected-message counters other processes' heartbeats carry.
+  std::string counts;
+  for (const auto& [name, value] : bus.counters().values()) {
+    counts += (counts.empty() ? "" : ", ") + name + " " + std::to_string(value);
+  }
+  spdlog::info("counters: {}", counts.empty() ? "none" : counts);
   scene.reset();  // MuJoCo's GL objects go before the window's context
   glfwDestroyWindow(window);
   return exit_status;

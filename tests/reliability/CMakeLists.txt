@@ -28,8 +28,8 @@ hbmpc_scenario_test(logger_restart_test SOURCES logger_restart_test.cc
 add_dependencies(logger_restart_test logger sim_server task_manager scripted_planner)
 
 hbmpc_scenario_test(hostile_input_test SOURCES hostile_input_test.cc
-                    LIBS hbmpc_bus hbmpc_scenario_support TIMEOUT 300)
-add_dependencies(hostile_input_test logger sim_server mpc_server task_manager)
+                    LIBS hbmpc_bus hbmpc_model hbmpc_scenario_support TIMEOUT 300)
+add_dependencies(hostile_input_test logger sim_server mpc_server task_manager viewer)
 
 hbmpc_scenario_test(message_loss_test SOURCES message_loss_test.cc
                     LIBS hbmpc_bus hbmpc_scenario_support nlohmann_json::nlohmann_json TIMEOUT 300)

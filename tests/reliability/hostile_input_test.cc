@@ -7,12 +7,19 @@
 // The decodable-but-wrong kinds go to the three channels a process acts on: states (planner, task
 // manager), plans (sim) and episode commands (sim, planner); on plans and commands, which no other
 // traffic gets wrong, each rejection counter rises by exactly the number sent.
+// The live viewer (under Xvfb, where xvfb-run is installed) is sent episode statuses whose task is
+// a path or an unknown name: it counts and ignores them, opens no file they name, and keeps
+// drawing the scene it has.
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <chrono>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <lcm/lcm-cpp.hpp>
 #include <map>
@@ -21,6 +28,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bus/bus.h"
@@ -30,6 +38,9 @@
 #include "hbmpc_msgs/heartbeat_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
+#include "model/fingerprint.h"
+#include "model/model.h"
+#include "model/scenes.h"
 #include "tests/reliability/run_dir.h"
 #include "tests/support/bus_wait.h"
 #include "tests/support/heartbeat_counter.h"
@@ -39,6 +50,7 @@ namespace hbmpc {
 namespace {
 
 using hbmpc_msgs::episode_command_t;
+using hbmpc_msgs::episode_status_t;
 using hbmpc_msgs::heartbeat_t;
 using hbmpc_msgs::plan_t;
 using hbmpc_msgs::robot_state_t;
@@ -365,6 +377,111 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   EXPECT_EQ(sim.Stop(), 0);
   logger.Signal(SIGTERM);
   logger.Wait(10.0);
+  EXPECT_TRUE(NothingLeftBehind(dir));
+}
+
+bool OnPath(const std::string& program) {
+  return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+// The number after "<name> " in the viewer's last "counters:" line; -1 when there is none.
+int64_t ViewerCounter(const std::string& log, const std::string& name) {
+  const size_t line = log.rfind("counters: ");
+  if (line == std::string::npos) return -1;
+  const size_t at = log.find(name + " ", line);
+  if (at == std::string::npos || at > log.find('\n', line)) return -1;
+  return std::stoll(log.substr(at + name.size() + 1));
+}
+
+int Occurrences(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// Names in a message are looked up only in the table of shipped scenes. The viewer draws `stand`
+// from a good status, then hears statuses whose task climbs out of the folder, names an absolute
+// file (one that does not exist, and a real MJCF the old viewer would have compiled and drawn) or
+// names nothing shipped: it stays up, opens none of them, counts every one, and then draws a
+// stand state as if nothing had happened. Without the table it would have exited at "nope".
+TEST(HostileInput, LiveViewerCountsAndIgnoresStatusesNamingNoShippedScene) {
+  if (!OnPath("xvfb-run")) GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb)";
+  const std::string dir = FreshDir("viewer");
+  const std::string url = testing::TestBusUrl(7895);
+  const std::string real_file = dir + "/x.xml";
+  {
+    std::ofstream xml(real_file);
+    xml << "<mujoco><worldbody><geom size=\"1\"/></worldbody></mujoco>\n";
+  }
+  const std::string log_path = dir + "/viewer.log";
+  const std::string snapshot = dir + "/live.png";
+  Process viewer({"/usr/bin/xvfb-run", "-a", "-s", "-screen 0 640x480x24", BinPath("viewer"),
+                  "live", "--lcm-url", url, "--width", "320", "--height", "240", "--no-traces",
+                  "--snapshot", snapshot, "--wait", "120"},
+                 log_path);
+  lcm::LCM raw(url);
+  ASSERT_TRUE(raw.good());
+  episode_status_t status{};
+  status.episode_id = 1;
+  status.phase = episode_status_t::PHASE_RUNNING;
+  status.task = "stand";
+  status.protocol = "humanoidbench";
+  // Xvfb, the window, then the scene: the good status again until the viewer says it draws it.
+  bool drawing = false;
+  for (int i = 0; i < 240 && !drawing && viewer.Running(); ++i) {
+    status.utime = bus::WallMicros();
+    raw.publish("HBMPC_EPISODE_STATUS", &status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    drawing = Slurp(log_path).find("drawing scene 'stand'") != std::string::npos;
+  }
+  ASSERT_TRUE(drawing) << Slurp(log_path);
+
+  // In bursts no larger than the viewer's queue (4 per channel), a second apart, so that a viewer
+  // descheduled meanwhile drops none of them and the count must be exact.
+  const std::vector<std::string> hostile = {"../../etc/passwd", "/tmp/x.xml", real_file, "nope"};
+  constexpr int kRounds = 3;
+  for (int round = 0; round < kRounds; ++round) {
+    for (const std::string& task : hostile) {
+      episode_status_t bad = status;
+      bad.utime = bus::WallMicros();
+      bad.task = task;
+      raw.publish("HBMPC_EPISODE_STATUS", &bad);
+    }
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+  ASSERT_TRUE(viewer.Running()) << Slurp(log_path);
+
+  // Still drawing stand: a stand state is what it snapshots, and then it exits with 0.
+  const model::ModelPtr m = model::LoadModel(model::ShippedScene("stand").value());
+  const model::DataPtr d = model::MakeData(m.get());
+  mj_resetDataKeyframe(m.get(), d.get(), 0);
+  mj_forward(m.get(), d.get());
+  robot_state_t state{};
+  state.model_fingerprint = model::InterfaceFingerprint(m.get());
+  state.episode_id = 1;
+  state.nq = m->nq;
+  state.qpos.assign(d->qpos, d->qpos + m->nq);
+  state.nv = m->nv;
+  state.qvel.assign(d->qvel, d->qvel + m->nv);
+  state.nu = m->nu;
+  state.ctrl.assign(d->ctrl, d->ctrl + m->nu);
+  state.nsensordata = m->nsensordata;
+  state.sensordata.assign(d->sensordata, d->sensordata + m->nsensordata);
+  for (int i = 0; i < 100 && viewer.Running(); ++i) {
+    state.utime = 2000 * i;
+    state.seq = i;
+    raw.publish("HBMPC_STATE", &state);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_EQ(viewer.Wait(30).value_or(-1), 0) << Slurp(log_path);
+  const std::string log = Slurp(log_path);
+  EXPECT_TRUE(std::filesystem::exists(snapshot)) << log;
+  EXPECT_EQ(Occurrences(log, "drawing scene"), 1) << log;
+  EXPECT_NE(log.find("ignored an episode status naming task '../../etc/passwd'"),
+            std::string::npos)
+      << log;
+  const int64_t sent = kRounds * static_cast<int64_t>(hostile.size());
+  EXPECT_EQ(ViewerCounter(log, "status_rejected_unknown_task"), sent) << log;
   EXPECT_TRUE(NothingLeftBehind(dir));
 }
 
