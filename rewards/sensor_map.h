@@ -36,8 +36,8 @@ struct SensorMap {
 // Resolves every sensor the task reads, checking each one's type, dimension and (for the force
 // sensors) that it measures the actuator its name says. Stand/Walk need head_pos, torso_zaxis,
 // pelvis_subtreelinvel and all force sensors; Push needs left_hand_pos, box_pos and a body `box`
-// whose only joint is a free joint. Sensors a task does not need are resolved when present. Throws std::runtime_error naming every missing or
-// mismatched sensor.
+// whose only joint is a free joint. Sensors a task does not need are resolved when present.
+// Throws std::runtime_error naming every missing or mismatched sensor.
 SensorMap ResolveSensors(const mjModel* m, TaskKind kind);
 
 }  // namespace hbmpc::rewards

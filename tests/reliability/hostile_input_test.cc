@@ -15,8 +15,8 @@
 #include <mujoco/mujoco.h>
 #include <unistd.h>
 
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -477,8 +477,7 @@ TEST(HostileInput, LiveViewerCountsAndIgnoresStatusesNamingNoShippedScene) {
   const std::string log = Slurp(log_path);
   EXPECT_TRUE(std::filesystem::exists(snapshot)) << log;
   EXPECT_EQ(Occurrences(log, "drawing scene"), 1) << log;
-  EXPECT_NE(log.find("ignored an episode status naming task '../../etc/passwd'"),
-            std::string::npos)
+  EXPECT_NE(log.find("ignored an episode status naming task '../../etc/passwd'"), std::string::npos)
       << log;
   const int64_t sent = kRounds * static_cast<int64_t>(hostile.size());
   EXPECT_EQ(ViewerCounter(log, "status_rejected_unknown_task"), sent) << log;

@@ -108,9 +108,10 @@ TEST(SensorMapTest, PushNeedsAFreeBox) {
     ResolveSensors(m.get(), TaskKind::kPush);
     FAIL() << "expected std::runtime_error";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("body 'box' must have exactly one joint, a free joint"),
+    const std::string message = error.what();
+    EXPECT_NE(message.find("body 'box' must have exactly one joint, a free joint"),
               std::string::npos)
-        << error.what();
+        << message;
   }
 }
 
