@@ -63,6 +63,7 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
         {"max_regularization_retries",
          [](S* s, double v) { s->max_regularization_retries = AsInt("max_regularization_retries", v); }},
         {"finite_difference_eps", [](S* s, double v) { s->finite_difference_eps = v; }},
+        {"feedback_horizon", [](S* s, double v) { s->feedback_horizon = v; }},
     };
     return std::make_unique<ilqg::Ilqg>(model, Apply(name, setters, settings));
   }

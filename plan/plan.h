@@ -23,6 +23,11 @@
 //     F ≥ 2    on [t_0, t_{F-1}] (and before t_0, as above); reference and gains linear in time
 //              between feedback knots. Interpolated free/ball quaternions take the shorter arc and
 //              are renormalised. Outside: feedforward only.
+//   A planner sends feedback only for the knots the sim reaches before the next plan (iLQG's
+//   feedback_horizon), so F < N is the rule. A plan that outlives its feedback knots (a slow or
+//   stalled planner) stays valid and runs feed-forward to its last knot: past t_{F-1} there is no
+//   reference to hold the last gain against that would not pull the robot back towards where the
+//   plan expected it at t_{F-1}, while the actions move on.
 // - Finally ctrl is clamped to ctrlrange for actuators with actuator_ctrllimited.
 
 #include <mujoco/mujoco.h>
@@ -61,6 +66,14 @@ struct Plan {
   const double* QvelRef(int knot) const { return qvel_ref.data() + knot * nv; }
   const double* ActRef(int knot) const { return act_ref.data() + knot * na; }
   const double* Gains(int knot) const { return gains.data() + knot * nu * Ndx(); }
+
+  // Whether the evaluator adds feedback at sim time t (a t the plan covers, t ≤ EndTime()).
+  bool FeedbackAt(double t) const {
+    const int f = num_feedback_knots;
+    if (f == 0) return false;
+    if (f == 1) return NumKnots() == 1 || t < times[1];
+    return t <= times[f - 1];
+  }
 };
 
 }  // namespace hbmpc::plan

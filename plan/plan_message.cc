@@ -7,13 +7,13 @@
 namespace hbmpc::plan {
 namespace {
 
-PlanCheck Reject(PlanRejection r, std::string detail) { return {r, std::move(detail)}; }
+PlanValidation Reject(PlanRejection r, std::string detail) { return {r, std::move(detail)}; }
 
 bool HasLength(std::size_t length, int count) {
   return count >= 0 && length == static_cast<std::size_t>(count);
 }
 
-PlanCheck WrongLength(const std::string& field, std::size_t length, const char* count_name,
+PlanValidation WrongLength(const std::string& field, std::size_t length, const char* count_name,
                       int count) {
   return Reject(PlanRejection::kWrongSize, field + " has " + std::to_string(length) + " entries, " +
                                                count_name + " is " + std::to_string(count));
@@ -21,7 +21,7 @@ PlanCheck WrongLength(const std::string& field, std::size_t length, const char* 
 
 // A rows × cols array on the wire: outer and every inner length must match the counts.
 template <typename T>
-PlanCheck CheckMatrix(const char* field, const std::vector<std::vector<T>>& rows,
+PlanValidation ValidateMatrix(const char* field, const std::vector<std::vector<T>>& rows,
                       const char* rows_name, int num_rows, const char* cols_name, int num_cols) {
   if (!HasLength(rows.size(), num_rows)) {
     return WrongLength(field, rows.size(), rows_name, num_rows);
@@ -35,18 +35,18 @@ PlanCheck CheckMatrix(const char* field, const std::vector<std::vector<T>>& rows
   return {};
 }
 
-PlanCheck CheckLengths(const hbmpc_msgs::plan_t& msg) {
+PlanValidation ValidateLengths(const hbmpc_msgs::plan_t& msg) {
   const int n = msg.num_knots, f = msg.num_feedback_knots;
   if (!HasLength(msg.knot_times.size(), n)) {
     return WrongLength("knot_times", msg.knot_times.size(), "num_knots", n);
   }
-  const PlanCheck matrices[] = {
-      CheckMatrix("actions", msg.actions, "num_knots", n, "nu", msg.nu),
-      CheckMatrix("qpos_ref", msg.qpos_ref, "num_feedback_knots", f, "nq", msg.nq),
-      CheckMatrix("qvel_ref", msg.qvel_ref, "num_feedback_knots", f, "nv", msg.nv),
-      CheckMatrix("act_ref", msg.act_ref, "num_feedback_knots", f, "na", msg.na),
+  const PlanValidation matrices[] = {
+      ValidateMatrix("actions", msg.actions, "num_knots", n, "nu", msg.nu),
+      ValidateMatrix("qpos_ref", msg.qpos_ref, "num_feedback_knots", f, "nq", msg.nq),
+      ValidateMatrix("qvel_ref", msg.qvel_ref, "num_feedback_knots", f, "nv", msg.nv),
+      ValidateMatrix("act_ref", msg.act_ref, "num_feedback_knots", f, "na", msg.na),
   };
-  for (const PlanCheck& c : matrices) {
+  for (const PlanValidation& c : matrices) {
     if (!c.ok()) return c;
   }
   if (!HasLength(msg.gains.size(), f)) {
@@ -54,7 +54,8 @@ PlanCheck CheckLengths(const hbmpc_msgs::plan_t& msg) {
   }
   for (std::size_t k = 0; k < msg.gains.size(); ++k) {
     const std::string field = "gains[" + std::to_string(k) + "]";
-    if (PlanCheck c = CheckMatrix(field.c_str(), msg.gains[k], "nu", msg.nu, "ndx", msg.ndx);
+    if (PlanValidation c =
+            ValidateMatrix(field.c_str(), msg.gains[k], "nu", msg.nu, "ndx", msg.ndx);
         !c.ok()) {
       return c;
     }
@@ -80,7 +81,7 @@ void FillRows(const double* flat, int num_rows, int num_cols, std::vector<std::v
 
 }  // namespace
 
-PlanCheck FromMessage(const hbmpc_msgs::plan_t& msg, const mjModel* m, int64_t fingerprint,
+PlanValidation FromMessage(const hbmpc_msgs::plan_t& msg, const mjModel* m, int64_t fingerprint,
                       Plan* out) {
   if (msg.model_fingerprint != fingerprint) {
     return Reject(PlanRejection::kWrongModel,
@@ -110,7 +111,7 @@ PlanCheck FromMessage(const hbmpc_msgs::plan_t& msg, const mjModel* m, int64_t f
                   "ndx is " + std::to_string(msg.ndx) +
                       ", expected 2*nv + na = " + std::to_string(expected_ndx));
   }
-  if (PlanCheck c = CheckLengths(msg); !c.ok()) return c;
+  if (PlanValidation c = ValidateLengths(msg); !c.ok()) return c;
 
   Plan plan;
   plan.interpolation = static_cast<Interpolation>(msg.interpolation);
@@ -128,7 +129,7 @@ PlanCheck FromMessage(const hbmpc_msgs::plan_t& msg, const mjModel* m, int64_t f
   plan.gains.reserve(static_cast<std::size_t>(msg.num_feedback_knots) * msg.nu * msg.ndx);
   for (const auto& knot_gains : msg.gains) AppendRows(knot_gains, &plan.gains);
 
-  if (PlanCheck c = ValidatePlan(plan, m); !c.ok()) return c;
+  if (PlanValidation c = ValidatePlan(plan, m); !c.ok()) return c;
   *out = std::move(plan);
   return {};
 }

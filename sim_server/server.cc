@@ -83,11 +83,11 @@ void SimServer::OnPlan(const hbmpc_msgs::plan_t& msg) {
     decision.detail = "plan answers state " + std::to_string(msg.answers_state_seq) +
                       ", the newest state published is " + std::to_string(last_state_seq_);
   } else if (config_.clock == Clock::kLockstep && config_.plan_delay_steps > 0) {
-    CheckedPlan checked;
-    decision = sim_->CheckPlan(msg, &checked);
+    ValidatedPlan validated;
+    decision = sim_->ValidatePlan(msg, &validated);
     if (decision.accepted) {
       delayed_plans_.emplace_back(sim_->physics_step() + config_.plan_delay_steps,
-                                  std::move(checked));
+                                  std::move(validated));
     }
   } else {
     decision = sim_->OfferPlan(msg);
@@ -196,6 +196,7 @@ void SimServer::StepOnce() {
     summary_.plan_age_sum_s += age;
     summary_.plan_age_max_s = std::max(summary_.plan_age_max_s, age);
     if (age > config_.stale_plan_age_s + 1e-9) ++summary_.stale_plan_steps;
+    if (sim_->past_feedback()) ++summary_.past_feedback_steps;
     if (sim_->applied_plan_seq() != last_applied_plan_) {
       last_applied_plan_ = sim_->applied_plan_seq();
       const auto& [seq, at] =

@@ -64,6 +64,7 @@ struct ServerSummary {
   int64_t stale_plan_steps = 0;           // plan steps whose plan is older than stale_plan_age_s
   double plan_age_sum_s = 0;              // over plan_steps: sim time since the answered state
   double plan_age_max_s = 0;
+  int64_t past_feedback_steps = 0;  // plan steps past the plan's feedback knots (feed-forward)
   bool diverged = false;
   std::string divergence_reason;
 };
@@ -106,7 +107,7 @@ class SimServer {
   bool boundary_answered_ = false;
   bool boundary_acknowledged_ = false;
   // Plans held back by plan_delay_steps, each with the physics step it takes over at.
-  std::deque<std::pair<int64_t, CheckedPlan>> delayed_plans_;
+  std::deque<std::pair<int64_t, ValidatedPlan>> delayed_plans_;
   // Latency: wall time each state was published, by state seq (ring of recent ones).
   std::vector<std::pair<int64_t, double>> published_at_;
   int64_t last_applied_plan_ = -1;

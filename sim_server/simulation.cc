@@ -68,7 +68,7 @@ void Simulation::HoldCurrentPosture() {
   }
 }
 
-PlanDecision Simulation::CheckPlan(const hbmpc_msgs::plan_t& msg, CheckedPlan* out) const {
+PlanDecision Simulation::ValidatePlan(const hbmpc_msgs::plan_t& msg, ValidatedPlan* out) const {
   PlanDecision decision;
   if (msg.episode_id != episode_id_) {
     decision.reason = "other_episode";
@@ -76,10 +76,11 @@ PlanDecision Simulation::CheckPlan(const hbmpc_msgs::plan_t& msg, CheckedPlan* o
                       std::to_string(episode_id_);
     return decision;
   }
-  const plan::PlanCheck check = plan::FromMessage(msg, model_.get(), fingerprint_, &out->plan);
-  if (!check.ok()) {
-    decision.reason = plan::RejectionName(check.rejection);
-    decision.detail = check.detail;
+  const plan::PlanValidation validation =
+      plan::FromMessage(msg, model_.get(), fingerprint_, &out->plan);
+  if (!validation.ok()) {
+    decision.reason = plan::RejectionName(validation.rejection);
+    decision.detail = validation.detail;
     return decision;
   }
   out->seq = msg.seq;
@@ -90,32 +91,32 @@ PlanDecision Simulation::CheckPlan(const hbmpc_msgs::plan_t& msg, CheckedPlan* o
   return decision;
 }
 
-PlanDecision Simulation::AdoptPlan(CheckedPlan* checked) {
+PlanDecision Simulation::AdoptPlan(ValidatedPlan* validated) {
   PlanDecision decision;
-  const bool older = checked->answers_state_seq < plan_answers_seq_;
+  const bool older = validated->answers_state_seq < plan_answers_seq_;
   const bool not_newer =
-      checked->answers_state_seq == plan_answers_seq_ && checked->seq <= plan_seq_;
+      validated->answers_state_seq == plan_answers_seq_ && validated->seq <= plan_seq_;
   if (has_plan_ && (older || not_newer)) {
     decision.reason = older ? "stale" : "duplicate";
-    decision.detail = "plan " + std::to_string(checked->seq) + " answers state " +
-                      std::to_string(checked->answers_state_seq) + "; plan " +
+    decision.detail = "plan " + std::to_string(validated->seq) + " answers state " +
+                      std::to_string(validated->answers_state_seq) + "; plan " +
                       std::to_string(plan_seq_) + " answering state " +
                       std::to_string(plan_answers_seq_) + " is applied";
     return decision;
   }
-  plan_ = std::move(checked->plan);
+  plan_ = std::move(validated->plan);
   has_plan_ = true;
-  plan_seq_ = checked->seq;
-  plan_answers_seq_ = checked->answers_state_seq;
-  plan_state_time_ = checked->state_time;
+  plan_seq_ = validated->seq;
+  plan_answers_seq_ = validated->answers_state_seq;
+  plan_state_time_ = validated->state_time;
   decision.accepted = true;
   return decision;
 }
 
 PlanDecision Simulation::OfferPlan(const hbmpc_msgs::plan_t& msg) {
-  CheckedPlan checked;
-  const PlanDecision decision = CheckPlan(msg, &checked);
-  return decision.accepted ? AdoptPlan(&checked) : decision;
+  ValidatedPlan validated;
+  const PlanDecision decision = ValidatePlan(msg, &validated);
+  return decision.accepted ? AdoptPlan(&validated) : decision;
 }
 
 bool Simulation::Step() {
@@ -127,6 +128,7 @@ bool Simulation::Step() {
     control_source_ = ControlSource::kPlan;
     applied_plan_seq_ = plan_seq_;
     applied_plan_age_ = d->time - plan_state_time_;
+    past_feedback_ = plan_.num_feedback_knots > 0 && !plan_.FeedbackAt(d->time);
   } else {
     control_source_ = ControlSource::kHoldPlanExpired;
   }

@@ -31,7 +31,7 @@ struct ResetRequest {
 };
 
 // A received plan that passed validation, with what adopting it needs from its message.
-struct CheckedPlan {
+struct ValidatedPlan {
   plan::Plan plan;
   int64_t seq = -1;
   int64_t answers_state_seq = -1;
@@ -61,14 +61,14 @@ class Simulation {
 
   // Validates a received plan and adopts it unless it belongs to another episode, or answers an
   // older state than the current plan, or is a duplicate of it.
-  // CheckPlan, then AdoptPlan.
+  // ValidatePlan, then AdoptPlan.
   PlanDecision OfferPlan(const hbmpc_msgs::plan_t& msg);
   // OfferPlan's validation alone (episode, model, sizes, finite values), into `out` when it
   // passes: for a plan held back before it is adopted (the lockstep sim's plan delay).
-  PlanDecision CheckPlan(const hbmpc_msgs::plan_t& msg, CheckedPlan* out) const;
-  // Adopts a checked plan (moved from) unless it answers an older state than the current plan or
+  PlanDecision ValidatePlan(const hbmpc_msgs::plan_t& msg, ValidatedPlan* out) const;
+  // Adopts a validated plan (moved from) unless it answers an older state than the current plan or
   // is a duplicate of it.
-  PlanDecision AdoptPlan(CheckedPlan* checked);
+  PlanDecision AdoptPlan(ValidatedPlan* validated);
 
   // One physics step: controls from the plan (or the fallback hold), then mj_step. Returns false,
   // without stepping, once the simulation has diverged.
@@ -84,6 +84,9 @@ class Simulation {
   int64_t plan_answers_state_seq() const { return plan_answers_seq_; }
   // Sim time (s) between the state the applied plan answers and the last step taken under it.
   double applied_plan_age() const { return applied_plan_age_; }
+  // The last step ran a plan that carries feedback past its feedback knots (feed-forward only):
+  // the plan outlived what its planner expected.
+  bool past_feedback() const { return past_feedback_; }
   bool has_plan() const { return has_plan_; }
   bool diverged() const { return diverged_; }
   const std::string& divergence_reason() const { return divergence_reason_; }
@@ -100,6 +103,7 @@ class Simulation {
   bool has_plan_ = false;
   int64_t applied_plan_seq_ = -1;
   double applied_plan_age_ = 0;
+  bool past_feedback_ = false;
   double plan_state_time_ = 0;  // sim time of the state the plan answers
   int64_t plan_seq_ = -1;
   int64_t plan_answers_seq_ = -1;

@@ -22,6 +22,7 @@ nlohmann::json SummaryToJson(const ServerSummary& s) {
       {"plan_age_ms_mean",
        s.plan_steps > 0 ? 1e3 * s.plan_age_sum_s / static_cast<double>(s.plan_steps) : 0.0},
       {"plan_age_ms_max", 1e3 * s.plan_age_max_s},
+      {"past_feedback_steps", s.past_feedback_steps},
       {"diverged", s.diverged},
       {"divergence_reason", s.divergence_reason},
   };

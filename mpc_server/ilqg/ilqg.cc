@@ -137,7 +137,22 @@ void Ilqg::GetPlan(plan::Plan* out) const {
     *out = plan::Plan{};
     return;
   }
-  *out = held_;
+  // The held plan's first knots, element for element: what the sim evaluates inside them is what
+  // the planner's own rollout of the held plan evaluated.
+  const int f = std::min(settings_.PublishedFeedbackKnots(), held_.num_feedback_knots);
+  const std::size_t nf = f;
+  out->interpolation = held_.interpolation;
+  out->nu = held_.nu;
+  out->times = held_.times;
+  out->actions = held_.actions;
+  out->num_feedback_knots = f;
+  out->nq = held_.nq;
+  out->nv = held_.nv;
+  out->na = held_.na;
+  out->qpos_ref.assign(held_.qpos_ref.begin(), held_.qpos_ref.begin() + nf * held_.nq);
+  out->qvel_ref.assign(held_.qvel_ref.begin(), held_.qvel_ref.begin() + nf * held_.nv);
+  out->act_ref.assign(held_.act_ref.begin(), held_.act_ref.begin() + nf * held_.na);
+  out->gains.assign(held_.gains.begin(), held_.gains.begin() + nf * held_.nu * held_.Ndx());
 }
 
 void Ilqg::FillKnotTimes() {

@@ -17,6 +17,14 @@ int IlqgSettings::Steps() const {
   return static_cast<int>(std::floor(horizon / planning_timestep + 1));
 }
 
+int IlqgSettings::PublishedFeedbackKnots() const {
+  if (feedback_horizon <= 0) return 0;
+  // A horizon that is a whole number of planning steps (0.03 / 0.015) must not round up to one
+  // more knot through floating-point error.
+  const double intervals = std::ceil(feedback_horizon / planning_timestep * (1 - 1e-9));
+  return intervals >= Steps() - 1 ? Steps() : 1 + static_cast<int>(intervals);
+}
+
 void ValidateSettings(const IlqgSettings& s) {
   Require(std::isfinite(s.planning_timestep) && s.planning_timestep > 0,
           "planning_timestep must be finite and > 0");
@@ -37,6 +45,9 @@ void ValidateSettings(const IlqgSettings& s) {
           "regularization_initial must lie within the bounds");
   Require(s.regularization_factor > 1, "regularization_factor must be > 1");
   Require(s.max_regularization_retries >= 0, "max_regularization_retries must be >= 0");
+  Require(!std::isnan(s.feedback_horizon) && s.feedback_horizon >= 0,
+          "feedback_horizon must be >= 0 (s after a published plan's first knot that its feedback "
+          "gains cover; 0: feed-forward only)");
 }
 
 }  // namespace hbmpc::mpc_server::ilqg

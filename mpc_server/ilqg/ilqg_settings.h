@@ -30,8 +30,23 @@ struct IlqgSettings {
   double regularization_max = 1e6;
   int max_regularization_retries = 5;  // extra backward passes, μ raised each time
   BoxQpOptions box_qp;
+  // A published plan carries feedback (reference states and gains) only at the knots the sim can
+  // reach before the next plan replaces it: up to this long after its first knot, rounded up to
+  // the next knot, feed-forward beyond (plan/plan.h). The default is the plan's expected lifetime
+  // — lockstep's default cadence, plan_every 10 physics steps of 2 ms, and about one realtime
+  // iteration (10–20 ms) — which the rounding gives a margin of up to one planning_timestep. With
+  // plan_delay_steps, or a longer plan_every, raise it to (plan_every + plan_delay_steps) × the
+  // physics timestep, or lockstep steps past it fall back to feed-forward. 0: feed-forward only.
+  // The planner itself (warm start, rollouts, line search) keeps gains at every knot; only what
+  // GetPlan returns, and so what is published and what the latency compensator predicts with, is
+  // cut. Each feedback knot costs 8·(nq + nv + na) + 4·nu·ndx bytes on the wire (4.2 KB for the
+  // H1).
+  double feedback_horizon = 0.02;
 
   int Steps() const;
+  // Knots of a published plan with feedback: 1 + ⌈feedback_horizon / planning_timestep⌉ (0 for
+  // a zero horizon), at most Steps().
+  int PublishedFeedbackKnots() const;
 };
 
 // Throws std::invalid_argument naming the first bad setting (non-positive timestep, fewer than two

@@ -8,7 +8,7 @@
 
 #include "plan/evaluator.h"
 #include "plan/plan.h"
-#include "plan/plan_check.h"
+#include "plan/plan_validation.h"
 #include "tests/plan/test_models.h"
 
 namespace hbmpc::plan {
@@ -80,6 +80,36 @@ TEST_F(ArmFeedbackTest, LastFeedbackKnotUsesItsGainsAndClamps) {
 TEST_F(ArmFeedbackTest, NoFeedbackPastTheFeedbackKnots) {
   ExpectNear(EvaluateAt(1.0001, {0.6, 0.7}, {1.5, 2}, {0}), {0.1, 0.2, 0.3});
   ExpectNear(EvaluateAt(2, {0.6, 0.7}, {1.5, 2}, {0}), {0.1, 0.2, 0.3});
+}
+
+// A plan that outlives its feedback knots (planners send gains only for the knots the sim is
+// expected to reach) stays valid to its last knot and says it is feed-forward there: FeedbackAt
+// agrees with what Evaluate did, for F = 0, 1, 2 and 3, before, on and between the knots.
+TEST_F(ArmFeedbackTest, FeedbackAtTellsWhereEvaluateAddsFeedback) {
+  const std::vector<double> qpos = {0.6, 0.7}, qvel = {1.5, 2}, act = {0};
+  Plan full = ArmFeedbackPlan();
+  full.num_feedback_knots = 3;
+  full.qpos_ref.insert(full.qpos_ref.end(), {1, 2});
+  full.qvel_ref.insert(full.qvel_ref.end(), {2, 4});
+  full.act_ref.push_back(1);
+  full.gains.insert(full.gains.end(), full.gains.begin() + 15, full.gains.end());
+  for (int f = 0; f <= 3; ++f) {
+    plan_ = full;
+    plan_.num_feedback_knots = f;
+    plan_.qpos_ref.resize(2 * f);
+    plan_.qvel_ref.resize(2 * f);
+    plan_.act_ref.resize(f);
+    plan_.gains.resize(15 * f);
+    ASSERT_TRUE(ValidatePlan(plan_, model_.get()).ok());
+    for (double t : {-0.5, 0.0, 0.5, 0.999, 1.0, 1.0001, 1.5, 2.0}) {
+      const std::vector<double> ctrl = EvaluateAt(t, qpos, qvel, act);
+      const bool feedforward = ctrl == std::vector<double>{0.1, 0.2, 0.3};
+      EXPECT_EQ(plan_.FeedbackAt(t), !feedforward) << "F = " << f << ", t = " << t;
+    }
+  }
+  plan_.num_feedback_knots = 2;
+  EXPECT_TRUE(plan_.FeedbackAt(1.0));
+  EXPECT_FALSE(plan_.FeedbackAt(1.0001));
 }
 
 // Before t_0 knot 0 holds: dx = (0.6 0.7 | 1.5 2 | 0), K0·dx = (0.6, 1.5, 0).

@@ -8,7 +8,7 @@
 
 #include "plan/evaluator.h"
 #include "plan/plan.h"
-#include "plan/plan_check.h"
+#include "plan/plan_validation.h"
 #include "tests/plan/test_models.h"
 
 namespace hbmpc::plan {

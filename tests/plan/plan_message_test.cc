@@ -85,11 +85,11 @@ class PlanMessageTest : public ::testing::Test {
     hbmpc_msgs::plan_t msg = ValidMessage();
     defect(msg);
     Plan out = Sentinel();
-    const PlanCheck check = FromMessage(msg, m ? m : model_.get(), kFingerprint, &out);
-    EXPECT_EQ(check.rejection, expected)
-        << "got " << RejectionName(check.rejection) << ": " << check.detail;
-    EXPECT_NE(check.detail.find(detail_contains), std::string::npos)
-        << "detail '" << check.detail << "' lacks '" << detail_contains << "'";
+    const PlanValidation validation = FromMessage(msg, m ? m : model_.get(), kFingerprint, &out);
+    EXPECT_EQ(validation.rejection, expected)
+        << "got " << RejectionName(validation.rejection) << ": " << validation.detail;
+    EXPECT_NE(validation.detail.find(detail_contains), std::string::npos)
+        << "detail '" << validation.detail << "' lacks '" << detail_contains << "'";
     ExpectSamePlan(out, Sentinel());
   }
 
@@ -126,8 +126,8 @@ TEST_F(PlanMessageTest, RoundTripThroughTheWireKeepsEverythingButGainPrecision) 
             static_cast<int>(buffer.size()));
 
   Plan out;
-  const PlanCheck check = FromMessage(received, model_.get(), kFingerprint, &out);
-  ASSERT_TRUE(check.ok()) << check.detail;
+  const PlanValidation validation = FromMessage(received, model_.get(), kFingerprint, &out);
+  ASSERT_TRUE(validation.ok()) << validation.detail;
 
   Plan expected = in;
   int rounded = 0;
@@ -151,8 +151,8 @@ TEST_F(PlanMessageTest, FeedforwardPlanWithoutStateSizesRoundTrips) {
   msg.model_fingerprint = kFingerprint;
   EXPECT_EQ(msg.ndx, 0);
   Plan out = Sentinel();
-  const PlanCheck check = FromMessage(msg, model_.get(), kFingerprint, &out);
-  ASSERT_TRUE(check.ok()) << check.detail;
+  const PlanValidation validation = FromMessage(msg, model_.get(), kFingerprint, &out);
+  ASSERT_TRUE(validation.ok()) << validation.detail;
   ExpectSamePlan(out, in);
 
   // Without feedback the model's own state sizes are accepted too.
@@ -323,17 +323,17 @@ TEST_F(PlanMessageTest, RejectsDegenerateReferenceQuaternion) {
   msg.model_fingerprint = kFingerprint;
   msg.qpos_ref[1][3] = 1.001;
   Plan out;
-  const PlanCheck check = FromMessage(msg, floating.get(), kFingerprint, &out);
-  EXPECT_TRUE(check.ok()) << check.detail;
+  const PlanValidation validation = FromMessage(msg, floating.get(), kFingerprint, &out);
+  EXPECT_TRUE(validation.ok()) << validation.detail;
 }
 
 TEST(ValidatePlanTest, RejectsInconsistentPlanBuiltInProcess) {
   const ModelPtr model = ArmModel();
   Plan plan = ArmPlan();
   plan.gains.pop_back();
-  PlanCheck check = ValidatePlan(plan, model.get());
-  EXPECT_EQ(check.rejection, PlanRejection::kWrongSize);
-  EXPECT_EQ(check.detail, "gains has 29 entries, expected num_feedback_knots*nu*ndx = 30");
+  PlanValidation validation = ValidatePlan(plan, model.get());
+  EXPECT_EQ(validation.rejection, PlanRejection::kWrongSize);
+  EXPECT_EQ(validation.detail, "gains has 29 entries, expected num_feedback_knots*nu*ndx = 30");
 
   plan = ArmPlan();
   plan.interpolation = static_cast<Interpolation>(7);

@@ -98,6 +98,59 @@ TEST(Simulation, AppliesAPlanThenHoldsItsLastControlsWhenItRunsOut) {
   EXPECT_EQ(sim.data()->ctrl[0], 0.2);
 }
 
+// A plan with feedback at its first two knots only (what iLQG sends: gains for the knots the sim
+// is expected to reach) that outlives them is still applied, feed-forward to its last knot, and
+// the sim says so (past_feedback, counted in sim_summary.json).
+TEST(Simulation, PlanOutlivingItsFeedbackKnotsRunsFeedForwardToItsEnd) {
+  Simulation sim = MakeSim();
+  sim.Reset({.episode_id = 4, .seed = 3, .noise = 0.01});
+  const mjModel* m = sim.model();
+  const std::vector<double> action = KeyPosture(m);
+  plan::Plan p;
+  p.interpolation = plan::Interpolation::kZero;
+  p.nu = m->nu;
+  p.times = {0.0, 0.004, 0.010};
+  for (int k = 0; k < 3; ++k) p.actions.insert(p.actions.end(), action.begin(), action.end());
+  p.num_feedback_knots = 2;
+  p.nq = m->nq;
+  p.nv = m->nv;
+  p.na = m->na;
+  // The reference is the home keyframe; a gain of 1 on the deviation of actuator 0's joint shows
+  // the feedback in ctrl[0].
+  const int ndx = 2 * m->nv + m->na;
+  const int joint = m->actuator_trnid[0];
+  for (int k = 0; k < 2; ++k) {
+    p.qpos_ref.insert(p.qpos_ref.end(), m->key_qpos, m->key_qpos + m->nq);
+    p.qvel_ref.insert(p.qvel_ref.end(), m->nv, 0.0);
+    std::vector<double> gains(static_cast<size_t>(m->nu) * ndx, 0.0);
+    gains[m->jnt_dofadr[joint]] = 1.0;
+    p.gains.insert(p.gains.end(), gains.begin(), gains.end());
+  }
+  plan_t msg{};
+  plan::ToMessage(p, &msg);
+  msg.model_fingerprint = sim.fingerprint();
+  msg.episode_id = sim.episode_id();
+  msg.planner = "test";
+  const PlanDecision decision = sim.OfferPlan(msg);
+  ASSERT_TRUE(decision.accepted) << decision.reason << ": " << decision.detail;
+  const int hinge_adr = m->jnt_qposadr[joint];
+  for (int k = 0; k <= 5; ++k) {  // t = 0 .. 0.010, the plan's last knot
+    const double t = sim.time();
+    const double deviation = sim.data()->qpos[hinge_adr] - m->key_qpos[hinge_adr];
+    ASSERT_TRUE(sim.Step());
+    EXPECT_EQ(sim.control_source(), ControlSource::kPlan) << "t = " << t;
+    const bool inside = t <= 0.004 + 1e-12;
+    EXPECT_EQ(sim.past_feedback(), !inside) << "t = " << t;
+    const double expected = action[0] + (inside ? deviation : 0.0);
+    EXPECT_NEAR(sim.data()->ctrl[0], expected, 1e-12) << "t = " << t;
+    if (k == 0) {
+      EXPECT_NE(deviation, 0.0) << "the reset noise has to move the hinge";
+    }
+  }
+  ASSERT_TRUE(sim.Step());  // t = 0.012: past the last knot
+  EXPECT_EQ(sim.control_source(), ControlSource::kHoldPlanExpired);
+}
+
 TEST(Simulation, RejectsStaleDuplicateForeignAndInvalidPlans) {
   Simulation sim = MakeSim();
   sim.Reset({.episode_id = 2, .seed = 1, .noise = 0.0});

@@ -11,7 +11,7 @@
 #include "model/reset.h"
 #include "mpc_server/ilqg/ilqg.h"
 #include "mpc_server/thread_pool.h"
-#include "plan/plan_check.h"
+#include "plan/plan_validation.h"
 #include "costs/task_cost.h"
 
 namespace hbmpc::mpc_server::ilqg {
@@ -51,7 +51,9 @@ TEST(IlqgH1StandTest, ReturnDecreasesFromHome) {
   plan::Plan plan;
   planner.GetPlan(&plan);
   EXPECT_TRUE(plan::ValidatePlan(plan, m.get()).ok());
-  EXPECT_EQ(plan.num_feedback_knots, 24);
+  EXPECT_EQ(plan.NumKnots(), 24);
+  // Gains for the default feedback_horizon (0.02 s) only: 1 + ⌈0.02 / 0.015⌉ knots.
+  EXPECT_EQ(plan.num_feedback_knots, 3);
 }
 
 }  // namespace

@@ -17,7 +17,7 @@
 #include "mpc_server/rollout/trajectory.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/plan.h"
-#include "plan/plan_check.h"
+#include "plan/plan_validation.h"
 #include "tests/mpc_server/ilqg/sliding_mass.h"
 #include "tests/support/quiet_mujoco_warnings.h"
 
@@ -136,7 +136,10 @@ TEST(IlqgDivergenceTest, AStateBeyondMjMaxvalDivergesEveryRolloutAndTheControlsA
 TEST(IlqgDivergenceTest, DivergingLineSearchStepsAreCountedAndNeverAdopted) {
   const auto model = testing::SlidingMassModel(1.0);
   CliffCost cost;
-  Ilqg planner(model.get(), TestSettings());
+  IlqgSettings settings = TestSettings();
+  // Every gain published, so that rolling the plan handed out again reproduces the held return.
+  settings.feedback_horizon = settings.horizon;
+  Ilqg planner(model.get(), settings);
   planner.SetCost(&cost);
   const mpc_server::PlannerState state = RestAt(0, 0);
   planner.SetState(state);

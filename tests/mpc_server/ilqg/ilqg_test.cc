@@ -8,13 +8,15 @@
 #include <cstring>
 #include <set>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "model/model.h"
 #include "model/planning_contacts.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/evaluator.h"
-#include "plan/plan_check.h"
+#include "plan/plan_validation.h"
 #include "tests/mpc_server/ilqg/sliding_mass.h"
 #include "tests/support/allocation_counter.h"
 
@@ -74,6 +76,31 @@ TEST(IlqgSettingsTest, StepsFollowTheHorizon) {
   settings = {};
   settings.regularization_initial = 1e7;
   EXPECT_THROW(ValidateSettings(settings), std::invalid_argument);
+}
+
+// 1 + ⌈feedback_horizon / planning_timestep⌉ knots, at most all of them: the default 0.02 s is
+// three of the H1's 0.015 s knots (0.03 s of feedback), a whole multiple gets no extra knot.
+TEST(IlqgSettingsTest, PublishedFeedbackKnotsFollowTheFeedbackHorizon) {
+  IlqgSettings settings;
+  EXPECT_EQ(settings.PublishedFeedbackKnots(), 3);
+  const std::pair<double, int> cases[] = {{0.0, 0}, {1e-6, 2}, {0.015, 2}, {0.0150001, 3},
+                                          {0.03, 3}, {0.045, 4}, {0.33, 23}, {0.345, 24},
+                                          {0.5, 24}, {INFINITY, 24}};
+  for (const auto& [horizon, knots] : cases) {
+    settings.feedback_horizon = horizon;
+    EXPECT_EQ(settings.PublishedFeedbackKnots(), knots) << "feedback_horizon " << horizon;
+    EXPECT_NO_THROW(ValidateSettings(settings));
+  }
+  for (double bad : {-0.01, std::nan("")}) {
+    settings.feedback_horizon = bad;
+    try {
+      ValidateSettings(settings);
+      ADD_FAILURE() << "feedback_horizon " << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("feedback_horizon must be >= 0"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(IlqgSettingsTest, StepSizeRangeIsValidated) {
@@ -159,7 +186,8 @@ TEST(IlqgTest, ConvergesToTheGoalWithMonotoneReturns) {
   EXPECT_TRUE(plan::ValidatePlan(plan, model.get()).ok());
   EXPECT_EQ(plan.interpolation, plan::Interpolation::kLinear);
   EXPECT_EQ(plan.NumKnots(), 76);
-  EXPECT_EQ(plan.num_feedback_knots, 76);
+  // Gains go out only for the knots the default feedback_horizon (0.02 s) reaches: t_0 and t_1.
+  EXPECT_EQ(plan.num_feedback_knots, 2);
   EXPECT_EQ(plan.StartTime(), 0.25);
   EXPECT_NEAR(plan.times[1] - plan.times[0], 0.02, 1e-15);
   // The reference is the predicted trajectory's states, at the knot times.
@@ -199,7 +227,9 @@ TEST(IlqgTest, ControlLimitsHoldAndClampedRowsHaveZeroGains) {
   const double limit = 0.2;
   const auto model = testing::SlidingMassModel(limit);
   testing::SlidingMassCost cost(kGoalX, kGoalY);
-  Ilqg planner(model.get(), TestSettings());
+  IlqgSettings settings = TestSettings();
+  settings.feedback_horizon = settings.horizon;  // the gains of every knot, to inspect them
+  Ilqg planner(model.get(), settings);
   planner.SetCost(&cost);
   planner.SetState(RestAt(0, 0));
   mpc_server::ThreadPool pool(1);
@@ -327,6 +357,87 @@ TEST(IlqgTest, PlanIsBitwiseIdenticalWithOneAndTwoThreads) {
 
 bool SameDoubles(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// feedback_horizon cuts only what GetPlan hands out: the planner's own iterations (warm start,
+// rollouts, line search) are the same bit for bit as with every gain published, the published
+// plan is the full one's first knots, and evaluated it gives the full plan's controls up to its
+// last feedback knot and the feed-forward action after it.
+TEST(IlqgTest, FeedbackHorizonTrimsOnlyThePublishedPlan) {
+  const auto model = testing::SlidingMassModel(0.5);
+  testing::SlidingMassCost cost(kGoalX, kGoalY);
+  IlqgSettings settings = TestSettings();
+  settings.feedback_horizon = 0.05;  // 1 + ⌈0.05 / 0.02⌉ = 4 knots: t_0 .. t_0 + 0.06
+  Ilqg trimmed(model.get(), settings);
+  settings.feedback_horizon = settings.horizon;
+  Ilqg full(model.get(), settings);
+  mpc_server::ThreadPool pool(1);
+  std::vector<double> returns[2];
+  Ilqg* planners[] = {&trimmed, &full};
+  for (int k = 0; k < 2; ++k) {
+    planners[k]->SetCost(&cost);
+    planners[k]->SetState(RestAt(0.05, 0.02, 1.0));
+    for (int i = 0; i < 3; ++i) {
+      planners[k]->Iterate(&pool);
+      returns[k].push_back(planners[k]->stats().total_return);
+    }
+    mpc_server::PlannerState moved = RestAt(0.07, 0.01, 1.02);  // the warm start re-times
+    moved.qvel = {0.2, -0.1};
+    planners[k]->SetState(moved);
+    planners[k]->Iterate(&pool);
+    returns[k].push_back(planners[k]->stats().total_return);
+  }
+  EXPECT_TRUE(SameDoubles(returns[0], returns[1]));
+  for (int t = 0; t < trimmed.steps(); ++t) {
+    EXPECT_EQ(std::memcmp(trimmed.held_trajectory().qpos(t), full.held_trajectory().qpos(t),
+                          2 * sizeof(double)),
+              0)
+        << "knot " << t;
+  }
+
+  plan::Plan cut, all;
+  trimmed.GetPlan(&cut);
+  full.GetPlan(&all);
+  ASSERT_EQ(cut.num_feedback_knots, 4);
+  ASSERT_EQ(all.num_feedback_knots, 76);
+  EXPECT_TRUE(plan::ValidatePlan(cut, model.get()).ok());
+  EXPECT_TRUE(SameDoubles(cut.times, all.times));
+  EXPECT_TRUE(SameDoubles(cut.actions, all.actions));
+  const auto first = [](const std::vector<double>& v, std::size_t n) {
+    return std::vector<double>(v.begin(), v.begin() + n);
+  };
+  EXPECT_TRUE(SameDoubles(cut.qpos_ref, first(all.qpos_ref, 4 * 2)));
+  EXPECT_TRUE(SameDoubles(cut.qvel_ref, first(all.qvel_ref, 4 * 2)));
+  EXPECT_TRUE(SameDoubles(cut.gains, first(all.gains, 4 * 2 * 4)));
+
+  // Off the reference, so that feedback shows: the sim's evaluation at physics steps of 5 ms.
+  const double qpos[] = {0.2, 0.1}, qvel[] = {-0.3, 0.4};
+  plan::PlanEvaluator evaluator(model.get());
+  plan::Plan feedforward = all;
+  feedforward.num_feedback_knots = 0;
+  feedforward.qpos_ref.clear();
+  feedforward.qvel_ref.clear();
+  feedforward.act_ref.clear();
+  feedforward.gains.clear();
+  int with_feedback = 0, past = 0;
+  for (double t = cut.StartTime(); t <= cut.StartTime() + 0.2; t += 0.005) {
+    double u_cut[2], u_all[2], u_ff[2];
+    ASSERT_TRUE(evaluator.Evaluate(cut, t, qpos, qvel, nullptr, u_cut));
+    ASSERT_TRUE(evaluator.Evaluate(all, t, qpos, qvel, nullptr, u_all));
+    ASSERT_TRUE(evaluator.Evaluate(feedforward, t, qpos, qvel, nullptr, u_ff));
+    const double* expected = cut.FeedbackAt(t) ? u_all : u_ff;
+    EXPECT_EQ(std::memcmp(u_cut, expected, sizeof u_cut), 0) << "t - t_0 = " << t - cut.StartTime();
+    if (cut.FeedbackAt(t)) {
+      ++with_feedback;
+      EXPECT_LE(t, cut.times[3]);
+    } else {
+      ++past;
+      EXPECT_GT(t, cut.times[3]);
+      EXPECT_NE(std::memcmp(u_all, u_ff, sizeof u_all), 0) << "feedback has to show for the test";
+    }
+  }
+  EXPECT_GE(with_feedback, 12);  // t_0 .. t_0 + 0.06 in 5 ms steps (the sum rounds)
+  EXPECT_GT(past, 20);
 }
 
 TEST(IlqgTest, PrepareThenFinishWithoutAFreshStateIsIterate) {

@@ -1,6 +1,6 @@
 #pragma once
-// The checks a plan must pass before it is evaluated against a model, whether it arrived on the bus
-// (FromMessage runs them) or was built in-process (planners may run them in debug paths and tests).
+// The validation a plan must pass before it is evaluated against a model, whether it arrived on the
+// bus (FromMessage runs it) or was built in-process (planners may run it in debug paths and tests).
 
 #include <mujoco/mujoco.h>
 
@@ -26,7 +26,8 @@ enum class PlanRejection {
 // "bad_quaternion".
 const char* RejectionName(PlanRejection r);
 
-struct PlanCheck {
+// The outcome of validating a plan (ValidatePlan, FromMessage): ok, or the first rejection found.
+struct PlanValidation {
   PlanRejection rejection = PlanRejection::kNone;
   std::string detail;  // human-readable: which field, what was expected
   bool ok() const { return rejection == PlanRejection::kNone; }
@@ -36,8 +37,8 @@ struct PlanCheck {
 // are renormalised away by the evaluator.
 inline constexpr double kQuaternionNormTolerance = 1e-2;
 
-// Checks in this order, reporting the first failure: knot counts, interpolation, sizes against the
-// model, array lengths against the counts, times, finiteness, reference quaternions.
-PlanCheck ValidatePlan(const Plan& plan, const mjModel* m);
+// Validates in this order, reporting the first failure: knot counts, interpolation, sizes against
+// the model, array lengths against the counts, times, finiteness, reference quaternions.
+PlanValidation ValidatePlan(const Plan& plan, const mjModel* m);
 
 }  // namespace hbmpc::plan

@@ -1,4 +1,4 @@
-#include "plan/plan_check.h"
+#include "plan/plan_validation.h"
 
 #include <cmath>
 #include <cstddef>
@@ -17,7 +17,7 @@ std::string Num(double x) {
   return out.str();
 }
 
-PlanCheck Reject(PlanRejection r, std::string detail) { return {r, std::move(detail)}; }
+PlanValidation Reject(PlanRejection r, std::string detail) { return {r, std::move(detail)}; }
 
 // Names an element of a flat row-major array the way plan_t indexes it, e.g. "qpos_ref[2][7]" or
 // "gains[1][4][30]": dims are the lengths of the inner dimensions.
@@ -35,14 +35,14 @@ std::string Element(const char* field, std::size_t flat_index, std::initializer_
   return out.str();
 }
 
-PlanCheck CheckSize(const char* field, int value, int model_value, const char* what) {
+PlanValidation ValidateSize(const char* field, int value, int model_value, const char* what) {
   if (value == model_value) return {};
   return Reject(PlanRejection::kWrongSize, std::string(field) + " is " + std::to_string(value) +
                                                ", the model has " + std::to_string(model_value) +
                                                " " + what);
 }
 
-PlanCheck CheckLength(const char* field, std::size_t length, std::size_t expected,
+PlanValidation ValidateLength(const char* field, std::size_t length, std::size_t expected,
                       const std::string& expected_as) {
   if (length == expected) return {};
   return Reject(PlanRejection::kWrongSize, std::string(field) + " has " + std::to_string(length) +
@@ -50,7 +50,7 @@ PlanCheck CheckLength(const char* field, std::size_t length, std::size_t expecte
                                                std::to_string(expected));
 }
 
-PlanCheck CheckFinite(const char* field, const std::vector<double>& values,
+PlanValidation ValidateFinite(const char* field, const std::vector<double>& values,
                       std::initializer_list<int> dims) {
   for (std::size_t k = 0; k < values.size(); ++k) {
     if (!std::isfinite(values[k])) {
@@ -85,7 +85,7 @@ const char* RejectionName(PlanRejection r) {
   return "unknown";
 }
 
-PlanCheck ValidatePlan(const Plan& plan, const mjModel* m) {
+PlanValidation ValidatePlan(const Plan& plan, const mjModel* m) {
   const int n = plan.NumKnots();
   const int f = plan.num_feedback_knots;
   if (n < 1) return Reject(PlanRejection::kNoKnots, "num_knots is 0, expected at least 1");
@@ -103,29 +103,29 @@ PlanCheck ValidatePlan(const Plan& plan, const mjModel* m) {
                                                         "(cubic)");
   }
 
-  if (PlanCheck c = CheckSize("nu", plan.nu, m->nu, "actuators"); !c.ok()) return c;
+  if (PlanValidation c = ValidateSize("nu", plan.nu, m->nu, "actuators"); !c.ok()) return c;
   // Without feedback the state sizes are unused: 0 is accepted as well as the model's.
   const bool need_state = f > 0;
   if (need_state || plan.nq != 0) {
-    if (PlanCheck c = CheckSize("nq", plan.nq, m->nq, "qpos entries"); !c.ok()) return c;
+    if (PlanValidation c = ValidateSize("nq", plan.nq, m->nq, "qpos entries"); !c.ok()) return c;
   }
   if (need_state || plan.nv != 0) {
-    if (PlanCheck c = CheckSize("nv", plan.nv, m->nv, "dofs"); !c.ok()) return c;
+    if (PlanValidation c = ValidateSize("nv", plan.nv, m->nv, "dofs"); !c.ok()) return c;
   }
   if (need_state || plan.na != 0) {
-    if (PlanCheck c = CheckSize("na", plan.na, m->na, "activations"); !c.ok()) return c;
+    if (PlanValidation c = ValidateSize("na", plan.na, m->na, "activations"); !c.ok()) return c;
   }
 
   const std::size_t nk = n, nf = f;
   const std::size_t nu = plan.nu, nq = plan.nq, nv = plan.nv, na = plan.na, ndx = plan.Ndx();
-  const PlanCheck lengths[] = {
-      CheckLength("actions", plan.actions.size(), nk * nu, "num_knots*nu"),
-      CheckLength("qpos_ref", plan.qpos_ref.size(), nf * nq, "num_feedback_knots*nq"),
-      CheckLength("qvel_ref", plan.qvel_ref.size(), nf * nv, "num_feedback_knots*nv"),
-      CheckLength("act_ref", plan.act_ref.size(), nf * na, "num_feedback_knots*na"),
-      CheckLength("gains", plan.gains.size(), nf * nu * ndx, "num_feedback_knots*nu*ndx"),
+  const PlanValidation lengths[] = {
+      ValidateLength("actions", plan.actions.size(), nk * nu, "num_knots*nu"),
+      ValidateLength("qpos_ref", plan.qpos_ref.size(), nf * nq, "num_feedback_knots*nq"),
+      ValidateLength("qvel_ref", plan.qvel_ref.size(), nf * nv, "num_feedback_knots*nv"),
+      ValidateLength("act_ref", plan.act_ref.size(), nf * na, "num_feedback_knots*na"),
+      ValidateLength("gains", plan.gains.size(), nf * nu * ndx, "num_feedback_knots*nu*ndx"),
   };
-  for (const PlanCheck& c : lengths) {
+  for (const PlanValidation& c : lengths) {
     if (!c.ok()) return c;
   }
 
@@ -142,14 +142,14 @@ PlanCheck ValidatePlan(const Plan& plan, const mjModel* m) {
     }
   }
 
-  const PlanCheck finite[] = {
-      CheckFinite("actions", plan.actions, {plan.nu}),
-      CheckFinite("qpos_ref", plan.qpos_ref, {plan.nq}),
-      CheckFinite("qvel_ref", plan.qvel_ref, {plan.nv}),
-      CheckFinite("act_ref", plan.act_ref, {plan.na}),
-      CheckFinite("gains", plan.gains, {plan.nu, plan.Ndx()}),
+  const PlanValidation finite[] = {
+      ValidateFinite("actions", plan.actions, {plan.nu}),
+      ValidateFinite("qpos_ref", plan.qpos_ref, {plan.nq}),
+      ValidateFinite("qvel_ref", plan.qvel_ref, {plan.nv}),
+      ValidateFinite("act_ref", plan.act_ref, {plan.na}),
+      ValidateFinite("gains", plan.gains, {plan.nu, plan.Ndx()}),
   };
-  for (const PlanCheck& c : finite) {
+  for (const PlanValidation& c : finite) {
     if (!c.ok()) return c;
   }
 
