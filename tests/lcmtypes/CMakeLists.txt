@@ -1,7 +1,10 @@
 # Tests for lcmtypes/: encoded sizes, the types jar (C++-encoded messages decoded in Java) and
 # tools/lcm-spy.
 
-hbmpc_unit_test(encoded_size_test SOURCES encoded_size_test.cc LIBS hbmpc_msgs)
+# The sizes lcmtypes/README.md states, against the shipped scenarios' real messages.
+hbmpc_unit_test(encoded_size_test SOURCES encoded_size_test.cc
+                LIBS hbmpc_msgs hbmpc_sim hbmpc_mpc_server hbmpc_costs hbmpc_launcher hbmpc_model)
+target_compile_definitions(encoded_size_test PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Java: C++-encoded messages decoded by the types jar, and tools/lcm-spy's classpath.
 add_executable(lcmtypes_java_fixture java_fixture_writer.cc)

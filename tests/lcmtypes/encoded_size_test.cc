@@ -1,83 +1,154 @@
-// Encoded sizes of the hot-path messages for the H1 (quoted in lcmtypes/README.md), against sizes
-// worked out by hand from the .lcm layouts.
+// The encoded sizes lcmtypes/README.md states, kept true: for every shipped scenario
+// (scenarios/*.yaml) the test builds the real messages its processes publish — the state of its
+// scene from the sim library after a reset, the plan of its planner with its settings after one
+// iteration from that state — encodes them, and compares with the README's table row for that
+// scenario. A scenario without a row, a row without a scenario, or a size that drifts fails, so
+// the text cannot drift from the code. The byte counts are also worked out from the .lcm layouts.
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
 
+#include "costs/task_cost.h"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
+#include "launcher/scenario.h"
+#include "model/model.h"
+#include "mpc_server/planner_factory.h"
+#include "mpc_server/state_message.h"
+#include "mpc_server/thread_pool.h"
+#include "plan/plan_message.h"
+#include "sim_server/simulation.h"
 
-namespace hbmpc::wire {
+namespace hbmpc {
 namespace {
 
-hbmpc_msgs::robot_state_t State(int nq, int nv, int nu, int nmocap, int nsensordata) {
-  hbmpc_msgs::robot_state_t m{};
-  m.nq = nq;
-  m.qpos.assign(static_cast<size_t>(nq), 0.0);
-  m.nv = nv;
-  m.qvel.assign(static_cast<size_t>(nv), 0.0);
-  m.na = 0;
-  m.nu = nu;
-  m.ctrl.assign(static_cast<size_t>(nu), 0.0);
-  m.nmocap = nmocap;
-  m.mocap_pos.assign(static_cast<size_t>(nmocap), std::vector<double>(3, 0.0));
-  m.mocap_quat.assign(static_cast<size_t>(nmocap), std::vector<double>(4, 0.0));
-  m.nsensordata = nsensordata;
-  m.sensordata.assign(static_cast<size_t>(nsensordata), 0.0);
-  return m;
+namespace fs = std::filesystem;
+
+const fs::path kSource = HBMPC_SOURCE_DIR;
+
+// One row of the README's table: | `stand.yaml` | state | plan | knots | feedback knots |
+struct Row {
+  int state_bytes = 0, plan_bytes = 0, knots = 0, feedback_knots = 0;
+};
+
+std::map<std::string, Row> ReadmeTable() {
+  std::ifstream in(kSource / "lcmtypes" / "README.md");
+  std::map<std::string, Row> rows;
+  std::string line;
+  bool in_section = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("## ", 0) == 0) in_section = line == "## Encoded sizes for the H1";
+    if (!in_section || line.rfind("| `", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream cells_in(line.substr(1));
+    for (std::string cell; std::getline(cells_in, cell, '|');) cells.push_back(cell);
+    if (cells.size() < 5) continue;
+    const std::string name = cells[0].substr(cells[0].find('`') + 1,
+                                             cells[0].rfind('`') - cells[0].find('`') - 1);
+    rows[name] = {std::stoi(cells[1]), std::stoi(cells[2]), std::stoi(cells[3]),
+                  std::stoi(cells[4])};
+  }
+  return rows;
 }
 
-hbmpc_msgs::plan_t Plan(int knots, int nu, int feedback_knots, int nq, int nv) {
-  hbmpc_msgs::plan_t m{};
-  m.planner = "ilqg";
-  m.num_knots = knots;
-  m.knot_times.assign(static_cast<size_t>(knots), 0.0);
-  m.nu = nu;
-  m.actions.assign(static_cast<size_t>(knots), std::vector<double>(static_cast<size_t>(nu), 0.0));
-  m.num_feedback_knots = feedback_knots;
-  m.nq = nq;
-  m.nv = nv;
-  m.na = 0;
-  m.ndx = 2 * nv;
-  m.qpos_ref.assign(static_cast<size_t>(feedback_knots),
-                    std::vector<double>(static_cast<size_t>(nq)));
-  m.qvel_ref.assign(static_cast<size_t>(feedback_knots),
-                    std::vector<double>(static_cast<size_t>(nv)));
-  m.act_ref.assign(static_cast<size_t>(feedback_knots), std::vector<double>());
-  m.gains.assign(static_cast<size_t>(feedback_knots),
-                 std::vector<std::vector<float>>(static_cast<size_t>(nu),
-                                                 std::vector<float>(static_cast<size_t>(m.ndx))));
-  return m;
+struct Messages {
+  hbmpc_msgs::robot_state_t state;
+  hbmpc_msgs::plan_t plan;
+};
+
+// What the scenario's sim and planner publish first, as they fill the messages.
+Messages Publish(const launcher::Scenario& s) {
+  Messages out;
+  sim_server::Simulation sim(model::LoadModel(model::ResolveScene(s.scene)));
+  sim_server::ResetRequest reset;
+  reset.episode_id = 1;
+  reset.seed = static_cast<uint64_t>(s.seed);
+  reset.noise = s.reset_noise;
+  sim.Reset(reset);
+  sim.FillState(&out.state);
+
+  const mjModel* m = sim.model();
+  std::unique_ptr<mpc_server::Planner> planner =
+      mpc_server::MakePlanner(s.planner, m, s.planner_settings);
+  std::unique_ptr<costs::Cost> cost = costs::MakeTaskCost(m, s.task, s.cost);
+  if (s.task == "push") cost->SetTarget(out.state.mocap_pos[0].data());
+  planner->SetCost(cost.get());
+  mpc_server::PlannerState state;
+  mpc_server::FromStateMessage(out.state, &state);
+  planner->SetState(state);
+  mpc_server::ThreadPool pool(1);
+  planner->Iterate(&pool);
+  plan::Plan plan;
+  planner->GetPlan(&plan);
+  plan::ToMessage(plan, &out.plan);
+  out.plan.planner = planner->name();
+  return out;
 }
 
-// Fixed part: hash 8, six int64 48, time 8, two booleans and an int8 3, applied_plan_seq 8, six
-// int32 counts 24: 99 bytes; then 8 bytes per double.
-TEST(EncodedSize, RobotStateStand) {
-  const auto m = State(26, 25, 19, 0, 78);
-  EXPECT_EQ(m.getEncodedSize(), 99 + 8 * (26 + 25 + 19 + 78));  // 1283
-  std::printf("robot_state_t stand: %d bytes\n", m.getEncodedSize());
+std::vector<fs::path> ShippedScenarios() {
+  std::vector<fs::path> paths;
+  for (const auto& entry : fs::directory_iterator(kSource / "scenarios")) {
+    if (entry.path().extension() == ".yaml") paths.push_back(entry.path());
+  }
+  std::sort(paths.begin(), paths.end());
+  return paths;
 }
 
-TEST(EncodedSize, RobotStatePush) {
-  const auto m = State(33, 31, 19, 1, 78);
-  EXPECT_EQ(m.getEncodedSize(), 99 + 8 * (33 + 31 + 19 + 7 + 78));  // 1443
-  std::printf("robot_state_t push: %d bytes\n", m.getEncodedSize());
+TEST(EncodedSizeTest, ReadmeStatesTheSizesOfEveryShippedScenariosMessages) {
+  const std::map<std::string, Row> table = ReadmeTable();
+  const std::vector<fs::path> scenarios = ShippedScenarios();
+  ASSERT_GE(scenarios.size(), 10u);
+  for (const fs::path& path : scenarios) {
+    const std::string name = path.filename().string();
+    SCOPED_TRACE(name);
+    const launcher::Scenario s = launcher::LoadScenario(path.string());
+    const Messages msg = Publish(s);
+    const hbmpc_msgs::robot_state_t& st = msg.state;
+    const hbmpc_msgs::plan_t& p = msg.plan;
+    // robot_state_t: hash 8, six int64 48, time 8, two booleans and an int8 3, applied_plan_seq 8,
+    // six int32 counts 24 (99 bytes), then 8 per double.
+    EXPECT_EQ(st.getEncodedSize(),
+              99 + 8 * (st.nq + st.nv + st.na + st.nu + 7 * st.nmocap + st.nsensordata));
+    // plan_t: hash 8, five int64 40, the planner's name (4 + length + 1), an int8 1, seven int32
+    // 28 (77 bytes + name), 8 per knot time and action, and per feedback knot 8 (nq + nv + na)
+    // and 4 nu ndx.
+    EXPECT_EQ(p.getEncodedSize(),
+              77 + 5 + static_cast<int>(p.planner.size()) + 8 * p.num_knots * (1 + p.nu) +
+                  p.num_feedback_knots * (8 * (p.nq + p.nv + p.na) + 4 * p.nu * p.ndx));
+    const auto row = table.find(name);
+    if (row == table.end()) {
+      ADD_FAILURE() << "lcmtypes/README.md has no row | `" << name << "` | " << st.getEncodedSize()
+                    << " | " << p.getEncodedSize() << " | " << p.num_knots << " | "
+                    << p.num_feedback_knots << " |";
+      continue;
+    }
+    EXPECT_EQ(row->second.state_bytes, st.getEncodedSize());
+    EXPECT_EQ(row->second.plan_bytes, p.getEncodedSize());
+    EXPECT_EQ(row->second.knots, p.num_knots);
+    EXPECT_EQ(row->second.feedback_knots, p.num_feedback_knots);
+    // One UDP datagram each: LCM 1.3.1 fragments larger messages, and one lost fragment loses it.
+    EXPECT_LT(p.getEncodedSize(), 60000);
+  }
+  for (const auto& [name, row] : table) {
+    EXPECT_TRUE(fs::exists(kSource / "scenarios" / name))
+        << "lcmtypes/README.md has a row for " << name << ", which is not a shipped scenario";
+  }
 }
 
-// Fixed part: hash 8, five int64 40, planner "ilqg" 4 + 5, int8 1, seven int32 28: 86 bytes; knots
-// 8 each, actions 8 x nu per knot, per feedback knot 8 x (nq + nv + na) and 4 x nu x ndx.
-TEST(EncodedSize, PlanFeedforward) {
-  const auto m = Plan(24, 19, 0, 26, 25);
-  EXPECT_EQ(m.getEncodedSize(), 86 + 8 * 24 + 8 * 24 * 19);  // 3926
-  std::printf("plan_t 24 knots, no feedback: %d bytes\n", m.getEncodedSize());
-}
-
-TEST(EncodedSize, PlanWithThreeFeedbackKnots) {
-  const auto m = Plan(24, 19, 3, 26, 25);
-  EXPECT_EQ(m.getEncodedSize(), 86 + 8 * 24 + 8 * 24 * 19 + 3 * (8 * (26 + 25) + 4 * 19 * 50));
-  std::printf("plan_t 24 knots, 3 feedback knots: %d bytes\n", m.getEncodedSize());
+// The realtime scenarios publish a plan per iteration (30–90 a second): theirs stay small.
+TEST(EncodedSizeTest, RealtimeStandPlansFitIn16KB) {
+  const launcher::Scenario s =
+      launcher::LoadScenario((kSource / "scenarios" / "stand_realtime.yaml").string());
+  EXPECT_LT(Publish(s).plan.getEncodedSize(), 16 * 1024);
 }
 
 }  // namespace
-}  // namespace hbmpc::wire
+}  // namespace hbmpc
