@@ -211,7 +211,11 @@ int main(int argc, char** argv) {
     nlohmann::json row;
     std::map<int, double> median_ms;
     for (int threads : {1, threads_all}) {
-      auto planner = mpc_server::MakePlanner(c.planner, model.get(), c.settings);
+      // The floor's derivatives are taken at the plan's reference states, so iLQG hands out every
+      // knot's (the setting changes what GetPlan returns, not the iteration).
+      std::map<std::string, double> settings = c.settings;
+      if (c.planner == "ilqg") settings["feedback_horizon"] = settings.at("horizon");
+      auto planner = mpc_server::MakePlanner(c.planner, model.get(), settings);
       auto cost = costs::MakeTaskCost(model.get(), c.task, "shaped");
       planner->SetCost(cost.get());
       const mpc_server::PlannerState state = StandingState(model.get());
