@@ -34,9 +34,16 @@ struct IlqgSettings {
   // reach before the next plan replaces it: up to this long after its first knot, rounded up to
   // the next knot, feed-forward beyond (plan/plan.h). The default is the plan's expected lifetime
   // — lockstep's default cadence, plan_every 10 physics steps of 2 ms, and about one realtime
-  // iteration (10–20 ms) — which the rounding gives a margin of up to one planning_timestep. With
-  // plan_delay_steps, or a longer plan_every, raise it to (plan_every + plan_delay_steps) × the
-  // physics timestep, or lockstep steps past it fall back to feed-forward. 0: feed-forward only.
+  // iteration (10–20 ms) — which the rounding gives a margin of up to one planning_timestep. A
+  // longer plan_every needs plan_every × the physics timestep. With plan_delay_steps N the
+  // episode's first plan (planned before the compensator has a plan to predict with, so not
+  // shifted by the delay) lives (plan_every + N) physics steps from its first knot: 0.042 s keeps
+  // realtime Walk's emulator (N = 11) as it was with every gain sent; the default lets its first
+  // plan run 6 steps feed-forward. Realtime with split_iteration: a plan's knot times start from
+  // the state its iteration began with, about half an iteration before the plan arrives, so the
+  // default's 0.03 s of feedback covers iterations up to about 20 ms; a slower (loaded) machine
+  // runs part of each plan feed-forward (sim_summary.json: past_feedback_steps). 0: feed-forward
+  // only.
   // The planner itself (warm start, rollouts, line search) keeps gains at every knot; only what
   // GetPlan returns, and so what is published and what the latency compensator predicts with, is
   // cut. Each feedback knot costs 8·(nq + nv + na) + 4·nu·ndx bytes on the wire (4.2 KB for the
