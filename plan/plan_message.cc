@@ -14,7 +14,7 @@ bool HasLength(std::size_t length, int count) {
 }
 
 PlanValidation WrongLength(const std::string& field, std::size_t length, const char* count_name,
-                      int count) {
+                           int count) {
   return Reject(PlanRejection::kWrongSize, field + " has " + std::to_string(length) + " entries, " +
                                                count_name + " is " + std::to_string(count));
 }
@@ -22,7 +22,8 @@ PlanValidation WrongLength(const std::string& field, std::size_t length, const c
 // A rows × cols array on the wire: outer and every inner length must match the counts.
 template <typename T>
 PlanValidation ValidateMatrix(const char* field, const std::vector<std::vector<T>>& rows,
-                      const char* rows_name, int num_rows, const char* cols_name, int num_cols) {
+                              const char* rows_name, int num_rows, const char* cols_name,
+                              int num_cols) {
   if (!HasLength(rows.size(), num_rows)) {
     return WrongLength(field, rows.size(), rows_name, num_rows);
   }
@@ -82,7 +83,7 @@ void FillRows(const double* flat, int num_rows, int num_cols, std::vector<std::v
 }  // namespace
 
 PlanValidation FromMessage(const hbmpc_msgs::plan_t& msg, const mjModel* m, int64_t fingerprint,
-                      Plan* out) {
+                           Plan* out) {
   if (msg.model_fingerprint != fingerprint) {
     return Reject(PlanRejection::kWrongModel,
                   "model_fingerprint is " + std::to_string(msg.model_fingerprint) +

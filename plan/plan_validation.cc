@@ -43,7 +43,7 @@ PlanValidation ValidateSize(const char* field, int value, int model_value, const
 }
 
 PlanValidation ValidateLength(const char* field, std::size_t length, std::size_t expected,
-                      const std::string& expected_as) {
+                              const std::string& expected_as) {
   if (length == expected) return {};
   return Reject(PlanRejection::kWrongSize, std::string(field) + " has " + std::to_string(length) +
                                                " entries, expected " + expected_as + " = " +
@@ -51,7 +51,7 @@ PlanValidation ValidateLength(const char* field, std::size_t length, std::size_t
 }
 
 PlanValidation ValidateFinite(const char* field, const std::vector<double>& values,
-                      std::initializer_list<int> dims) {
+                              std::initializer_list<int> dims) {
   for (std::size_t k = 0; k < values.size(); ++k) {
     if (!std::isfinite(values[k])) {
       return Reject(PlanRejection::kNonFinite,

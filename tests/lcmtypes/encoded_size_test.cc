@@ -51,8 +51,8 @@ std::map<std::string, Row> ReadmeTable() {
     std::stringstream cells_in(line.substr(1));
     for (std::string cell; std::getline(cells_in, cell, '|');) cells.push_back(cell);
     if (cells.size() < 5) continue;
-    const std::string name = cells[0].substr(cells[0].find('`') + 1,
-                                             cells[0].rfind('`') - cells[0].find('`') - 1);
+    const std::string name =
+        cells[0].substr(cells[0].find('`') + 1, cells[0].rfind('`') - cells[0].find('`') - 1);
     rows[name] = {std::stoi(cells[1]), std::stoi(cells[2]), std::stoi(cells[3]),
                   std::stoi(cells[4])};
   }

@@ -83,8 +83,8 @@ TEST(IlqgSettingsTest, StepsFollowTheHorizon) {
 TEST(IlqgSettingsTest, PublishedFeedbackKnotsFollowTheFeedbackHorizon) {
   IlqgSettings settings;
   EXPECT_EQ(settings.PublishedFeedbackKnots(), 3);
-  const std::pair<double, int> cases[] = {{0.0, 0}, {1e-6, 2}, {0.015, 2}, {0.0150001, 3},
-                                          {0.03, 3}, {0.045, 4}, {0.33, 23}, {0.345, 24},
+  const std::pair<double, int> cases[] = {{0.0, 0},  {1e-6, 2},     {0.015, 2}, {0.0150001, 3},
+                                          {0.03, 3}, {0.045, 4},    {0.33, 23}, {0.345, 24},
                                           {0.5, 24}, {INFINITY, 24}};
   for (const auto& [horizon, knots] : cases) {
     settings.feedback_horizon = horizon;
