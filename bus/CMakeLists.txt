@@ -1,6 +1,6 @@
 # hbmpc_bus: LCM plumbing shared by every process (wire-checked subscriptions, sequence numbers,
-# counters, channel flags, clocks).
-add_library(hbmpc_bus bus.cc channels.cc counters.cc heartbeat.cc loss_counter.cc
+# counters, channel flags and the NAME=NUMBER flags, clocks).
+add_library(hbmpc_bus bus.cc channels.cc counters.cc heartbeat.cc loss_counter.cc name_value_flag.cc
             stop_signal.cc)
 target_include_directories(hbmpc_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hbmpc_bus PUBLIC lcm_lib hbmpc_msgs hbmpc_wire spdlog::spdlog

@@ -10,6 +10,7 @@
 #include "bus/bus.h"
 #include "bus/channels.h"
 #include "bus/logging.h"
+#include "bus/name_value_flag.h"
 #include "bus/stop_signal.h"
 #include "model/model.h"
 #include "model/mujoco_log.h"
@@ -67,13 +68,8 @@ int main(int argc, char** argv) {
     config.fresh_state = fresh_state;
     std::map<std::string, double> settings;
     for (const std::string& arg : setting_args) {
-      const size_t eq = arg.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("--setting " + arg + ": expected name=value");
-      size_t used = 0;
-      const std::string value = arg.substr(eq + 1);
-      const double v = std::stod(value, &used);
-      if (used != value.size()) throw std::invalid_argument("--setting " + arg + ": not a number");
-      settings[arg.substr(0, eq)] = v;
+      bus::NameValue setting = bus::ParseNameValueFlag("--setting", arg);
+      settings[setting.name] = setting.value;
     }
     model::ModelPtr model = model::LoadModel(model::ResolveScene(scene.empty() ? config.task : scene));
     std::unique_ptr<mpc_server::Planner> planner = mpc_server::MakePlanner(planner_name, model.get(), settings);

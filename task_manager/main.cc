@@ -11,6 +11,7 @@
 #include "bus/bus.h"
 #include "bus/channels.h"
 #include "bus/logging.h"
+#include "bus/name_value_flag.h"
 #include "bus/stop_signal.h"
 #include "model/model.h"
 #include "model/mujoco_log.h"
@@ -87,9 +88,8 @@ int main(int argc, char** argv) {
       }
     }
     for (const std::string& arg : cost_params) {
-      const size_t eq = arg.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("--cost-param " + arg + ": expected name=value");
-      config.cost_parameters[arg.substr(0, eq)] = std::stod(arg.substr(eq + 1));
+      bus::NameValue param = bus::ParseNameValueFlag("--cost-param", arg);
+      config.cost_parameters[param.name] = param.value;
     }
     config.wait_for.clear();
     for (size_t start = 0; start <= wait_for.size();) {

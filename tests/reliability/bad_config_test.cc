@@ -175,5 +175,41 @@ TEST(BadConfig, EveryBadScenarioIsExitTwoWithAMessageNamingWhatIsWrongAndStartsN
   }
 }
 
+// The processes' own NAME=NUMBER flags: a value with anything after the number (task_manager used
+// to read "1.5x" as 1.5) is exit code 2 with a message naming the flag and what to write, before
+// any bus is opened.
+TEST(BadConfig, ANumberFlagWithTrailingCharactersIsExitTwoNamingTheFlag) {
+  const std::string root = FreshDir("bad_number_flags");
+  struct Case {
+    std::string binary;
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"task_manager",
+       {"--task", "walk", "--cost-param", "goal.speed=1.5x"},
+       "--cost-param goal.speed=1.5x: '1.5x' is not a finite number (write e.g. 0.5"},
+      {"task_manager",
+       {"--task", "walk", "--cost-param", "goal.speed"},
+       "--cost-param goal.speed: expected NAME=NUMBER"},
+      {"mpc_server",
+       {"--task", "stand", "--setting", "horizon=nan"},
+       "--setting horizon=nan: 'nan' is not a finite number"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    SCOPED_TRACE(c.binary + " " + c.args.back());
+    std::vector<std::string> argv = {testing::BinPath(c.binary)};
+    argv.insert(argv.end(), c.args.begin(), c.args.end());
+    const std::string log = root + "/case" + std::to_string(i) + ".log";
+    testing::Process process(argv, log);
+    EXPECT_EQ(process.Wait(30).value_or(-1), 2) << Slurp(log);
+    const std::string message = Slurp(log);
+    EXPECT_NE(message.find(c.message), std::string::npos)
+        << "missing '" << c.message << "' in:\n"
+        << message;
+  }
+}
+
 }  // namespace
 }  // namespace hbmpc
