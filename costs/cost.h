@@ -41,6 +41,25 @@ struct ResidualInputs {
   double time = 0;                     // sim time of x_t (s)
 };
 
+// What a cost may read of the state a plan starts from, as received (before any latency
+// prediction): the goals of some tasks follow it.
+struct PlanningState {
+  double time = 0;  // sim time (s)
+  int nmocap = 0;
+  const double* mocap_pos = nullptr;  // nmocap × 3, world frame (m), the model's mocap order
+};
+
+// An episode's goals as the task manager announces them (episode_command_t's RESET and
+// SET_TARGET), its numbers checked finite by the receiver.
+struct GoalAnnouncement {
+  bool reset = false;         // a new episode: its goals are in force at once
+  double walk_speed = 0;      // m/s; <= 0: no walk goal announced
+  double walk_direction = 0;  // rad, counter-clockwise from world x
+  // Otherwise the goals are in force for the states later than this sim time (s): the task
+  // manager announces a change at a state, and a plan for that state is already on its way.
+  double goal_time = 0;
+};
+
 class Cost {
  public:
   virtual ~Cost() = default;
@@ -72,6 +91,14 @@ class Cost {
   }
   // Task target (the Push goal, world frame, m). Default: the cost has no target (throws).
   virtual void SetTarget(const double target[3]);
+
+  // The episode's goals, as announced; a cost whose task has none of them ignores them (the
+  // default). Not thread-safe, as SetParameter; may throw std::invalid_argument as SetParameter.
+  virtual void AnnounceGoals(const GoalAnnouncement& goals) { (void)goals; }
+  // Called with each state before a plan starts from it, so that goals that follow the state (a
+  // Walk goal falling due, the Push target on its marker) are in force for that plan; nothing by
+  // default. Not thread-safe, as SetParameter. Must not allocate: it is on the planner's hot path.
+  virtual void BeginPlanning(const PlanningState& state) { (void)state; }
 
  protected:
   // Implementations declare their terms once, in their constructor. Throws std::invalid_argument

@@ -15,6 +15,7 @@ PushCost::PushCost(const mjModel* m, CostVariant variant)
   if (mocap < 0) {
     throw std::runtime_error("H1 push cost: the model has no mocap body 'target' (the goal)");
   }
+  target_mocap_ = mocap;
   for (int i = 0; i < 3; ++i) target_[i] = m->key_mpos[3 * (home_key() * m->nmocap + mocap) + i];
   head_height_ = DeclareGoal("goal.head_height", rewards::kStandHeight);
   // 0: the table's hand terms (hands at the box centre). d > 0: at the box centre moved d metres
@@ -47,6 +48,10 @@ void PushCost::SetTarget(const double target[3]) {
     }
   }
   for (int i = 0; i < 3; ++i) target_[i] = target[i];
+}
+
+void PushCost::BeginPlanning(const PlanningState& state) {
+  if (state.nmocap > target_mocap_) SetTarget(state.mocap_pos + 3 * target_mocap_);
 }
 
 void PushCost::Residual(const mjModel* /*m*/, const ResidualInputs& in, double* residual) const {

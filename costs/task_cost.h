@@ -17,7 +17,8 @@ namespace hbmpc::costs {
 //
 // Parameters (Cost::SetParameter): "weight.<term>", "<term>.p", "<term>.q" for each term, plus
 //   stand: goal.head_height;  walk: goal.torso_height, goal.speed, goal.direction (degrees);
-//   push: goal.head_height, and the target through SetTarget.
+//   push: goal.head_height, and the target through SetTarget or each state (BeginPlanning).
+// Walk also takes the episode's announced goals (AnnounceGoals).
 std::unique_ptr<Cost> MakeTaskCost(const mjModel* m, std::string_view task,
                                    std::string_view variant);
 

@@ -48,6 +48,25 @@ void WalkCost::ValidateGoal(const std::string& name, double value) const {
   }
 }
 
+void WalkCost::AnnounceGoals(const GoalAnnouncement& goals) {
+  // A new episode forgets a change its predecessor announced and never reached.
+  if (goals.reset) has_scheduled_ = false;
+  if (!(goals.walk_speed > 0)) return;
+  scheduled_ = goals;
+  has_scheduled_ = true;
+  if (goals.reset) ApplyScheduled();
+}
+
+void WalkCost::BeginPlanning(const PlanningState& state) {
+  if (has_scheduled_ && state.time > scheduled_.goal_time) ApplyScheduled();
+}
+
+void WalkCost::ApplyScheduled() {
+  has_scheduled_ = false;
+  SetParameter("goal.speed", scheduled_.walk_speed);
+  SetParameter("goal.direction", scheduled_.walk_direction * 180.0 / std::numbers::pi);  // degrees
+}
+
 void WalkCost::Residual(const mjModel* /*m*/, const ResidualInputs& in, double* residual) const {
   const H1Readings s = Read(in.sensordata);
   // Walk clamps the torso_link subtree COM height at 0 before shaping (mpc-port.md).

@@ -12,11 +12,17 @@ namespace hbmpc::costs {
 // protocol's reward does), "goal.speed_offset" (0 m/s, in [−1, 1]): added to goal.speed in the
 // walk term only. HumanoidBench's move factor saturates at v*, so a planner aiming exactly at v*
 // settles just below it; an offset keeps aiming above whatever speed a schedule commands.
+// Announced goals (AnnounceGoals) set goal.speed and goal.direction: a reset's at once, any other
+// from the first planned state later than its goal_time on (BeginPlanning), so that in lockstep
+// the plan for the state at which the task manager changed the goal is made, as the sim already
+// awaits it, for the old one and every later plan for the new one — whenever the command arrives.
 class WalkCost : public H1TaskCost {
  public:
   WalkCost(const mjModel* m, CostVariant variant);
 
   void Residual(const mjModel* m, const ResidualInputs& in, double* residual) const override;
+  void AnnounceGoals(const GoalAnnouncement& goals) override;
+  void BeginPlanning(const PlanningState& state) override;
 
  protected:
   void ValidateGoal(const std::string& name, double value) const override;
@@ -26,6 +32,10 @@ class WalkCost : public H1TaskCost {
   int speed_;
   int direction_;
   int speed_offset_;
+  // The announced goal not yet in force.
+  bool has_scheduled_ = false;
+  GoalAnnouncement scheduled_;
+  void ApplyScheduled();
 };
 
 }  // namespace hbmpc::costs

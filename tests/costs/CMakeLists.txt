@@ -23,3 +23,4 @@ hbmpc_unit_test(cost_derivatives_test SOURCES cost_derivatives_test.cc
                 LIBS hbmpc_costs hbmpc_plan_test_models hbmpc_allocation_counter)
 hbmpc_unit_test(norms_test SOURCES norms_test.cc
                 LIBS hbmpc_costs hbmpc_random hbmpc_allocation_counter)
+hbmpc_unit_test(costs_goals_test SOURCES goals_test.cc LIBS hbmpc_costs hbmpc_costs_test_scene)
