@@ -24,12 +24,6 @@ using hbmpc_msgs::episode_command_t;
 
 }  // namespace
 
-Mode ParseMode(const std::string& name) {
-  if (name == "lockstep") return Mode::kLockstep;
-  if (name == "realtime") return Mode::kRealtime;
-  throw std::invalid_argument("mode '" + name + "' is not one of lockstep, realtime");
-}
-
 MpcServer::MpcServer(MpcServerConfig config, bus::Channels channels, bus::Bus* bus,
                      const mjModel* model, Planner* planner, ThreadPool* pool,
                      CostFactory make_cost)
@@ -42,8 +36,14 @@ MpcServer::MpcServer(MpcServerConfig config, bus::Channels channels, bus::Bus* b
       pool_(pool),
       make_cost_(std::move(make_cost)),
       heartbeat_(bus, channels_.heartbeat, "mpc_server", config_.heartbeat_period_s,
-                 fingerprint_) {
-  if (config_.iterations < 1) throw std::invalid_argument("iterations must be >= 1");
+                 fingerprint_),
+      schedule_(ScheduleConfig{
+          .mode = config_.mode,
+          .iterations = config_.iterations,
+          .split_iteration = config_.split_iteration,
+          .fresh_state = config_.fresh_state,
+          .measure_delay = config_.mode == Mode::kRealtime && config_.compensate_latency,
+      }) {
   if (config_.plan_delay_steps < 0) throw std::invalid_argument("plan_delay_steps must be >= 0");
   if (config_.compensate_latency) {
     if (config_.mode == Mode::kRealtime) {
@@ -77,26 +77,28 @@ void MpcServer::OnState(const hbmpc_msgs::robot_state_t& msg) {
     // A planner started (or restarted) mid-episode picks the episode up from the state stream.
     episode_id_ = msg.episode_id;
     planner_->Reset();
-    newest_state_seq_ = -1;
     if (compensator_) compensator_->Reset();
     bus_->counters().Increment("episode_joined");
+    schedule_.ForgetNewest();
   }
-  if (config_.mode == Mode::kLockstep && !msg.awaiting_plan) return;
-  // Against the newest state taken, not the last one planned: a state overtaken on the bus must
-  // not replace a newer one pending or being planned (the realtime planner takes states
-  // mid-iteration). Counted apart, so that a fault on the state path can be told from a loss.
-  if (msg.seq <= newest_state_seq_) {
-    // The same seq: a repeat (or the lockstep sim re-sending the state it awaits an answer to).
-    bus_->counters().Increment(msg.seq == newest_state_seq_ ? "state_duplicate" : "state_stale");
-    return;
+  switch (schedule_.Offer(
+      {.seq = msg.seq, .time = msg.time, .awaiting_plan = msg.awaiting_plan != 0})) {
+    case Offered::kTakenSuperseding:
+      bus_->counters().Increment("state_superseded");  // the sim moved on without this answer
+      [[fallthrough]];
+    case Offered::kTaken:
+      pending_ = msg;
+      return;
+    case Offered::kNotAwaited:
+      return;
+    // Counted apart, so that a fault on the state path can be told from a loss.
+    case Offered::kDuplicate:
+      bus_->counters().Increment("state_duplicate");
+      return;
+    case Offered::kStale:
+      bus_->counters().Increment("state_stale");
+      return;
   }
-  newest_state_seq_ = msg.seq;
-  if (config_.mode == Mode::kLockstep && has_pending_ && pending_.seq != msg.seq) {
-    bus_->counters().Increment("state_superseded");  // the sim moved on without this answer
-  }
-  pending_ = msg;
-  has_pending_ = true;
-  ++states_taken_;
 }
 
 void MpcServer::OnCommand(const episode_command_t& msg) {
@@ -153,18 +155,16 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
     if (reset || msg.command == episode_command_t::SET_TARGET) UseCost(task, variant);
     if (reset) {
       episode_id_ = msg.episode_id;
-      has_pending_ = false;
-      next_walk_goal_.reset();
-      newest_state_seq_ = -1;
+      schedule_.Reset();
       planner_->Reset();
       if (compensator_) compensator_->Reset();
     }
-    // The Push target is not taken from commands: each plan uses the marker position of the state
-    // it answers, so lockstep runs do not depend on when a command arrived.
-    if (task_ == "walk" && msg.walk_speed > 0) {
-      next_walk_goal_ = WalkGoal{msg.walk_speed, msg.walk_direction, msg.goal_time};
-      if (reset) ApplyWalkGoal();
-    }
+    // The cost takes the goals its task has (a Walk goal, in force from goal_time); the Push
+    // target is not taken from commands but from each state planned (Cost::BeginPlanning).
+    cost_->AnnounceGoals({.reset = reset,
+                          .walk_speed = msg.walk_speed,
+                          .walk_direction = msg.walk_direction,
+                          .goal_time = msg.goal_time});
     // Named parameters last, so that an explicit "goal.speed" overrides the episode's walk speed.
     for (int i = 0; i < msg.num_params; ++i) {
       cost_->SetParameter(msg.param_names[i], msg.param_values[i]);
@@ -180,52 +180,63 @@ void MpcServer::OnCommand(const episode_command_t& msg) {
   }
 }
 
-void MpcServer::ApplyWalkGoal() {
-  cost_->SetParameter("goal.speed", next_walk_goal_->speed);
-  cost_->SetParameter("goal.direction", next_walk_goal_->direction * 180.0 / M_PI);  // degrees
-  next_walk_goal_.reset();
+void MpcServer::Handle(double seconds) { bus_->HandleFor(seconds); }
+
+bool MpcServer::StopRequested() { return bus::StopRequested(); }
+
+double MpcServer::NowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-bool MpcServer::TakePendingState() {
-  if (!has_pending_) return false;
-  std::swap(planning_, pending_);  // both keep their arrays: no allocation
-  has_pending_ = false;
-  return true;
-}
+void MpcServer::TakePending() { std::swap(planning_, pending_); }  // both keep their arrays
+
+void MpcServer::RepeatPlanned() { pending_ = planning_; }
 
 int MpcServer::LoadState(const hbmpc_msgs::robot_state_t& state) {
-  if (next_walk_goal_ && state.time > next_walk_goal_->time) ApplyWalkGoal();
-  if (task_ == "push" && state.nmocap > 0) cost_->SetTarget(state.mocap_pos[0].data());
   FromStateMessage(state, &planner_state_);
+  // The received state's time and markers, before any prediction moves the time on.
+  cost_->BeginPlanning({.time = state.time,
+                        .nmocap = state.nmocap,
+                        .mocap_pos = planner_state_.mocap_pos.data()});
   return compensator_ ? compensator_->Predict(&planner_state_) : 0;
 }
 
-void MpcServer::PlanAndPublish(int iterations) {
-  int predicted_steps = LoadState(planning_);
-  planner_->SetState(planner_state_);
-  IterationStats sum;
-  for (int i = 0; i < iterations; ++i) {
-    if (config_.mode == Mode::kRealtime && config_.split_iteration) {
-      // Real-time iteration: the second half starts from whatever state arrived during the first.
-      planner_->PrepareIteration(pool_);
-      bus_->HandlePending();
-      if (TakePendingState()) {
-        predicted_steps = LoadState(planning_);
-        planner_->SetFreshState(planner_state_);
-      }
-      planner_->FinishIteration(pool_);
-    } else {
-      planner_->Iterate(pool_);
-    }
-    const IterationStats& s = planner_->stats();
-    sum.total_ms += s.total_ms;
-    sum.derivatives_ms += s.derivatives_ms;
-    sum.backward_pass_ms += s.backward_pass_ms;
-    sum.rollouts_ms += s.rollouts_ms;
-    sum.diverged_rollouts += s.diverged_rollouts;
-    ++iterations_run_;
-    derivative_knots_run_ += s.derivative_knots;
+void MpcServer::LoadPlanned(bool mid_iteration) {
+  predicted_steps_ = LoadState(planning_);
+  if (mid_iteration) {
+    planner_->SetFreshState(planner_state_);
+  } else {
+    planner_->SetState(planner_state_);
+    iteration_sum_ = IterationStats{};
   }
+}
+
+void MpcServer::AddIterationStats() {
+  const IterationStats& s = planner_->stats();
+  iteration_sum_.total_ms += s.total_ms;
+  iteration_sum_.derivatives_ms += s.derivatives_ms;
+  iteration_sum_.backward_pass_ms += s.backward_pass_ms;
+  iteration_sum_.rollouts_ms += s.rollouts_ms;
+  iteration_sum_.diverged_rollouts += s.diverged_rollouts;
+  ++iterations_run_;
+  derivative_knots_run_ += s.derivative_knots;
+}
+
+void MpcServer::Iterate() {
+  planner_->Iterate(pool_);
+  AddIterationStats();
+}
+
+void MpcServer::PrepareIteration() { planner_->PrepareIteration(pool_); }
+
+void MpcServer::FinishIteration() {
+  planner_->FinishIteration(pool_);
+  AddIterationStats();
+}
+
+void MpcServer::Publish(int iterations) {
+  const IterationStats& sum = iteration_sum_;
+  const int predicted_steps = predicted_steps_;
   const hbmpc_msgs::robot_state_t& state = planning_;
   planner_->GetPlan(&plan_);
   if (plan_.NumKnots() == 0) {
@@ -265,20 +276,11 @@ void MpcServer::PlanAndPublish(int iterations) {
   bus_->counters().Increment("plans_published");
 }
 
-void MpcServer::WaitForNextState() {
-  const int64_t taken = states_taken_;
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(kFreshStateWaitS);
-  while (states_taken_ == taken && !bus::StopRequested()) {
-    const double left =
-        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    if (left <= 0) {
-      bus_->counters().Increment("fresh_state_timeout");
-      return;
-    }
-    bus_->HandleFor(left);
-  }
+void MpcServer::ObserveDelay(double planned_time, double newest_time) {
+  if (compensator_) compensator_->ObserveDelay(planned_time, newest_time);
 }
+
+void MpcServer::FreshStateTimedOut() { bus_->counters().Increment("fresh_state_timeout"); }
 
 void MpcServer::Beat() {
   heartbeat_.Tick(episode_id_ < 0 ? hbmpc_msgs::heartbeat_t::READY
@@ -288,23 +290,7 @@ void MpcServer::Beat() {
 
 int MpcServer::Run() {
   heartbeat_.Publish(hbmpc_msgs::heartbeat_t::READY, "waiting for states");
-  while (!bus::StopRequested()) {
-    bus_->HandleFor(has_pending_ ? 0.0 : 0.05);
-    if (TakePendingState()) {
-      PlanAndPublish(config_.mode == Mode::kLockstep ? config_.iterations : 1);
-      if (config_.mode == Mode::kRealtime) {
-        // How far the sim moved on while this plan was made: the freshest state now.
-        bus_->HandlePending();
-        if (compensator_ && has_pending_) compensator_->ObserveDelay(planning_.time, pending_.time);
-        if (config_.fresh_state) WaitForNextState();
-        if (!has_pending_) {  // keep refining until a newer one
-          pending_ = planning_;
-          has_pending_ = true;
-        }
-      }
-    }
-    Beat();
-  }
+  schedule_.Run(this);
   heartbeat_.Publish(hbmpc_msgs::heartbeat_t::STOPPING, "exiting");
   if (iterations_run_ > 0) {
     spdlog::info("{} iterations, {:.2f} knots with finite-difference derivatives per iteration",

@@ -1,8 +1,12 @@
 #pragma once
 // mpc_server's loop on the bus: states and episode commands in, plans and planner status out.
+// When it iterates, on which state and when it publishes is the schedule's (plan_schedule.h):
 //   lockstep — exactly `iterations` planner iterations for every state that awaits a plan; the plan
 //              answers that state;
 //   realtime — iterate continuously on the freshest state, publishing after every iteration.
+// The server is the schedule's host: it checks what arrives, keeps the states, runs the planner
+// and publishes. The task's goals are the cost's (Cost::AnnounceGoals, Cost::BeginPlanning): the
+// server hands it every accepted command's goals and every state it plans from.
 // The episode (task, cost variant, target, parameters) follows the episode commands; a RESET for a
 // new episode forgets the warm start. A planner started mid-episode joins it from the state stream
 // and gets the cost parameters (which only commands carry) from the task manager, which re-sends
@@ -28,20 +32,13 @@
 #include "hbmpc_msgs/planner_status_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "mpc_server/latency_compensator.h"
+#include "mpc_server/plan_schedule.h"
 #include "mpc_server/planner.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/plan.h"
 #include "costs/cost.h"
 
 namespace hbmpc::mpc_server {
-
-enum class Mode { kLockstep, kRealtime };
-// "lockstep" | "realtime"; throws std::invalid_argument naming the allowed values.
-Mode ParseMode(const std::string& name);
-
-// fresh_state's longest wait for the next state: ten 2 ms physics steps, so that a sim running at
-// a quarter of real time (a state every 8 ms of wall time) still answers within it.
-constexpr double kFreshStateWaitS = 0.02;
 
 struct MpcServerConfig {
   Mode mode = Mode::kLockstep;
@@ -73,7 +70,7 @@ struct MpcServerConfig {
 using CostFactory =
     std::function<std::unique_ptr<costs::Cost>(const std::string& task, const std::string& variant)>;
 
-class MpcServer {
+class MpcServer : private PlanSchedule::Host {
  public:
   // `model` is the scene as the sim loads it (for validating states); the planner plans on its own
   // copy. Both must outlive the server.
@@ -87,19 +84,25 @@ class MpcServer {
   void OnState(const hbmpc_msgs::robot_state_t& msg);
   void OnCommand(const hbmpc_msgs::episode_command_t& msg);
   void UseCost(const std::string& task, const std::string& variant);
-  // Moves the pending state into planning_; false when none is pending.
-  bool TakePendingState();
-  // The walk goal and push target in force at `state`, and the state as planner_state_ (rolled
-  // forward by the latency compensator); returns the physics steps predicted.
+  // The state as planner_state_, rolled forward by the latency compensator, after the cost took
+  // its goals from it; returns the physics steps predicted.
   int LoadState(const hbmpc_msgs::robot_state_t& state);
-  // Plans from planning_ (realtime with split_iteration: from a fresher state if one arrives
-  // mid-iteration, which then becomes planning_) and publishes the plan answering planning_.
-  void PlanAndPublish(int iterations);
-  void ApplyWalkGoal();
-  // fresh_state: handles the bus until another state has been taken into pending_, or the wait
-  // is over (counted as fresh_state_timeout).
-  void WaitForNextState();
-  void Beat();
+
+  // PlanSchedule::Host.
+  void Handle(double seconds) override;
+  bool StopRequested() override;
+  double NowS() override;
+  void TakePending() override;
+  void RepeatPlanned() override;
+  void LoadPlanned(bool mid_iteration) override;
+  void Iterate() override;
+  void PrepareIteration() override;
+  void FinishIteration() override;
+  void Publish(int iterations) override;
+  void ObserveDelay(double planned_time, double newest_time) override;
+  void FreshStateTimedOut() override;
+  void Beat() override;
+  void AddIterationStats();
 
   MpcServerConfig config_;
   bus::Channels channels_;
@@ -111,27 +114,23 @@ class MpcServer {
   CostFactory make_cost_;
   bus::Heartbeat heartbeat_;
   bus::RateLimitedLog log_;
+  PlanSchedule schedule_;
 
   std::unique_ptr<costs::Cost> cost_;
   std::string task_, variant_;
   int64_t episode_id_ = -1;
-  // Lockstep: the newest state awaiting a plan; realtime: the newest state. Plain members with a
-  // flag, not optionals, so that copying a state in reuses the arrays of the last one: nothing on
-  // the path from a state to its published plan allocates once the first plan has gone out.
-  bool has_pending_ = false;
+  // The schedule's two slots. Lockstep: the newest state awaiting a plan; realtime: the newest
+  // state. Plain members (the schedule knows whether one is pending), so that copying a state in
+  // reuses the arrays of the last one: nothing on the path from a state to its published plan
+  // allocates once the first plan has gone out.
   hbmpc_msgs::robot_state_t pending_{};
   hbmpc_msgs::robot_state_t planning_{};  // the state being answered
   plan::Plan plan_;
   hbmpc_msgs::plan_t plan_msg_{};
   hbmpc_msgs::planner_status_t status_msg_{};
-  // Walk goals announced for states later than `time` (episode_command_t::goal_time).
-  struct WalkGoal {
-    double speed = 0, direction = 0, time = 0;
-  };
-  std::optional<WalkGoal> next_walk_goal_;
-  int64_t newest_state_seq_ = -1;  // the newest state taken into pending_ this episode
-  int64_t states_taken_ = 0;       // states taken into pending_, over all episodes
   PlannerState planner_state_;
+  int predicted_steps_ = 0;  // by the latency compensator, for the plan being made
+  IterationStats iteration_sum_;  // over the iterations of the plan being made
   int64_t iterations_run_ = 0, derivative_knots_run_ = 0;  // for the exit log
   std::optional<LatencyCompensator> compensator_;  // with compensate_latency, realtime or delayed lockstep
 };

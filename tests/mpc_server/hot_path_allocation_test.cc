@@ -1,8 +1,9 @@
 // The planner's hot path on the real H1 tasks does not allocate once warm: everything mpc_server
 // does between receiving a state and handing the encoded plan and status to LCM — the state into
-// the planner, the latency prediction, the iterations, the plan out, both messages filled and
-// encoded — reuses storage sized by the first plan. (The toy-system tests in tests/mpc_server/ilqg and
-// tests/mpc_server/sampling check Iterate alone; this is the whole path on the models the project plans on.)
+// the planner, the cost's goals from it (the Push target), the latency prediction, the
+// iterations, the plan out, both messages filled and encoded — reuses storage sized by the first
+// plan. (The toy-system tests in tests/mpc_server/ilqg and tests/mpc_server/sampling check Iterate
+// alone; this is the whole path on the models the project plans on.)
 
 #include <gtest/gtest.h>
 
@@ -31,7 +32,7 @@ namespace hbmpc::mpc_server {
 namespace {
 
 // The storage mpc_server keeps between plans (server.h), and one pass over it as
-// MpcServer::PlanAndPublish makes it.
+// MpcServer makes it (LoadPlanned, the iterations, Publish; the schedule in plan_schedule.h).
 struct HotPath {
   PlannerState state;
   plan::Plan plan;
@@ -49,6 +50,9 @@ struct HotPath {
   void Pass(const hbmpc_msgs::robot_state_t& received, Planner* planner, costs::Cost* cost,
             LatencyCompensator* compensator, ThreadPool* pool, int iterations) {
     FromStateMessage(received, &state);
+    cost->BeginPlanning({.time = received.time,
+                         .nmocap = received.nmocap,
+                         .mocap_pos = state.mocap_pos.data()});
     compensator->Predict(&state);
     planner->SetState(state);
     for (int i = 0; i < iterations; ++i) planner->Iterate(pool);
