@@ -250,6 +250,38 @@ nlohmann::json OrNullRange(const std::optional<Range>& r) {
   return r ? RangeJson(*r) : nlohmann::json(nullptr);
 }
 
+// JSON readers: every error names the key and what was expected.
+void OnlyKeys(const nlohmann::json& j, const std::string& key,
+              const std::vector<std::string>& allowed) {
+  if (!j.is_object()) throw PlantError(key + ": expected an object, got " + j.dump());
+  for (const auto& [name, value] : j.items()) {
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+      throw PlantError(key + "." + name + ": unknown key; allowed: " + Join(allowed));
+    }
+  }
+}
+
+bool Present(const nlohmann::json& j, const char* name) {
+  return j.contains(name) && !j.at(name).is_null();
+}
+
+double NumberAt(const nlohmann::json& j, const std::string& key) {
+  if (!j.is_number()) throw PlantError(key + ": expected a number, got " + j.dump());
+  return j.get<double>();
+}
+
+Range RangeAt(const nlohmann::json& j, const std::string& key) {
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {
+    throw PlantError(key + ": expected [lo, hi], got " + j.dump());
+  }
+  return {j[0].get<double>(), j[1].get<double>()};
+}
+
+std::string StringAt(const nlohmann::json& j, const std::string& key) {
+  if (!j.is_string()) throw PlantError(key + ": expected a name, got " + j.dump());
+  return j.get<std::string>();
+}
+
 }  // namespace
 
 const std::vector<std::string>& ServoGroupNames() {
@@ -516,6 +548,120 @@ void ApplyPlant(const PlantSpec& s, mjModel* m) {
     model::DataPtr scratch = model::MakeData(m);
     mj_setConst(m, scratch.get());
   }
+}
+
+void ApplyPlantTo(const PlantSpec& s, const mjModel* shipped, mjModel* sim) {
+  // mj_copyModel into an existing model aborts the process (mju_error) on other sizes.
+  if (shipped->nbuffer != sim->nbuffer || shipped->nbody != sim->nbody ||
+      shipped->ngeom != sim->ngeom || shipped->nu != sim->nu || shipped->nv != sim->nv) {
+    throw PlantError("plant: the sim's model and the shipped one are not loads of the same scene");
+  }
+  ValidatePlantSpec(s, shipped);
+  mj_copyModel(sim, shipped);
+  ApplyPlant(s, sim);
+}
+
+PlantSpec PlantSpecFromJson(const nlohmann::json& j) {
+  const std::string p = "plant";
+  OnlyKeys(j, p,
+           {"friction", "payload", "mass_scale", "servo_gain_scale", "joint_damping_scale",
+            "armature_scale", "push_box_mass", "push_box_friction"});
+  PlantSpec s;
+  if (Present(j, "friction")) s.friction = NumberAt(j["friction"], p + ".friction");
+  if (Present(j, "payload")) {
+    const nlohmann::json& payload = j["payload"];
+    OnlyKeys(payload, p + ".payload", {"body", "mass", "pos"});
+    for (const char* required : {"body", "mass"}) {
+      if (!Present(payload, required)) {
+        throw PlantError(p + ".payload." + required + ": missing");
+      }
+    }
+    Payload value;
+    value.body = StringAt(payload["body"], p + ".payload.body");
+    value.mass = NumberAt(payload["mass"], p + ".payload.mass");
+    if (Present(payload, "pos")) {
+      const nlohmann::json& pos = payload["pos"];
+      if (!pos.is_array() || pos.size() != 3) {
+        throw PlantError(p + ".payload.pos: expected [x, y, z] (m), got " + pos.dump());
+      }
+      for (int i = 0; i < 3; ++i) value.pos[i] = NumberAt(pos[i], p + ".payload.pos");
+    }
+    s.payload = value;
+  }
+  if (Present(j, "mass_scale")) s.mass_scale = NumberAt(j["mass_scale"], p + ".mass_scale");
+  if (Present(j, "servo_gain_scale")) {
+    const nlohmann::json& gains = j["servo_gain_scale"];
+    if (gains.is_number()) {
+      s.servo_gain_scale["all"] = gains.get<double>();
+    } else {
+      OnlyKeys(gains, p + ".servo_gain_scale", ServoGroupNames());
+      for (const auto& [group, value] : gains.items()) {
+        s.servo_gain_scale[group] = NumberAt(value, p + ".servo_gain_scale." + group);
+      }
+    }
+  }
+  if (Present(j, "joint_damping_scale")) {
+    s.joint_damping_scale = NumberAt(j["joint_damping_scale"], p + ".joint_damping_scale");
+  }
+  if (Present(j, "armature_scale")) {
+    s.armature_scale = NumberAt(j["armature_scale"], p + ".armature_scale");
+  }
+  if (Present(j, "push_box_mass")) {
+    s.push_box_mass = NumberAt(j["push_box_mass"], p + ".push_box_mass");
+  }
+  if (Present(j, "push_box_friction")) {
+    s.push_box_friction = NumberAt(j["push_box_friction"], p + ".push_box_friction");
+  }
+  ValidatePlantSpec(s);
+  return s;
+}
+
+PlantRandomization PlantRandomizationFromJson(const nlohmann::json& j) {
+  const std::string p = "plant_randomization";
+  OnlyKeys(j, p,
+           {"friction", "payload", "mass_scale", "servo_gain_scale", "joint_damping_scale",
+            "armature_scale", "push_box_mass", "push_box_friction"});
+  PlantRandomization r;
+  auto range = [&](const char* name, std::optional<Range>& out) {
+    if (Present(j, name)) out = RangeAt(j[name], p + "." + name);
+  };
+  range("friction", r.friction);
+  range("mass_scale", r.mass_scale);
+  range("joint_damping_scale", r.joint_damping_scale);
+  range("armature_scale", r.armature_scale);
+  range("push_box_mass", r.push_box_mass);
+  range("push_box_friction", r.push_box_friction);
+  if (Present(j, "payload")) {
+    const nlohmann::json& payload = j["payload"];
+    OnlyKeys(payload, p + ".payload", {"body", "mass", "pos"});
+    if (Present(payload, "body")) r.payload_body = StringAt(payload["body"], p + ".payload.body");
+    if (Present(payload, "mass")) r.payload_mass = RangeAt(payload["mass"], p + ".payload.mass");
+    if (Present(payload, "pos")) {
+      const nlohmann::json& pos = payload["pos"];
+      if (!pos.is_array() || pos.size() != 3) {
+        throw PlantError(p + ".payload.pos: expected [[lo, hi], [lo, hi], [lo, hi]] (m), got " +
+                         pos.dump());
+      }
+      std::array<Range, 3> axes;
+      for (int i = 0; i < 3; ++i) {
+        axes[i] = RangeAt(pos[i], p + ".payload.pos[" + std::to_string(i) + "]");
+      }
+      r.payload_pos = axes;
+    }
+  }
+  if (Present(j, "servo_gain_scale")) {
+    const nlohmann::json& gains = j["servo_gain_scale"];
+    if (gains.is_array()) {
+      r.servo_gain_scale["all"] = RangeAt(gains, p + ".servo_gain_scale");
+    } else {
+      OnlyKeys(gains, p + ".servo_gain_scale", ServoGroupNames());
+      for (const auto& [group, value] : gains.items()) {
+        r.servo_gain_scale[group] = RangeAt(value, p + ".servo_gain_scale." + group);
+      }
+    }
+  }
+  ValidatePlantRandomization(r);
+  return r;
 }
 
 nlohmann::json Describe(const PlantSpec& s) {

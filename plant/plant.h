@@ -111,10 +111,24 @@ PlantSpec Draw(const PlantRandomization& randomization, uint64_t seed, const Pla
 // damping, armature, then mj_setConst when a mass, an inertia or an armature changed.
 void ApplyPlant(const PlantSpec& spec, mjModel* m);
 
+// The plant of a new episode: `sim` becomes a copy of `shipped` (the scene as loaded, kept aside by
+// the sim) with `spec` applied, so that one episode's plant never carries into the next. `sim`
+// keeps its address (mj_copyModel into it), so pointers to it stay valid. Both must be loads of
+// the same scene; on any error `sim` is left as it was.
+void ApplyPlantTo(const PlantSpec& spec, const mjModel* shipped, mjModel* sim);
+
 // Every value of the spec, defaults included, for logs and summary.json.
 nlohmann::json Describe(const PlantSpec& spec);
 // The ranges, in the same layout ([lo, hi] or null per key), for the run's metadata.
 nlohmann::json Describe(const PlantRandomization& randomization);
+
+// The inverse of Describe, for flags and files that carry a spec as JSON: the keys Describe writes
+// (null or absent: unchanged), `servo_gain_scale` also as one number (= {"all": x}). Throws
+// PlantError naming "plant.<key>" for an unknown key, a wrong type or a bad value.
+PlantSpec PlantSpecFromJson(const nlohmann::json& j);
+// The same for ranges ([lo, hi] per key; payload {body, mass: [lo, hi], pos: [[lo, hi] x 3]}),
+// naming "plant_randomization.<key>".
+PlantRandomization PlantRandomizationFromJson(const nlohmann::json& j);
 
 // The bodies this library calls the robot: the subtree of the root body that holds `root_body`
 // ("pelvis" for the H1), i.e. every body whose body_rootid is that root's id. Throws PlantError if

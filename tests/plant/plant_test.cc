@@ -417,6 +417,57 @@ TEST(ApplyPlant, NeitherTheFingerprintNorThePlannersCopyChange) {
   EXPECT_TRUE(SameBuffer(planner.get(), reference.get()));
 }
 
+TEST(ApplyPlant, TheChangedPlantSimulatesCleanly) {
+  // Every key at once on the push scene, 1 s holding the home pose: no MuJoCo warning, finite.
+  model::ModelPtr m = Scene("push");
+  PlantSpec spec;
+  spec.friction = 0.5;
+  spec.payload = Payload{"torso_link", 5.0, {0.0, 0.0, 0.3}};
+  spec.mass_scale = 1.05;
+  spec.servo_gain_scale = {{"legs", 0.85}};
+  spec.joint_damping_scale = 2.0;
+  spec.armature_scale = 1.5;
+  spec.push_box_mass = 0.6;
+  spec.push_box_friction = 0.3;
+  ApplyPlant(spec, m.get());
+  model::DataPtr d = AtHome(m.get());
+  for (int step = 0; step < 500; ++step) mj_step(m.get(), d.get());
+  for (int w = 0; w < mjNWARNING; ++w) EXPECT_EQ(d->warning[w].number, 0) << "warning " << w;
+  for (int i = 0; i < m->nq; ++i) ASSERT_TRUE(std::isfinite(d->qpos[i])) << i;
+  EXPECT_GT(d->qpos[2], 0.5);  // the pelvis has not fallen through the floor
+}
+
+TEST(ApplyPlantTo, EachEpisodeStartsFromTheShippedScene) {
+  model::ModelPtr shipped = Scene("push");
+  model::ModelPtr sim = Scene("push");
+  const mjModel* address = sim.get();
+  PlantSpec first;
+  first.mass_scale = 1.2;
+  first.friction = 0.4;
+  ApplyPlantTo(first, shipped.get(), sim.get());
+  EXPECT_FALSE(SameBuffer(sim.get(), shipped.get()));
+  PlantSpec second;
+  second.push_box_mass = 0.5;
+  ApplyPlantTo(second, shipped.get(), sim.get());
+  model::ModelPtr fresh = Scene("push");
+  ApplyPlant(second, fresh.get());
+  EXPECT_TRUE(SameBuffer(sim.get(), fresh.get()));  // nothing of the first episode's plant left
+  ApplyPlantTo(PlantSpec{}, shipped.get(), sim.get());
+  EXPECT_TRUE(SameBuffer(sim.get(), shipped.get()));
+  EXPECT_EQ(sim.get(), address);
+
+  PlantSpec bad;
+  bad.payload = Payload{"box", 1.0, {}};
+  ApplyPlantTo(first, shipped.get(), sim.get());
+  model::ModelPtr before = Scene("push");
+  ApplyPlant(first, before.get());
+  ExpectPlantError([&] { ApplyPlantTo(bad, shipped.get(), sim.get()); }, {"plant.payload.body"});
+  EXPECT_TRUE(SameBuffer(sim.get(), before.get()));  // left as it was
+  model::ModelPtr stand = Scene("stand");
+  ExpectPlantError([&] { ApplyPlantTo(PlantSpec{}, stand.get(), sim.get()); },
+                   {"not loads of the same scene"});
+}
+
 TEST(ApplyPlant, BadSpecChangesNothing) {
   model::ModelPtr m = Scene("stand");
   model::ModelPtr reference = Scene("stand");
@@ -630,6 +681,58 @@ TEST(Describe, ListsEveryValue) {
   r.friction = Range{0.4, 1.0};
   EXPECT_EQ(Describe(r)["friction"], nlohmann::json::array({0.4, 1.0}));
   EXPECT_TRUE(Describe(r)["mass_scale"].is_null());
+}
+
+TEST(FromJson, ReadsWhatDescribeWrites) {
+  PlantSpec s;
+  s.friction = 0.5;
+  s.payload = Payload{"torso_link", 5.0, {0.0, 0.01, 0.3}};
+  s.mass_scale = 1.1;
+  s.servo_gain_scale = {{"legs", 0.85}, {"arms", 1.2}};
+  s.joint_damping_scale = 2.0;
+  s.armature_scale = 0.5;
+  s.push_box_mass = 0.6;
+  s.push_box_friction = 0.3;
+  EXPECT_EQ(Describe(PlantSpecFromJson(Describe(s))), Describe(s));
+  EXPECT_TRUE(PlantSpecFromJson(Describe(PlantSpec{})).IsDefault());
+  EXPECT_TRUE(PlantSpecFromJson(nlohmann::json::object()).IsDefault());
+  const PlantSpec all = PlantSpecFromJson(nlohmann::json::parse(R"({"servo_gain_scale": 0.9})"));
+  EXPECT_EQ(all.servo_gain_scale.at("all"), 0.9);
+
+  PlantRandomization r;
+  r.friction = Range{0.4, 1.0};
+  r.payload_body = "torso_link";
+  r.payload_mass = Range{0, 5};
+  r.payload_pos = std::array<Range, 3>{Range{-0.1, 0.1}, Range{0, 0}, Range{0.2, 0.3}};
+  r.servo_gain_scale = {{"knees", {0.8, 1.0}}};
+  r.push_box_friction = Range{0.2, 0.5};
+  EXPECT_EQ(Describe(PlantRandomizationFromJson(Describe(r))), Describe(r));
+  EXPECT_TRUE(PlantRandomizationFromJson(Describe(PlantRandomization{})).IsEmpty());
+}
+
+TEST(FromJson, BadInputsNameTheKey) {
+  auto expect = [](auto read, const char* text, const std::vector<std::string>& parts) {
+    ExpectPlantError([&] { read(nlohmann::json::parse(text)); }, parts);
+  };
+  auto spec = [](const nlohmann::json& j) { PlantSpecFromJson(j); };
+  auto ranges = [](const nlohmann::json& j) { PlantRandomizationFromJson(j); };
+  expect(spec, R"({"frictoin": 0.5})", {"plant.frictoin", "unknown key", "friction, payload"});
+  expect(spec, R"({"friction": "low"})", {"plant.friction", "expected a number"});
+  expect(spec, R"({"friction": -1})", {"plant.friction", "[1e-05, inf)"});
+  expect(spec, R"({"payload": {"mass": 5}})", {"plant.payload.body", "missing"});
+  expect(spec, R"({"payload": {"body": "torso_link", "mass": 5, "pos": [0, 0]}})",
+         {"plant.payload.pos", "[x, y, z]"});
+  expect(spec, R"({"servo_gain_scale": {"wings": 1}})",
+         {"plant.servo_gain_scale.wings", "unknown key", "all, legs"});
+  expect(spec, R"({"mass_scale": 0})", {"plant.mass_scale", "(0, inf)"});
+  expect(spec, R"([1, 2])", {"plant", "expected an object"});
+  expect(ranges, R"({"friction": 0.5})", {"plant_randomization.friction", "[lo, hi]"});
+  expect(ranges, R"({"friction": [0.9, 0.5]})", {"plant_randomization.friction", "lo must be"});
+  expect(ranges, R"({"payload": {"body": "torso_link", "mass": [0, 5], "pos": [[0, 1]]}})",
+         {"plant_randomization.payload.pos"});
+  expect(ranges, R"({"payload": {"mass": [0, 5]}})", {"plant_randomization.payload.body"});
+  expect(ranges, R"({"servo_gain_scale": {"legs": [1, 1], "knees": [1, 1]}})",
+         {"plant_randomization.servo_gain_scale", "disjoint"});
 }
 
 }  // namespace
