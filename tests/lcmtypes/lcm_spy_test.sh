@@ -5,6 +5,8 @@
 #                                                 lcm-logplayer-gui beside LAUNCHER)
 #   lcm_spy_test.sh errors   LAUNCHER WORK_DIR
 set -euo pipefail
+# Every type lcmtypes/ defines must reach lcm-spy through the jar.
+num_types=$(find "$(dirname "$0")/../../lcmtypes" -name '*.lcm' | wc -l)
 mode="$1" launcher="$2"
 
 expect_failure() {  # expect_failure PATTERN COMMAND...: fails with exit 1 and PATTERN on stderr
@@ -33,9 +35,9 @@ case "$mode" in
     output="$(JAVA_TOOL_OPTIONS=-Djava.awt.headless=true \
       "$launcher" --lcm-url='udpm://239.255.76.67:7699?ttl=0' 2>&1)" || status=$?
     echo "$output"
-    [[ "$output" == *"Found 7 LCM types"* ]] || { echo "FAIL: lcm-spy did not find the 7 types"; exit 1; }
+    [[ "$output" == *"Found $num_types LCM types"* ]] || { echo "FAIL: lcm-spy did not find the $num_types types"; exit 1; }
     [[ "$output" == *"HeadlessException"* ]] || { echo "FAIL: lcm-spy did not get to its window"; exit 1; }
-    echo "ok   lcm-spy found the 7 types (status $status from the missing display)"
+    echo "ok   lcm-spy found the $num_types types (status $status from the missing display)"
     player="${launcher%/*}/lcm-logplayer-gui"
     output="$("$player" --help 2>&1)" || true
     [[ "$output" == *"usage: lcm-logplayer-gui"* ]] || { echo "FAIL: $player: $output"; exit 1; }
