@@ -9,7 +9,8 @@
 #include "state/state_check.h"
 #include "task_manager/episode.h"
 #include "task_manager/protocol.h"
-#include "task_manager/server.h"
+#include "task_manager/config.h"
+#include "task_manager/report.h"
 #include "task_manager/summary_json.h"
 #include "rewards/factor_list.h"
 

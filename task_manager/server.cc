@@ -118,16 +118,6 @@ void TaskManager::OnHeartbeat(const hbmpc_msgs::heartbeat_t& msg) {
   }
 }
 
-void TaskManagerReport::AddPlannerStatus(const hbmpc_msgs::planner_status_t& msg) {
-  ++messages["planner_status"];
-  planner = msg.planner;
-  planner_iterations += msg.iterations;
-  if (std::isfinite(msg.iteration_ms)) {
-    planner_ms.push_back(msg.iteration_ms);
-    planner_seconds += 1e-3 * msg.iteration_ms * msg.iterations;
-  }
-}
-
 void TaskManager::OnPlannerStatus(const hbmpc_msgs::planner_status_t& msg) {
   if (!started_ || episode_.ended()) return;
   report_.AddPlannerStatus(msg);

@@ -42,7 +42,6 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "bus/bus.h"
 #include "bus/channels.h"
@@ -50,45 +49,13 @@
 #include "hbmpc_msgs/heartbeat_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
+#include "task_manager/config.h"
 #include "task_manager/episode.h"
+#include "task_manager/report.h"
 
 namespace hbmpc::task_manager {
 
 class CheckpointWriter;  // checkpoint.h
-
-struct TaskManagerConfig {
-  EpisodeConfig episode;
-  int64_t episode_id = 1;
-  std::string keyframe = "home";
-  double reset_noise = 0.01;
-  std::string cost = "shaped";   // sent to the planner with the reset
-  std::map<std::string, double> cost_parameters;  // likewise, e.g. "weight.posture"
-  std::string clock = "lockstep";  // the sim's clock, for the report
-  double physics_timestep = 0.002;  // the scene's (s), for rates per minute
-  std::vector<std::string> wait_for = {"sim_server"};  // processes that must be up first
-  double ready_timeout_s = 30;
-  double heartbeat_period_s = 0.5;
-  std::string checkpoint_path;  // empty: no checkpoint, a restart starts a new episode
-};
-
-// The episode's outcome and the run's measurements (summary.json's fields).
-struct TaskManagerReport {
-  bool carried_out = false;  // false: the episode could not be run (see reason)
-  std::string reason;
-  double wall_seconds = 0;
-  double sim_seconds = 0;
-  double realtime_factor = 0;
-  std::vector<double> planner_ms;  // iteration_ms of every planner status
-  int64_t planner_iterations = 0;
-  double planner_seconds = 0;      // planner time in the episode: Σ iterations × iteration_ms
-  std::string planner;
-  std::map<std::string, int64_t> messages;  // received per channel
-  int64_t state_gaps = 0;                   // states never received (sequence-number gaps)
-
-  // Accounts one planner status received during the episode (the task manager online and the
-  // logger's report from a log both call this).
-  void AddPlannerStatus(const hbmpc_msgs::planner_status_t& msg);
-};
 
 class TaskManager {
  public:

@@ -21,7 +21,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "task_manager/server.h"
+#include "task_manager/config.h"
+#include "task_manager/report.h"
 
 namespace hbmpc::task_manager {
 
