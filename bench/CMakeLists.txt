@@ -7,7 +7,7 @@ hbmpc_strict(sim_bench)
 
 add_executable(planner_bench planner_bench.cc)
 target_link_libraries(planner_bench PRIVATE hbmpc_mpc_server hbmpc_costs hbmpc_model
-                                            hbmpc_launcher nlohmann_json::nlohmann_json CLI11::CLI11
+                                            hbmpc_scenario nlohmann_json::nlohmann_json CLI11::CLI11
                                             spdlog::spdlog)
 target_compile_definitions(planner_bench PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hbmpc_strict(planner_bench)

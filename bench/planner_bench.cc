@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "bus/logging.h"
-#include "launcher/scenario.h"
+#include "scenario/scenario.h"
 #include "model/model.h"
 #include "model/mujoco_log.h"
 #include "model/reset.h"
@@ -285,7 +285,7 @@ int main(int argc, char** argv) {
     if (!only.empty() && c.name != only) continue;
     const std::string path = scenarios_dir + "/" + c.task + "_realtime.yaml";
     std::map<std::string, double> realtime_settings = c.settings;
-    for (const auto& [name, value] : launcher::LoadScenario(path).planner_settings) {
+    for (const auto& [name, value] : scenario::LoadScenario(path).planner_settings) {
       realtime_settings[name] = value;
     }
     model::ModelPtr model = model::LoadModel(model::ResolveScene(c.task));

@@ -1,13 +1,14 @@
-# hbmpc_launcher_core: child processes (also used by scenario tests and benchmarks);
-# hbmpc_launcher: scenario files and running them; hbmpc: the command.
+# hbmpc_launcher_core: child processes (also used by the logger's resim, scenario tests and
+# benchmarks); hbmpc_launcher: running a scenario (the file format is scenario/); hbmpc: the
+# command.
 add_library(hbmpc_launcher_core child_process.cc)
 target_include_directories(hbmpc_launcher_core PUBLIC ${PROJECT_SOURCE_DIR})
 hbmpc_strict(hbmpc_launcher_core)
 
-add_library(hbmpc_launcher scenario.cc run.cc)
-target_link_libraries(hbmpc_launcher PUBLIC hbmpc_launcher_core hbmpc_bus hbmpc_model
-                      hbmpc_task_manager hbmpc_costs hbmpc_mpc_server yaml-cpp nlohmann_json::nlohmann_json
-                      spdlog::spdlog)
+add_library(hbmpc_launcher run.cc)
+target_link_libraries(hbmpc_launcher PUBLIC hbmpc_scenario hbmpc_launcher_core hbmpc_bus hbmpc_model
+                      hbmpc_task_manager_core hbmpc_costs hbmpc_mpc_server yaml-cpp
+                      nlohmann_json::nlohmann_json spdlog::spdlog)
 hbmpc_strict(hbmpc_launcher)
 
 add_executable(hbmpc main.cc)

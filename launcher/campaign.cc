@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 
-#include "launcher/scenario.h"
+#include "scenario/scenario.h"
 
 namespace hbmpc::launcher {
 namespace {
@@ -115,8 +115,8 @@ Campaign LoadCampaign(const std::string& path) {
   // Every run must be a valid scenario; report the first that is not.
   for (const CampaignRun& run : ExpandRuns(c)) {
     try {
-      LoadScenario(c.base, run.overrides);
-    } catch (const ScenarioError& e) {
+      scenario::LoadScenario(c.base, run.overrides);
+    } catch (const scenario::ScenarioError& e) {
       throw CampaignError(path + ": run " + run.id + ": " + e.what());
     }
   }
@@ -138,7 +138,7 @@ std::vector<CampaignRun> ExpandRuns(const Campaign& campaign) {
     }
     runs = std::move(grown);
   }
-  const std::string base_task = LoadScenario(campaign.base).task;
+  const std::string base_task = scenario::LoadScenario(campaign.base).task;
   for (CampaignRun& run : runs) {
     for (const auto& [key, value] : run.axis_values) run.overrides.push_back(key + "=" + value);
     run.overrides.insert(run.overrides.end(), campaign.set.begin(), campaign.set.end());

@@ -11,7 +11,7 @@
 //   per_task:                         # optional; applied to the runs of that task, last
 //     push: {planner: sampling, iterations: 5, planner_settings.horizon: 1.0}
 //
-// Axis and set/per_task keys are scenario keys (launcher/scenario.h; map entries as
+// Axis and set/per_task keys are scenario keys (scenario/scenario.h; map entries as
 // `planner_settings.horizon`); every run is validated as `hbmpc run` would. Errors name the file,
 // the key and what is allowed. A run's id is made of its axis values in a fixed key order, so it
 // stays the same when axes are reordered or grown; resuming and merging rely on that.

@@ -10,7 +10,7 @@
 #include <tuple>
 
 #include "launcher/eval.h"
-#include "launcher/scenario.h"
+#include "scenario/scenario.h"
 
 namespace hbmpc::launcher {
 namespace {
@@ -152,7 +152,7 @@ ReportInput ReadRuns(const Campaign& campaign, const std::vector<CampaignRun>& r
         ReadResultSummary((fs::path(out_dir) / "runs" / run.id / "summary.json").string());
     // A planner that publishes no status (the scripted stand-in) leaves the summary's name empty.
     if (!summary.is_null() && summary.value("planner", "").empty()) {
-      summary["planner"] = LoadScenario(campaign.base, run.overrides).planner;
+      summary["planner"] = scenario::LoadScenario(campaign.base, run.overrides).planner;
     }
     input.summaries.push_back(std::move(summary));
   }

@@ -19,7 +19,7 @@
 #include "bus/logging.h"
 #include "bus/stop_signal.h"
 #include "launcher/run.h"
-#include "launcher/scenario.h"
+#include "scenario/scenario.h"
 
 namespace {
 
@@ -93,10 +93,10 @@ int main(int argc, char** argv) {
   app.add_subcommand("eval", "run an evaluation campaign (hbmpc eval --help)");
   CLI11_PARSE(app, argc, argv);
 
-  launcher::Scenario scenario;
+  scenario::Scenario scenario;
   try {
-    scenario = launcher::LoadScenario(scenario_path, overrides);
-  } catch (const launcher::ScenarioError& e) {
+    scenario = scenario::LoadScenario(scenario_path, overrides);
+  } catch (const scenario::ScenarioError& e) {
     spdlog::error("{}", e.what());
     return 2;
   }

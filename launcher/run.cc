@@ -25,6 +25,10 @@
 #include "rewards/task_kind.h"
 
 namespace hbmpc::launcher {
+
+using scenario::Scenario;
+using scenario::ScenarioError;
+
 namespace {
 
 std::string Num(double v) {
@@ -116,7 +120,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   }
   CheckFitsTheTask(s, model.get());
   fs::create_directories(fs::path(o.out_dir) / "logs");
-  std::ofstream(fs::path(o.out_dir) / "scenario.yaml") << ToYaml(s);
+  std::ofstream(fs::path(o.out_dir) / "scenario.yaml") << scenario::ToYaml(s);
   const std::string logs = (fs::path(o.out_dir) / "logs").string();
   const std::string summary_path = (fs::path(o.out_dir) / "summary.json").string();
   fs::remove(summary_path);

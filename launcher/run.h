@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "launcher/scenario.h"
+#include "scenario/scenario.h"
 
 namespace hbmpc::launcher {
 
@@ -25,6 +25,6 @@ struct RunOptions {
 // out; the message says which and where its log is).
 // Throws ScenarioError, before creating anything, for a scene that does not compile or a scene,
 // cost or cost parameter that does not fit the task.
-int RunScenario(const Scenario& scenario, const RunOptions& options);
+int RunScenario(const scenario::Scenario& scenario, const RunOptions& options);
 
 }  // namespace hbmpc::launcher

@@ -7,8 +7,8 @@ set(hbmpc_logger_sources
 list(TRANSFORM hbmpc_logger_sources PREPEND ${CMAKE_CURRENT_LIST_DIR}/)
 add_library(hbmpc_logger ${hbmpc_logger_sources})
 target_include_directories(hbmpc_logger PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hbmpc_logger PUBLIC hbmpc_bus hbmpc_wire hbmpc_msgs hbmpc_task_manager
-                      hbmpc_launcher hbmpc_launcher_core hbmpc_model hbmpc_state mujoco_lib
+target_link_libraries(hbmpc_logger PUBLIC hbmpc_bus hbmpc_wire hbmpc_msgs hbmpc_task_manager_core
+                      hbmpc_scenario hbmpc_launcher_core hbmpc_model hbmpc_state mujoco_lib
                       nlohmann_json::nlohmann_json spdlog::spdlog)
 target_compile_definitions(hbmpc_logger PRIVATE HBMPC_VERSION="${PROJECT_VERSION}")
 hbmpc_strict(hbmpc_logger)

@@ -8,7 +8,7 @@
 
 namespace hbmpc::logger {
 
-std::optional<launcher::Scenario> LoggedScenario(const DecodedLog& log) {
+std::optional<scenario::Scenario> LoggedScenario(const DecodedLog& log) {
   const hbmpc_msgs::run_metadata_t* metadata = log.metadata();
   if (metadata == nullptr || metadata->config_yaml.empty()) return std::nullopt;
   // LoadScenario reads files; a private temporary one keeps the launcher's parser the only one.
@@ -16,7 +16,7 @@ std::optional<launcher::Scenario> LoggedScenario(const DecodedLog& log) {
                     ("hbmpc_logged_scenario_" + std::to_string(getpid()) + ".yaml");
   std::ofstream(path) << metadata->config_yaml;
   try {
-    launcher::Scenario s = launcher::LoadScenario(path.string());
+    scenario::Scenario s = scenario::LoadScenario(path.string());
     std::filesystem::remove(path);
     return s;
   } catch (const std::exception& e) {

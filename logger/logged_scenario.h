@@ -1,16 +1,16 @@
 #pragma once
 // The scenario a log was recorded under: run_metadata_t.config_yaml is the launcher's resolved
-// scenario (launcher::ToYaml), read back with the launcher's own parser.
+// scenario (scenario::ToYaml), read back with the launcher's own parser.
 
 #include <optional>
 
-#include "launcher/scenario.h"
+#include "scenario/scenario.h"
 #include "logger/decoded_log.h"
 
 namespace hbmpc::logger {
 
 // nullopt when the log has no metadata or no configuration; throws std::runtime_error when the
 // configuration is not a valid scenario.
-std::optional<launcher::Scenario> LoggedScenario(const DecodedLog& log);
+std::optional<scenario::Scenario> LoggedScenario(const DecodedLog& log);
 
 }  // namespace hbmpc::logger

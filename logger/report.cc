@@ -26,7 +26,7 @@ using hbmpc_msgs::episode_status_t;
 nlohmann::json ReportFromLog(const DecodedLog& log) {
   const hbmpc_msgs::run_metadata_t* metadata = log.metadata();
   if (metadata == nullptr) throw ReportError("the log has no run_metadata_t (not a recorded run)");
-  std::optional<launcher::Scenario> logged;
+  std::optional<scenario::Scenario> logged;
   try {
     logged = LoggedScenario(log);
   } catch (const std::exception& e) {
@@ -35,7 +35,7 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
   if (!logged) {
     throw ReportError("the log's run_metadata_t has no configuration (config_yaml is empty)");
   }
-  const launcher::Scenario& scenario = *logged;
+  const scenario::Scenario& scenario = *logged;
 
   // The task manager's RESET is the episode's definition; its statuses name what it scored.
   const episode_command_t* reset = nullptr;

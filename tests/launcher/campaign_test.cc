@@ -9,7 +9,7 @@
 #include <fstream>
 #include <set>
 
-#include "launcher/scenario.h"
+#include "scenario/scenario.h"
 
 namespace hbmpc::launcher {
 namespace {
@@ -94,8 +94,8 @@ TEST(Campaign, SetAndPerTaskOverridesReachTheScenario) {
                     "planner_settings.horizon: 1.0}\n"));
   const std::vector<CampaignRun> runs = ExpandRuns(c);
   ASSERT_EQ(runs.size(), 2u);
-  const Scenario stand = LoadScenario(c.base, runs[0].overrides);
-  const Scenario push = LoadScenario(c.base, runs[1].overrides);
+  const scenario::Scenario stand = scenario::LoadScenario(c.base, runs[0].overrides);
+  const scenario::Scenario push = scenario::LoadScenario(c.base, runs[1].overrides);
   EXPECT_EQ(stand.task, "stand");
   EXPECT_EQ(stand.iterations, 2);
   EXPECT_EQ(stand.seed, 4);

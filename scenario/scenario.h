@@ -46,7 +46,7 @@
 
 #include "task_manager/walk_schedule.h"
 
-namespace hbmpc::launcher {
+namespace hbmpc::scenario {
 
 struct Scenario {
   std::string source = "<defaults>";  // the file it came from, for messages
@@ -90,4 +90,4 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 // The scenario as YAML with every key resolved (written beside each run's results).
 std::string ToYaml(const Scenario& scenario);
 
-}  // namespace hbmpc::launcher
+}  // namespace hbmpc::scenario

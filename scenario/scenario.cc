@@ -1,4 +1,4 @@
-#include "launcher/scenario.h"
+#include "scenario/scenario.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,7 +7,7 @@
 #include <functional>
 #include <sstream>
 
-namespace hbmpc::launcher {
+namespace hbmpc::scenario {
 namespace {
 
 // One scenario key: how to set it from a YAML node, and what is allowed (for messages).
@@ -288,4 +288,4 @@ std::string ToYaml(const Scenario& s) {
   return std::string(out.c_str()) + "\n";
 }
 
-}  // namespace hbmpc::launcher
+}  // namespace hbmpc::scenario

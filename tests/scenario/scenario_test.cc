@@ -1,13 +1,13 @@
 // Scenario files: every mistake is an error naming the file, the key and what is allowed.
 
-#include "launcher/scenario.h"
+#include "scenario/scenario.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-namespace hbmpc::launcher {
+namespace hbmpc::scenario {
 namespace {
 
 std::string Write(const std::string& text) {
@@ -187,4 +187,4 @@ TEST(Scenario, ShippedScenariosLoad) {
 }
 
 }  // namespace
-}  // namespace hbmpc::launcher
+}  // namespace hbmpc::scenario
