@@ -9,7 +9,8 @@ add_subdirectory(rollout)
 add_subdirectory(sampling)
 
 # hbmpc_mpc_server: the loop on the bus and the planner factory; mpc_server: the process.
-add_library(hbmpc_mpc_server server.cc planner_factory.cc state_message.cc latency_compensator.cc)
+add_library(hbmpc_mpc_server server.cc planner_factory.cc check_config.cc state_message.cc
+                             latency_compensator.cc)
 target_include_directories(hbmpc_mpc_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hbmpc_mpc_server PUBLIC hbmpc_ilqg hbmpc_sampling hbmpc_rollout hbmpc_planner_core
                       hbmpc_costs hbmpc_bus hbmpc_state hbmpc_model hbmpc_plan spdlog::spdlog)

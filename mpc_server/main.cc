@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <map>
 #include <thread>
 
@@ -13,6 +14,7 @@
 #include "bus/stop_signal.h"
 #include "model/model.h"
 #include "model/mujoco_log.h"
+#include "mpc_server/check_config.h"
 #include "mpc_server/planner_factory.h"
 #include "mpc_server/server.h"
 #include "mpc_server/thread_pool.h"
@@ -55,6 +57,17 @@ int main(int argc, char** argv) {
                  "the planner compensates by as many unless --no-latency-compensation")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  std::string check_config;
+  auto* check_option =
+      app.add_option("--check-config", check_config,
+                     "all | cost: build the cost (with --cost-param) and, for all, the planner on "
+                     "the scene, print what is refused (mpc_server/check_config.h) and exit: 0 "
+                     "fits, 2 refused")
+          ->check(CLI::IsMember({"all", "cost"}));
+  std::vector<std::string> cost_param_args;
+  app.add_option("--cost-param", cost_param_args,
+                 "with --check-config: cost parameter name=value to check (repeatable)")
+      ->needs(check_option);
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("mpc_server");
@@ -65,17 +78,31 @@ int main(int argc, char** argv) {
     config.compensate_latency = !no_latency_compensation;
     config.split_iteration = split_iteration;
     config.fresh_state = fresh_state;
-    std::map<std::string, double> settings;
-    for (const std::string& arg : setting_args) {
-      const size_t eq = arg.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("--setting " + arg + ": expected name=value");
-      size_t used = 0;
-      const std::string value = arg.substr(eq + 1);
-      const double v = std::stod(value, &used);
-      if (used != value.size()) throw std::invalid_argument("--setting " + arg + ": not a number");
-      settings[arg.substr(0, eq)] = v;
-    }
+    auto assignments = [](const std::vector<std::string>& args, const std::string& flag) {
+      std::map<std::string, double> values;
+      for (const std::string& arg : args) {
+        const size_t eq = arg.find('=');
+        if (eq == std::string::npos) throw std::invalid_argument(flag + " " + arg + ": expected name=value");
+        size_t used = 0;
+        const std::string value = arg.substr(eq + 1);
+        const double v = std::stod(value, &used);
+        if (used != value.size()) throw std::invalid_argument(flag + " " + arg + ": not a number");
+        values[arg.substr(0, eq)] = v;
+      }
+      return values;
+    };
+    const std::map<std::string, double> settings = assignments(setting_args, "--setting");
     model::ModelPtr model = model::LoadModel(model::ResolveScene(scene.empty() ? config.task : scene));
+    if (!check_config.empty()) {
+      const mpc_server::ConfigToCheck to_check{config.task, config.cost,
+                                               assignments(cost_param_args, "--cost-param"),
+                                               check_config == "all", planner_name, settings};
+      if (const auto refusal = mpc_server::CheckConfig(model.get(), to_check)) {
+        std::printf("%s\n", refusal->Line().c_str());
+        return 2;
+      }
+      return 0;
+    }
     std::unique_ptr<mpc_server::Planner> planner = mpc_server::MakePlanner(planner_name, model.get(), settings);
     if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     mpc_server::ThreadPool pool(threads);

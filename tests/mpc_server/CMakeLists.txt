@@ -17,3 +17,5 @@ hbmpc_unit_test(thread_pool_test SOURCES thread_pool_test.cc
 add_subdirectory(rollout)
 add_subdirectory(ilqg)
 add_subdirectory(sampling)
+
+hbmpc_unit_test(check_config_test SOURCES check_config_test.cc LIBS hbmpc_mpc_server hbmpc_model)
