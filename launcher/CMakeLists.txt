@@ -5,10 +5,11 @@ add_library(hbmpc_launcher_core child_process.cc)
 target_include_directories(hbmpc_launcher_core PUBLIC ${PROJECT_SOURCE_DIR})
 hbmpc_strict(hbmpc_launcher_core)
 
-add_library(hbmpc_launcher run.cc)
+# It links no planner or cost: mpc_server checks a scenario's planner and cost settings itself
+# (--check-config), and cmake/LinkGraph.cmake keeps it so.
+add_library(hbmpc_launcher run_commands.cc progress_line.cc run.cc)
 target_link_libraries(hbmpc_launcher PUBLIC hbmpc_scenario hbmpc_launcher_core hbmpc_bus hbmpc_model
-                      hbmpc_task_manager_core hbmpc_costs hbmpc_mpc_server yaml-cpp
-                      nlohmann_json::nlohmann_json spdlog::spdlog)
+                      hbmpc_task_manager_core yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog)
 hbmpc_strict(hbmpc_launcher)
 
 add_executable(hbmpc main.cc)

@@ -31,4 +31,13 @@ class Process {
   std::optional<int> status_;
 };
 
+// A short command run to its end: its exit status (128 + signal; 124 when it ran past the timeout
+// and was killed) and what it wrote to stdout and stderr, together in order.
+struct Finished {
+  int status = 0;
+  std::string output;
+};
+// Throws std::runtime_error naming argv[0] when it cannot be started.
+Finished RunToEnd(const std::vector<std::string>& argv, double timeout_s);
+
 }  // namespace hbmpc::launcher

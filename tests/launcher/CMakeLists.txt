@@ -19,3 +19,5 @@ hbmpc_scenario_test(system_scenario_test SOURCES system_scenario_test.cc
                     TIMEOUT 600)
 add_dependencies(system_scenario_test hbmpc mpc_server sim_server task_manager scripted_planner
                  logger)
+
+hbmpc_unit_test(run_commands_test SOURCES run_commands_test.cc LIBS hbmpc_launcher)

@@ -1,0 +1,202 @@
+#include "launcher/run_commands.h"
+
+#include <filesystem>
+#include <optional>
+#include <sstream>
+
+#include "rewards/task_kind.h"
+#include "task_manager/protocol.h"
+#include "task_manager/walk_schedule.h"
+
+namespace hbmpc::launcher {
+namespace {
+
+namespace fs = std::filesystem;
+using scenario::Scenario;
+using scenario::ScenarioError;
+
+std::string In(const std::string& dir, const std::string& name) {
+  return (fs::path(dir) / name).string();
+}
+
+void Append(std::vector<std::string>* argv, std::initializer_list<std::string> args) {
+  argv->insert(argv->end(), args);
+}
+
+}  // namespace
+
+RunFiles::RunFiles(const std::string& dir)
+    : out_dir(dir),
+      logs(In(dir, "logs")),
+      scenario_yaml(In(dir, "scenario.yaml")),
+      summary(In(dir, "summary.json")),
+      checkpoint(In(dir, "checkpoint.json")),
+      sim_summary(In(dir, "sim_summary.json")),
+      recording(In(dir, "run.lcmlog")),
+      recorder_stats(In(dir, "logger_stats.json")) {}
+
+std::string FlagNumber(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
+}
+
+Cadence ResolveCadence(const Scenario& s, double physics_timestep) {
+  const auto protocol = task_manager::MakeProtocol(
+      task_manager::ParseProtocol(s.protocol), rewards::ParseTaskKind(s.task), physics_timestep,
+      s.episode_seconds, s.physics_steps_per_reward);
+  const bool lockstep = s.clock == "lockstep";
+  Cadence c;
+  c.physics_steps_per_reward = protocol.physics_steps_per_reward;
+  c.publish_every = s.publish_every > 0 ? s.publish_every : (lockstep ? c.physics_steps_per_reward : 1);
+  if (c.physics_steps_per_reward % c.publish_every != 0) {
+    throw ScenarioError(s.source + ": key 'publish_every': " + std::to_string(c.publish_every) +
+                        " does not divide the reward cadence of " +
+                        std::to_string(c.physics_steps_per_reward) +
+                        " physics steps (the task manager scores every state at a multiple of it)");
+  }
+  if (s.plan_delay_steps > 0 && (!lockstep || s.planner == "scripted")) {
+    throw ScenarioError(s.source + ": key 'plan_delay_steps': reproduces a planner's latency in "
+                        "lockstep, so it needs clock lockstep and planner ilqg or sampling (got "
+                        "clock " + s.clock + ", planner " + s.planner + "); set it to 0");
+  }
+  return c;
+}
+
+ChildCommand PlannerCommand(const Scenario& s, const RunOptions& o, const RunFiles& f) {
+  if (s.planner == "scripted") {
+    return {"scripted_planner",
+            {In(o.bin_dir, "scripted_planner"), "--lcm-url", o.lcm_url, "--scene", s.scene},
+            In(f.logs, "scripted_planner.log")};
+  }
+  ChildCommand c{"mpc_server",
+                 {In(o.bin_dir, "mpc_server"), "--lcm-url", o.lcm_url, "--scene", s.scene,
+                  "--planner", s.planner, "--mode", s.clock, "--iterations",
+                  std::to_string(s.iterations), "--threads", std::to_string(s.threads), "--task",
+                  s.task, "--cost", s.cost},
+                 In(f.logs, "mpc_server.log")};
+  if (s.latency_compensation == "off") c.argv.push_back("--no-latency-compensation");
+  if (s.split_iteration == "on") c.argv.push_back("--split-iteration");
+  if (s.fresh_state == "on") c.argv.push_back("--fresh-state");
+  if (s.plan_delay_steps > 0) {
+    Append(&c.argv, {"--plan-delay-steps", std::to_string(s.plan_delay_steps)});
+  }
+  for (const auto& [name, value] : s.planner_settings) {
+    Append(&c.argv, {"--setting", name + "=" + FlagNumber(value)});
+  }
+  return c;
+}
+
+ChildCommand SimCommand(const Scenario& s, const RunOptions& o, const RunFiles& f,
+                        const Cadence& cadence) {
+  const bool lockstep = s.clock == "lockstep";
+  ChildCommand c{"sim_server",
+                 {In(o.bin_dir, "sim_server"), "--lcm-url", o.lcm_url, "--scene", s.scene,
+                  "--clock", s.clock, "--plan-every", std::to_string(s.plan_every),
+                  "--publish-every", std::to_string(cadence.publish_every), "--summary-json",
+                  f.sim_summary},
+                 In(f.logs, "sim_server.log")};
+  if (lockstep) c.argv.push_back("--wait-for-episode-status");
+  if (s.plan_delay_steps > 0) {
+    Append(&c.argv, {"--plan-delay-steps", std::to_string(s.plan_delay_steps)});
+  }
+  if (!lockstep) Append(&c.argv, {"--realtime-rate", FlagNumber(s.realtime_rate)});
+  return c;
+}
+
+ChildCommand TaskManagerCommand(const Scenario& s, const RunOptions& o, const RunFiles& f,
+                                const Cadence& cadence, const std::vector<std::string>& wait_for) {
+  std::string waits;
+  for (const std::string& name : wait_for) waits += (waits.empty() ? "" : ",") + name;
+  ChildCommand c{"task_manager",
+                 {In(o.bin_dir, "task_manager"), "--lcm-url", o.lcm_url, "--task", s.task,
+                  "--scene", s.scene, "--protocol", s.protocol, "--episode-seconds",
+                  FlagNumber(s.episode_seconds), "--physics-steps-per-reward",
+                  std::to_string(cadence.physics_steps_per_reward), "--reward-variant",
+                  s.reward_variant, "--seed", std::to_string(s.seed), "--reset-noise",
+                  FlagNumber(s.reset_noise), "--cost", s.cost, "--walk-speed",
+                  FlagNumber(s.walk_speed), "--clock", s.clock, "--wait-for", waits,
+                  "--summary-json", f.summary, "--checkpoint", f.checkpoint, "--git-commit",
+                  o.git_commit},
+                 In(f.logs, "task_manager.log")};
+  for (const auto& [name, value] : s.cost_parameters) {
+    Append(&c.argv, {"--cost-param", name + "=" + FlagNumber(value)});
+  }
+  if (!s.walk_schedule.empty()) {
+    Append(&c.argv, {"--walk-schedule", task_manager::FormatWalkSchedule(s.walk_schedule)});
+  }
+  return c;
+}
+
+ChildCommand RecorderCommand(const Scenario& s, const RunOptions& o, const RunFiles& f) {
+  return {"logger",
+          {In(o.bin_dir, "logger"), "--lcm-url", o.lcm_url, "record", f.recording,
+           "--git-commit", o.git_commit, "--config-file", f.scenario_yaml, "--seed",
+           std::to_string(s.seed), "--stats-json", f.recorder_stats},
+          In(f.logs, "logger.log")};
+}
+
+EpisodeCommands MakeEpisodeCommands(const Scenario& s, const RunOptions& o, const RunFiles& f,
+                                    const Cadence& c) {
+  EpisodeCommands e;
+  e.services = {PlannerCommand(s, o, f), SimCommand(s, o, f, c)};
+  const std::string& planner = e.services.front().name;
+  e.task_manager = TaskManagerCommand(s, o, f, c, {"sim_server", planner});
+  return e;
+}
+
+std::vector<std::string> CheckConfigCommand(const Scenario& s, const RunOptions& o) {
+  const bool mpc = s.planner != "scripted";
+  std::vector<std::string> argv = {In(o.bin_dir, "mpc_server"), "--scene", s.scene, "--task",
+                                   s.task, "--cost", s.cost, "--check-config",
+                                   mpc ? "all" : "cost"};
+  for (const auto& [name, value] : s.cost_parameters) {
+    Append(&argv, {"--cost-param", name + "=" + FlagNumber(value)});
+  }
+  if (mpc) {
+    Append(&argv, {"--planner", s.planner});
+    for (const auto& [name, value] : s.planner_settings) {
+      Append(&argv, {"--setting", name + "=" + FlagNumber(value)});
+    }
+  }
+  return argv;
+}
+
+std::string CheckConfigError(const Scenario& s, int status, const std::string& output) {
+  if (status == 0) return "";
+  // The answer is the last thing mpc_server prints, from the start of a line to the end (a reason
+  // may run over several lines: the sensors a cost misses, one a line).
+  auto refused = [&](const std::string& flag) -> std::optional<std::string> {
+    const std::string prefix = "refused " + flag;
+    for (size_t at = output.find(prefix); at != std::string::npos;
+         at = output.find(prefix, at + 1)) {
+      if (at != 0 && output[at - 1] != '\n') continue;
+      std::string rest = output.substr(at + prefix.size());
+      while (!rest.empty() && rest.back() == '\n') rest.pop_back();
+      return rest;
+    }
+    return std::nullopt;
+  };
+  if (status == 2) {
+    // Longest flag first: "--cost" is a prefix of "--cost-param".
+    if (const auto rest = refused("--cost-param ")) {
+      const size_t colon = rest->find(": ");
+      if (colon != std::string::npos) {
+        return s.source + ": key 'cost_parameters." + rest->substr(0, colon) +
+               "': " + rest->substr(colon + 2);
+      }
+    }
+    if (const auto rest = refused("--cost: ")) {
+      return s.source + ": key 'cost': '" + s.cost + "' does not fit task " + s.task +
+             " on scene '" + s.scene + "': " + *rest;
+    }
+    if (const auto rest = refused("--setting: ")) {
+      return s.source + ": key 'planner_settings' (planner " + s.planner + "): " + *rest;
+    }
+  }
+  return s.source + ": the settings could not be checked (mpc_server --check-config exited with " +
+         "status " + std::to_string(status) + "):\n" + output;
+}
+
+}  // namespace hbmpc::launcher
