@@ -18,6 +18,7 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 include(cmake/Dependencies.cmake)
 include(cmake/ProjectTarget.cmake)
 include(cmake/LcmTypes.cmake)
+include(cmake/LinkGraph.cmake)
 
 enable_testing()
 
@@ -43,3 +44,12 @@ add_subdirectory(viewer)
 add_subdirectory(tools)
 add_subdirectory(bench)
 add_subdirectory(tests)
+
+# The tools that read logs and show runs stay free of the planners and costs (issue 18): they need
+# the scenario format, the bus, the model and the rewards, and a change that pulls a planner in
+# fails here, at configure time.
+set(hbmpc_planning_libraries hbmpc_mpc_server hbmpc_ilqg hbmpc_sampling hbmpc_rollout
+    hbmpc_planner_core hbmpc_costs)
+foreach(tool hbmpc_launcher hbmpc_logger hbmpc_viewer logger viewer hbmpc)
+  hbmpc_forbid_links(${tool} FORBIDDEN ${hbmpc_planning_libraries})
+endforeach()
