@@ -118,7 +118,19 @@ std::vector<BadConfig> Table() {
        {},
        {"@/unknown_cost_parameter.yaml: key 'cost_parameters.weight.speed'",
         "allowed: goal.head_height"}},
-      // A cost and a planner that do not fit the task (launcher/run.cc, CheckFitsTheTask).
+      // Cadences the run cannot keep (launcher/run_commands.h, ResolveCadence): refused before
+      // the output folder is made, like every other mistake.
+      {"publish_every_not_dividing",
+       "task: stand\npublish_every: 3\n",
+       {},
+       {"@/publish_every_not_dividing.yaml: key 'publish_every': 3 does not divide the reward "
+        "cadence of 10 physics steps"}},
+      {"plan_delay_in_realtime",
+       "task: stand\nclock: realtime\nplan_delay_steps: 2\n",
+       {},
+       {"@/plan_delay_in_realtime.yaml: key 'plan_delay_steps'", "clock realtime"}},
+      // A cost and a planner that do not fit the task (launcher/run.cc, CheckFitsTheTask: asked of
+      // mpc_server --check-config).
       {"cost_on_a_scene_without_the_h1",
        "task: stand\nscene: @/pendulum.xml\n",
        {},
