@@ -19,3 +19,4 @@ add_subdirectory(ilqg)
 add_subdirectory(sampling)
 
 hbmpc_unit_test(plan_schedule_test SOURCES plan_schedule_test.cc LIBS hbmpc_mpc_server)
+hbmpc_unit_test(check_config_test SOURCES check_config_test.cc LIBS hbmpc_mpc_server hbmpc_model)
