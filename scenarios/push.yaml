@@ -10,7 +10,8 @@
 #   box as seen from the target, so that a target nearer than the box is pulled and one to the
 #   side pushed from the other side — the two failure modes of re-spawned targets.
 # Seeds 0–5: the table 5 of 6 (median 967.0); p 0.03 6 of 6 (median 984.8); both 6 of 6
-# (992.4 969.1 978.1 961.0 977.7 979.0, median 977.9, in 32–331 steps).
+# (992.5 969.1 978.1 961.1 977.7 979.0, median 977.9, in 32–331 steps; scored with the box read
+# from qpos after the step as HumanoidBench reads it — before that fix 992.4 and 961.0).
 task: push
 protocol: humanoidbench
 planner: sampling

@@ -1,7 +1,9 @@
 #pragma once
 // summary.json: one episode's result and the run's measurements. Field by field:
-//   task, protocol, cost, planner, reward_variant, seed, clock — what ran;
-//   episode_seconds — the protocol's length (protocol steps × their duration);
+//   task, protocol, cost, planner, reward_variant, seed, clock — what ran; episode_id — the
+//     episode's number on the bus (every message of the episode carries it);
+//   physics_steps_per_reward — the protocol's cadence; episode_steps — the protocol steps the
+//     episode may last (its length is episode_steps × physics_steps_per_reward × the timestep);
 //   env_steps — protocol steps scored; score — their reward sum; score_per_1000 — the sum scaled
 //     to 1000 protocol steps; rewards — every step's reward;
 //   terminated_by — time_limit | fell | success | stopped | aborted | diverged; reason;
