@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "bus/logging.h"
-#include "scenario/scenario.h"
+#include "costs/task_cost.h"
 #include "model/model.h"
 #include "model/mujoco_log.h"
 #include "model/reset.h"
@@ -33,7 +33,7 @@
 #include "mpc_server/rollout/rollout.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/plan.h"
-#include "costs/task_cost.h"
+#include "scenario/scenario.h"
 
 namespace {
 
@@ -66,7 +66,8 @@ mpc_server::PlannerState StandingState(const mjModel* m) {
   s.act.assign(d->act, d->act + m->na);
   s.mocap_pos.assign(d->mocap_pos, d->mocap_pos + 3 * m->nmocap);
   s.mocap_quat.assign(d->mocap_quat, d->mocap_quat + 4 * m->nmocap);
-  for (int i = 0; i < m->nu; ++i) s.ctrl.push_back(d->qpos[m->jnt_qposadr[m->actuator_trnid[2 * i]]]);
+  for (int i = 0; i < m->nu; ++i)
+    s.ctrl.push_back(d->qpos[m->jnt_qposadr[m->actuator_trnid[2 * i]]]);
   return s;
 }
 
@@ -184,8 +185,10 @@ int main(int argc, char** argv) {
   std::string out, only;
   bool skip_scaling = false;
   app.add_option("--case", only, "run only this case (stand_ilqg, walk_ilqg, push_sampling)");
-  app.add_flag("--skip-scaling", skip_scaling, "skip the compute-loop scaling (e.g. under callgrind)");
-  app.add_option("--iterations", iterations, "timed iterations per case (median)")->capture_default_str();
+  app.add_flag("--skip-scaling", skip_scaling,
+               "skip the compute-loop scaling (e.g. under callgrind)");
+  app.add_option("--iterations", iterations, "timed iterations per case (median)")
+      ->capture_default_str();
   app.add_option("--threads", threads_all, "the 'all threads' count")->capture_default_str();
   app.add_option("--out", out, "write the JSON report here too");
   std::string scenarios_dir = HBMPC_SOURCE_DIR "/scenarios";
@@ -198,12 +201,19 @@ int main(int argc, char** argv) {
   const std::vector<Case> cases = {
       {"stand_ilqg", "stand", "ilqg", {{"horizon", 0.35}, {"planning_timestep", 0.015}}},
       {"walk_ilqg", "walk", "ilqg", {{"horizon", 0.35}, {"planning_timestep", 0.015}}},
-      {"push_sampling", "push", "sampling",
-       {{"horizon", 1.0}, {"planning_timestep", 0.015}, {"num_candidates", 10}, {"num_knots", 3},
+      {"push_sampling",
+       "push",
+       "sampling",
+       {{"horizon", 1.0},
+        {"planning_timestep", 0.015},
+        {"num_candidates", 10},
+        {"num_knots", 3},
         {"interpolation", 2}}},
   };
-  nlohmann::json report = {{"benchmark", "planner"}, {"iterations", iterations},
-                           {"commit", SourceCommit()}, {"load_average_at_start", LoadAverage()}};
+  nlohmann::json report = {{"benchmark", "planner"},
+                           {"iterations", iterations},
+                           {"commit", SourceCommit()},
+                           {"load_average_at_start", LoadAverage()}};
   report["compute_loop_scaling"] = skip_scaling ? 0.0 : ComputeLoopScaling(threads_all);
   for (const Case& c : cases) {
     if (!only.empty() && c.name != only) continue;
@@ -235,7 +245,8 @@ int main(int argc, char** argv) {
         // A copy of the planning model: the planner's own has the planning timestep.
         model::ModelPtr planning(mj_copyModel(nullptr, model.get()));
         planning->opt.timestep = c.settings.at("planning_timestep");
-        const int steps = static_cast<int>(std::floor(c.settings.at("horizon") / planning->opt.timestep + 1));
+        const int steps =
+            static_cast<int>(std::floor(c.settings.at("horizon") / planning->opt.timestep + 1));
         const bool ilqg = c.planner == "ilqg";
         const int fd_calls = ilqg ? steps : 0;
         // iLQG: the nominal rollout and one per line-search step size.
@@ -244,7 +255,8 @@ int main(int argc, char** argv) {
                                    : mpc_server::ilqg::IlqgSettings{}.num_step_sizes;
         const int rollout_count =
             ilqg ? 1 + step_sizes : static_cast<int>(c.settings.at("num_candidates"));
-        floor.push_back(FloorMs(planning.get(), state, plan, fd_calls, rollout_count, steps, &pool));
+        floor.push_back(
+            FloorMs(planning.get(), state, plan, fd_calls, rollout_count, steps, &pool));
       }
       const std::string key = std::to_string(threads) + (threads == 1 ? "_thread" : "_threads");
       row[key] = {{"iteration_ms_median", Median(total)},
@@ -254,8 +266,8 @@ int main(int argc, char** argv) {
                   {"floor_ms_median", Median(floor)},
                   {"ratio_iteration_to_floor", Median(total) / Median(floor)}};
       median_ms[threads] = Median(total);
-      spdlog::info("{} with {} thread(s): {:.1f} ms per iteration, floor {:.1f} ms", c.name, threads,
-                   Median(total), Median(floor));
+      spdlog::info("{} with {} thread(s): {:.1f} ms per iteration, floor {:.1f} ms", c.name,
+                   threads, Median(total), Median(floor));
     }
     if (c.planner == "ilqg") {
       // What derivative skipping buys (1 thread): FD at every (skip + 1)-th knot, the rest
@@ -320,8 +332,8 @@ int main(int argc, char** argv) {
         side.rollouts.push_back(st.rollouts_ms);
       }
     }
-    nlohmann::json row = {{"scenario", path}, {"threads", threads_all},
-                          {"realtime_settings", realtime_settings}};
+    nlohmann::json row = {
+        {"scenario", path}, {"threads", threads_all}, {"realtime_settings", realtime_settings}};
     for (auto& [label, side] : sides) {
       row[label] = {{"iteration_ms_median", Median(side.total)},
                     {"derivatives_ms_median", Median(side.derivatives)},

@@ -5,6 +5,7 @@
 // Run inside a private network namespace: scripts/private-bus build/bin/sim_bench [--out FILE]
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -13,8 +14,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
-
-#include <unistd.h>
 
 #include "bus/clock.h"
 #include "bus/logging.h"
@@ -56,19 +55,20 @@ nlohmann::json ServerRun(const std::string& scene, int64_t seed, double sim_seco
                          int publish_every, int port, const std::string& tmp) {
   const std::string url = "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
   testing::Process planner({testing::BinPath("scripted_planner"), "--lcm-url", url, "--scene",
-                             scene, "--mode", "constant"},
-                            tmp + "/planner.log");
+                            scene, "--mode", "constant"},
+                           tmp + "/planner.log");
   usleep(300000);  // let the planner subscribe before the sim publishes its first state
   const std::string summary = tmp + "/sim_summary.json";
-  testing::Process sim({testing::BinPath("sim_server"), "--lcm-url", url, "--scene", scene,
-                         "--clock", "lockstep", "--plan-every", "100000000", "--publish-every",
-                         std::to_string(publish_every), "--autostart", "--seed",
-                         std::to_string(seed), "--max-sim-seconds", std::to_string(sim_seconds),
-                         "--summary-json", summary},
-                        tmp + "/sim.log");
+  testing::Process sim(
+      {testing::BinPath("sim_server"), "--lcm-url", url, "--scene", scene, "--clock", "lockstep",
+       "--plan-every", "100000000", "--publish-every", std::to_string(publish_every), "--autostart",
+       "--seed", std::to_string(seed), "--max-sim-seconds", std::to_string(sim_seconds),
+       "--summary-json", summary},
+      tmp + "/sim.log");
   const auto status = sim.Wait(600);
   planner.Stop();
-  if (!status || *status != 0) throw std::runtime_error("sim_server failed; see " + tmp + "/sim.log");
+  if (!status || *status != 0)
+    throw std::runtime_error("sim_server failed; see " + tmp + "/sim.log");
   std::ifstream in(summary);
   return nlohmann::json::parse(in);
 }
@@ -99,12 +99,15 @@ int main(int argc, char** argv) {
       bare.push_back(BareStepsPerSecond(m.get(), seed, steps));
       for (int publish_every : {10, 1}) {
         const nlohmann::json s = ServerRun(scene, seed, sim_seconds, publish_every, 7801 + r, tmp);
-        const double busy = s["wall_seconds"].get<double>() - s["lockstep_wait_seconds"].get<double>();
+        const double busy =
+            s["wall_seconds"].get<double>() - s["lockstep_wait_seconds"].get<double>();
         const double rate = s["physics_steps"].get<double>() / busy;
         (publish_every == 10 ? server_10 : server_1).push_back(rate);
       }
-      spdlog::info("repeat {}: bare {:.0f}, sim_server {:.0f} (state every 10 steps), {:.0f} "
-                   "(every step) steps/s", r, bare.back(), server_10.back(), server_1.back());
+      spdlog::info(
+          "repeat {}: bare {:.0f}, sim_server {:.0f} (state every 10 steps), {:.0f} "
+          "(every step) steps/s",
+          r, bare.back(), server_10.back(), server_1.back());
     }
     const nlohmann::json report = {
         {"benchmark", "sim"},

@@ -5,9 +5,8 @@
 //
 // LCM allows only one thread to call handle(); a Bus is used from one thread.
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <functional>
+#include <lcm/lcm-cpp.hpp>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -98,7 +97,8 @@ void Bus::Subscribe(const std::string& channel, const std::string& counter,
   raw->fn = [this, channel, counter, track, handler = std::move(handler),
              losses = LossCounter()](const lcm::ReceiveBuffer* rbuf) mutable {
     wire::WireCheck why;
-    std::optional<T> msg = wire::DecodeChecked<T>(rbuf->data, static_cast<int>(rbuf->data_size), &why);
+    std::optional<T> msg =
+        wire::DecodeChecked<T>(rbuf->data, static_cast<int>(rbuf->data_size), &why);
     if (!msg) {
       counters_.Increment(counter + "_undecodable");
       log_.Warn(channel, "dropped an undecodable message on " + channel + ": " + why.reason + " (" +

@@ -48,8 +48,7 @@ void Process::Signal(int signal) {
 
 std::optional<int> Process::Wait(double timeout_s) {
   if (status_) return status_;
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (true) {
     int status = 0;
     const pid_t r = waitpid(pid_, &status, WNOHANG);
@@ -90,8 +89,7 @@ Finished RunToEnd(const std::vector<std::string>& argv, double timeout_s) {
     throw std::runtime_error("cannot start " + argv[0]);
   }
   Finished finished;
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   bool timed_out = false;
   std::array<char, 4096> buffer;
   while (true) {
@@ -115,7 +113,7 @@ Finished RunToEnd(const std::vector<std::string>& argv, double timeout_s) {
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  finished.status = timed_out            ? 124
+  finished.status = timed_out           ? 124
                     : WIFEXITED(status) ? WEXITSTATUS(status)
                                         : 128 + WTERMSIG(status);
   return finished;

@@ -32,14 +32,15 @@ std::string Times(double seconds) {
 std::string WriteFilmstrips(const ReportInput& input, const std::string& out_dir,
                             const std::string& viewer_binary) {
   // (task, planner, cost, protocol) → (seed, run index): the lowest seed with a log.
-  std::map<std::tuple<std::string, std::string, std::string, std::string>, std::pair<int64_t, size_t>>
+  std::map<std::tuple<std::string, std::string, std::string, std::string>,
+           std::pair<int64_t, size_t>>
       chosen;
   for (size_t i = 0; i < input.runs.size(); ++i) {
     const nlohmann::json& s = input.summaries[i];
     if (s.is_null()) continue;
     if (!fs::exists(fs::path(out_dir) / "runs" / input.runs[i].id / "run.lcmlog")) continue;
-    const auto key = std::make_tuple(Text(s, "task"), Text(s, "planner"), Text(s, "cost"),
-                                     Text(s, "protocol"));
+    const auto key =
+        std::make_tuple(Text(s, "task"), Text(s, "planner"), Text(s, "cost"), Text(s, "protocol"));
     const int64_t seed = s.value("seed", int64_t{0});
     const auto it = chosen.find(key);
     if (it == chosen.end() || seed < it->second.first) chosen[key] = {seed, i};
@@ -54,18 +55,20 @@ std::string WriteFilmstrips(const ReportInput& input, const std::string& out_dir
     md << "Not drawn: no viewer at " << viewer_binary << ".\n";
     return md.str();
   }
-  md << "The lowest seed of each task and method at four evenly spaced times (`viewer filmstrip`).\n\n";
+  md << "The lowest seed of each task and method at four evenly spaced times (`viewer "
+        "filmstrip`).\n\n";
   for (const auto& [key, chosen_run] : chosen) {
     const auto& [task, planner, cost, protocol] = key;
     const CampaignRun& run = input.runs[chosen_run.second];
     const nlohmann::json& s = input.summaries[chosen_run.second];
-    const std::string name = "filmstrip_" + task + "_" + planner + "_" + cost + "_" + protocol + ".png";
+    const std::string name =
+        "filmstrip_" + task + "_" + planner + "_" + cost + "_" + protocol + ".png";
     const fs::path png = fs::path(out_dir) / name;
     const fs::path log = fs::path(out_dir) / "runs" / run.id / "run.lcmlog";
     const fs::path viewer_log = fs::path(out_dir) / "runs" / run.id / "filmstrip.log";
     const std::string times = Times(s.value("sim_seconds", 0.0));
-    const std::string command = "'" + viewer_binary + "' filmstrip '" + log.string() + "' --times " +
-                                times + " --out '" + png.string() + "' > '" +
+    const std::string command = "'" + viewer_binary + "' filmstrip '" + log.string() +
+                                "' --times " + times + " --out '" + png.string() + "' > '" +
                                 viewer_log.string() + "' 2>&1";
     fs::remove(png);
     const std::string title = task + ", " + planner + "/" + cost + ", " + protocol + ", seed " +

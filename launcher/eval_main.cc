@@ -78,8 +78,8 @@ int main(int argc, char** argv) {
   const launcher::ReportInput input = launcher::ReadRuns(campaign, runs, out_dir);
   const std::string report = launcher::WriteReport(
       input, out_dir, std::string(HBMPC_SOURCE_DIR) + "/scripts/report/plots.py");
-  std::ofstream(report, std::ios::app) << launcher::WriteFilmstrips(
-      input, out_dir, (bin_dir / "viewer").string());
+  std::ofstream(report, std::ios::app)
+      << launcher::WriteFilmstrips(input, out_dir, (bin_dir / "viewer").string());
   std::printf("report: %s\n", report.c_str());
   for (const auto& s : input.summaries) {
     if (s.is_null()) return 1;

@@ -201,8 +201,7 @@ std::string ReportMarkdown(const ReportInput& input, const std::vector<std::stri
                     std::to_string(above) + "/" + std::to_string(s.n) + " (bar " +
                         Fixed(SuccessBar(g.task), 0) + ")",
                     std::to_string(falls), std::to_string(successes),
-                    Fixed(PublishedRlScore(g.task), 0),
-                    Fixed(SpreadOf(Field(g, "score")).median)});
+                    Fixed(PublishedRlScore(g.task), 0), Fixed(SpreadOf(Field(g, "score")).median)});
   }
   md += MarkdownTable({"task", "method", "seeds", "median", "min", "max", "IQR", "≥ bar", "falls",
                        "successes", "best RL", "episode median"},
@@ -236,12 +235,11 @@ std::string ReportMarkdown(const ReportInput& input, const std::vector<std::stri
     const Spread s = SpreadOf(PlannerSecondsPerEpisode(g));
     const Spread ms = SpreadOf(Field(g, "planner_ms_median"));
     const ReferencePlannerSeconds ref = ReferencePlannerTime(g.task);
-    rows.push_back({g.task, g.method, std::to_string(s.n), Fixed(s.median, 2), Fixed(s.min, 2),
-                    Fixed(s.max, 2), Fixed(ms.median, 2), Fixed(ref.paper_m1, 0),
-                    Fixed(ref.reference_two_threads, 0),
-                    ref.reference_two_threads > 0
-                        ? Fixed(s.median / ref.reference_two_threads, 2)
-                        : "–"});
+    rows.push_back(
+        {g.task, g.method, std::to_string(s.n), Fixed(s.median, 2), Fixed(s.min, 2),
+         Fixed(s.max, 2), Fixed(ms.median, 2), Fixed(ref.paper_m1, 0),
+         Fixed(ref.reference_two_threads, 0),
+         ref.reference_two_threads > 0 ? Fixed(s.median / ref.reference_two_threads, 2) : "–"});
   }
   md += MarkdownTable({"task", "method", "seeds", "median s", "min s", "max s", "ms/iteration",
                        "paper M1 s", "reference 2 threads s", "median / reference"},

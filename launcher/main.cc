@@ -34,8 +34,9 @@ void EnterPrivateBus(int argc, char** argv) {
   const std::string script = std::string(HBMPC_SOURCE_DIR) + "/scripts/private-bus";
   const bool can = geteuid() == 0 || std::system("unshare -rn true >/dev/null 2>&1") == 0;
   if (!can || !fs::exists(script)) {
-    spdlog::warn("no private network namespace (needs root or user namespaces): using a bus of "
-                 "this run's own port with ttl=0");
+    spdlog::warn(
+        "no private network namespace (needs root or user namespaces): using a bus of "
+        "this run's own port with ttl=0");
     return;
   }
   std::vector<char*> args = {const_cast<char*>(script.c_str())};
@@ -120,13 +121,14 @@ int main(int argc, char** argv) {
     if (code != 0) return code;
     std::ifstream in(fs::path(out_dir) / "summary.json");
     const nlohmann::json s = nlohmann::json::parse(in);
-    std::printf("%s %s %s/%s: score %.1f (%.1f per 1000 steps) over %lld steps, %s, rtf %.2f, "
-                "planner %.1f ms/iteration; summary %s/summary.json, log %s/run.lcmlog\n",
-                scenario.task.c_str(), scenario.protocol.c_str(), scenario.planner.c_str(),
-                scenario.cost.c_str(), s["score"].get<double>(), s["score_per_1000"].get<double>(),
-                static_cast<long long>(s["env_steps"].get<int64_t>()),
-                s["terminated_by"].get<std::string>().c_str(), s["realtime_factor"].get<double>(),
-                s["planner_ms_median"].get<double>(), out_dir.c_str(), out_dir.c_str());
+    std::printf(
+        "%s %s %s/%s: score %.1f (%.1f per 1000 steps) over %lld steps, %s, rtf %.2f, "
+        "planner %.1f ms/iteration; summary %s/summary.json, log %s/run.lcmlog\n",
+        scenario.task.c_str(), scenario.protocol.c_str(), scenario.planner.c_str(),
+        scenario.cost.c_str(), s["score"].get<double>(), s["score_per_1000"].get<double>(),
+        static_cast<long long>(s["env_steps"].get<int64_t>()),
+        s["terminated_by"].get<std::string>().c_str(), s["realtime_factor"].get<double>(),
+        s["planner_ms_median"].get<double>(), out_dir.c_str(), out_dir.c_str());
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("hbmpc run: {}", e.what());

@@ -20,10 +20,10 @@ namespace hbmpc::launcher {
 
 struct RunOptions {
   std::string out_dir;
-  std::string bin_dir;      // where sim_server, mpc_server, task_manager live
-  std::string lcm_url;      // the run's own bus
+  std::string bin_dir;  // where sim_server, mpc_server, task_manager live
+  std::string lcm_url;  // the run's own bus
   std::string git_commit;
-  bool progress = true;     // a live progress line on stderr
+  bool progress = true;  // a live progress line on stderr
 };
 
 // Returns the exit code: 0 when the episode ran (a fall is a result; so is an incomplete recording,

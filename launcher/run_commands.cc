@@ -43,13 +43,14 @@ std::string FlagNumber(double v) {
 }
 
 Cadence ResolveCadence(const Scenario& s, double physics_timestep) {
-  const auto protocol = task_manager::MakeProtocol(
-      task_manager::ParseProtocol(s.protocol), rewards::ParseTaskKind(s.task), physics_timestep,
-      s.episode_seconds, s.physics_steps_per_reward);
+  const auto protocol = task_manager::MakeProtocol(task_manager::ParseProtocol(s.protocol),
+                                                   rewards::ParseTaskKind(s.task), physics_timestep,
+                                                   s.episode_seconds, s.physics_steps_per_reward);
   const bool lockstep = s.clock == "lockstep";
   Cadence c;
   c.physics_steps_per_reward = protocol.physics_steps_per_reward;
-  c.publish_every = s.publish_every > 0 ? s.publish_every : (lockstep ? c.physics_steps_per_reward : 1);
+  c.publish_every =
+      s.publish_every > 0 ? s.publish_every : (lockstep ? c.physics_steps_per_reward : 1);
   if (c.physics_steps_per_reward % c.publish_every != 0) {
     throw ScenarioError(s.source + ": key 'publish_every': " + std::to_string(c.publish_every) +
                         " does not divide the reward cadence of " +
@@ -57,9 +58,11 @@ Cadence ResolveCadence(const Scenario& s, double physics_timestep) {
                         " physics steps (the task manager scores every state at a multiple of it)");
   }
   if (s.plan_delay_steps > 0 && (!lockstep || s.planner == "scripted")) {
-    throw ScenarioError(s.source + ": key 'plan_delay_steps': reproduces a planner's latency in "
+    throw ScenarioError(s.source +
+                        ": key 'plan_delay_steps': reproduces a planner's latency in "
                         "lockstep, so it needs clock lockstep and planner ilqg or sampling (got "
-                        "clock " + s.clock + ", planner " + s.planner + "); set it to 0");
+                        "clock " +
+                        s.clock + ", planner " + s.planner + "); set it to 0");
   }
   return c;
 }
@@ -70,12 +73,12 @@ ChildCommand PlannerCommand(const Scenario& s, const RunOptions& o, const RunFil
             {In(o.bin_dir, "scripted_planner"), "--lcm-url", o.lcm_url, "--scene", s.scene},
             In(f.logs, "scripted_planner.log")};
   }
-  ChildCommand c{"mpc_server",
-                 {In(o.bin_dir, "mpc_server"), "--lcm-url", o.lcm_url, "--scene", s.scene,
-                  "--planner", s.planner, "--mode", s.clock, "--iterations",
-                  std::to_string(s.iterations), "--threads", std::to_string(s.threads), "--task",
-                  s.task, "--cost", s.cost},
-                 In(f.logs, "mpc_server.log")};
+  ChildCommand c{
+      "mpc_server",
+      {In(o.bin_dir, "mpc_server"), "--lcm-url", o.lcm_url, "--scene", s.scene, "--planner",
+       s.planner, "--mode", s.clock, "--iterations", std::to_string(s.iterations), "--threads",
+       std::to_string(s.threads), "--task", s.task, "--cost", s.cost},
+      In(f.logs, "mpc_server.log")};
   if (s.latency_compensation == "off") c.argv.push_back("--no-latency-compensation");
   if (s.split_iteration == "on") c.argv.push_back("--split-iteration");
   if (s.fresh_state == "on") c.argv.push_back("--fresh-state");
@@ -91,12 +94,12 @@ ChildCommand PlannerCommand(const Scenario& s, const RunOptions& o, const RunFil
 ChildCommand SimCommand(const Scenario& s, const RunOptions& o, const RunFiles& f,
                         const Cadence& cadence) {
   const bool lockstep = s.clock == "lockstep";
-  ChildCommand c{"sim_server",
-                 {In(o.bin_dir, "sim_server"), "--lcm-url", o.lcm_url, "--scene", s.scene,
-                  "--clock", s.clock, "--plan-every", std::to_string(s.plan_every),
-                  "--publish-every", std::to_string(cadence.publish_every), "--summary-json",
-                  f.sim_summary},
-                 In(f.logs, "sim_server.log")};
+  ChildCommand c{
+      "sim_server",
+      {In(o.bin_dir, "sim_server"), "--lcm-url", o.lcm_url, "--scene", s.scene, "--clock", s.clock,
+       "--plan-every", std::to_string(s.plan_every), "--publish-every",
+       std::to_string(cadence.publish_every), "--summary-json", f.sim_summary},
+      In(f.logs, "sim_server.log")};
   if (lockstep) c.argv.push_back("--wait-for-episode-status");
   if (s.plan_delay_steps > 0) {
     Append(&c.argv, {"--plan-delay-steps", std::to_string(s.plan_delay_steps)});
@@ -110,14 +113,38 @@ ChildCommand TaskManagerCommand(const Scenario& s, const RunOptions& o, const Ru
   std::string waits;
   for (const std::string& name : wait_for) waits += (waits.empty() ? "" : ",") + name;
   ChildCommand c{"task_manager",
-                 {In(o.bin_dir, "task_manager"), "--lcm-url", o.lcm_url, "--task", s.task,
-                  "--scene", s.scene, "--protocol", s.protocol, "--episode-seconds",
-                  FlagNumber(s.episode_seconds), "--physics-steps-per-reward",
-                  std::to_string(cadence.physics_steps_per_reward), "--reward-variant",
-                  s.reward_variant, "--seed", std::to_string(s.seed), "--reset-noise",
-                  FlagNumber(s.reset_noise), "--cost", s.cost, "--walk-speed",
-                  FlagNumber(s.walk_speed), "--clock", s.clock, "--wait-for", waits,
-                  "--summary-json", f.summary, "--checkpoint", f.checkpoint, "--git-commit",
+                 {In(o.bin_dir, "task_manager"),
+                  "--lcm-url",
+                  o.lcm_url,
+                  "--task",
+                  s.task,
+                  "--scene",
+                  s.scene,
+                  "--protocol",
+                  s.protocol,
+                  "--episode-seconds",
+                  FlagNumber(s.episode_seconds),
+                  "--physics-steps-per-reward",
+                  std::to_string(cadence.physics_steps_per_reward),
+                  "--reward-variant",
+                  s.reward_variant,
+                  "--seed",
+                  std::to_string(s.seed),
+                  "--reset-noise",
+                  FlagNumber(s.reset_noise),
+                  "--cost",
+                  s.cost,
+                  "--walk-speed",
+                  FlagNumber(s.walk_speed),
+                  "--clock",
+                  s.clock,
+                  "--wait-for",
+                  waits,
+                  "--summary-json",
+                  f.summary,
+                  "--checkpoint",
+                  f.checkpoint,
+                  "--git-commit",
                   o.git_commit},
                  In(f.logs, "task_manager.log")};
   for (const auto& [name, value] : s.cost_parameters) {
@@ -131,9 +158,9 @@ ChildCommand TaskManagerCommand(const Scenario& s, const RunOptions& o, const Ru
 
 ChildCommand RecorderCommand(const Scenario& s, const RunOptions& o, const RunFiles& f) {
   return {"logger",
-          {In(o.bin_dir, "logger"), "--lcm-url", o.lcm_url, "record", f.recording,
-           "--git-commit", o.git_commit, "--config-file", f.scenario_yaml, "--seed",
-           std::to_string(s.seed), "--stats-json", f.recorder_stats},
+          {In(o.bin_dir, "logger"), "--lcm-url", o.lcm_url, "record", f.recording, "--git-commit",
+           o.git_commit, "--config-file", f.scenario_yaml, "--seed", std::to_string(s.seed),
+           "--stats-json", f.recorder_stats},
           In(f.logs, "logger.log")};
 }
 
@@ -148,8 +175,14 @@ EpisodeCommands MakeEpisodeCommands(const Scenario& s, const RunOptions& o, cons
 
 std::vector<std::string> CheckConfigCommand(const Scenario& s, const RunOptions& o) {
   const bool mpc = s.planner != "scripted";
-  std::vector<std::string> argv = {In(o.bin_dir, "mpc_server"), "--scene", s.scene, "--task",
-                                   s.task, "--cost", s.cost, "--check-config",
+  std::vector<std::string> argv = {In(o.bin_dir, "mpc_server"),
+                                   "--scene",
+                                   s.scene,
+                                   "--task",
+                                   s.task,
+                                   "--cost",
+                                   s.cost,
+                                   "--check-config",
                                    mpc ? "all" : "cost"};
   for (const auto& [name, value] : s.cost_parameters) {
     Append(&argv, {"--cost-param", name + "=" + FlagNumber(value)});

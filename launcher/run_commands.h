@@ -20,7 +20,7 @@ struct RunFiles {
   std::string summary;        // the task manager's summary.json
   std::string checkpoint;     // the task manager's progress (a restart by hand resumes from it)
   std::string sim_summary;
-  std::string recording;      // the logger's run.lcmlog
+  std::string recording;  // the logger's run.lcmlog
   std::string recorder_stats;
 };
 
@@ -50,9 +50,8 @@ ChildCommand SimCommand(const scenario::Scenario& s, const RunOptions& o, const 
                         const Cadence& c);
 // wait_for: the processes the task manager waits for before it resets the episode (it re-announces
 // the episode to those of them other than sim_server that restart: the planners).
-ChildCommand TaskManagerCommand(const scenario::Scenario& s, const RunOptions& o,
-                                const RunFiles& f, const Cadence& c,
-                                const std::vector<std::string>& wait_for);
+ChildCommand TaskManagerCommand(const scenario::Scenario& s, const RunOptions& o, const RunFiles& f,
+                                const Cadence& c, const std::vector<std::string>& wait_for);
 // The logger recording the run into f.recording.
 ChildCommand RecorderCommand(const scenario::Scenario& s, const RunOptions& o, const RunFiles& f);
 

@@ -4,8 +4,8 @@
 
 #include <optional>
 
-#include "scenario/scenario.h"
 #include "logger/decoded_log.h"
+#include "scenario/scenario.h"
 
 namespace hbmpc::logger {
 

@@ -83,8 +83,7 @@ AnyMessage DecodeAs(MessageType type, const void* data, int len, wire::WireCheck
       break;
   }
   if (why != nullptr) {
-    *why = wire::WireCheck::Failure(wire::WireError::kFingerprintMismatch,
-                                        "not a project type");
+    *why = wire::WireCheck::Failure(wire::WireError::kFingerprintMismatch, "not a project type");
   }
   return std::monostate{};
 }

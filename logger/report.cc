@@ -6,13 +6,13 @@
 #include "logger/logged_scenario.h"
 #include "model/fingerprint.h"
 #include "model/model.h"
+#include "rewards/factor_list.h"
 #include "state/state_check.h"
+#include "task_manager/config.h"
 #include "task_manager/episode.h"
 #include "task_manager/protocol.h"
-#include "task_manager/config.h"
 #include "task_manager/report.h"
 #include "task_manager/summary_json.h"
-#include "rewards/factor_list.h"
 
 namespace hbmpc::logger {
 namespace {

@@ -29,7 +29,8 @@ ModelPtr LoadModel(const std::string& path) {
   mjModel* m = nullptr;
   if (path.ends_with(".mjb")) {
     m = mj_loadModel(path.c_str(), nullptr);
-    if (m == nullptr) std::snprintf(error, sizeof(error), "not a MuJoCo %s binary model", mj_versionString());
+    if (m == nullptr)
+      std::snprintf(error, sizeof(error), "not a MuJoCo %s binary model", mj_versionString());
   } else {
     m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
   }

@@ -23,8 +23,8 @@
 namespace hbmpc::mpc_server {
 
 struct LatencyCompensatorSettings {
-  double smoothing = 0.3;    // weight of each new delay in the running estimate
-  double max_delay_s = 0.1;  // never predict further than this (sim s): a stall is not latency
+  double smoothing = 0.3;     // weight of each new delay in the running estimate
+  double max_delay_s = 0.1;   // never predict further than this (sim s): a stall is not latency
   int fixed_delay_steps = 0;  // > 0: the delay is known (physics steps) and not measured
 };
 
@@ -64,7 +64,7 @@ class LatencyCompensator {
   model::DataPtr data_;
   plan::PlanEvaluator evaluator_;
   plan::Plan applied_;
-  plan::Plan previous_;  // the one before applied_, until applied_'s takeover time
+  plan::Plan previous_;               // the one before applied_, until applied_'s takeover time
   double takeover_time_ = -INFINITY;  // sim time the sim starts applying applied_
   double delay_s_ = 0;
   bool measured_ = false;

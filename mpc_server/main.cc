@@ -13,13 +13,13 @@
 #include "bus/logging.h"
 #include "bus/name_value_flag.h"
 #include "bus/stop_signal.h"
+#include "costs/task_cost.h"
 #include "model/model.h"
 #include "model/mujoco_log.h"
 #include "mpc_server/check_config.h"
 #include "mpc_server/planner_factory.h"
 #include "mpc_server/server.h"
 #include "mpc_server/thread_pool.h"
-#include "costs/task_cost.h"
 
 int main(int argc, char** argv) {
   using namespace hbmpc;
@@ -48,8 +48,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-latency-compensation", no_latency_compensation,
                "plan from the received state, not from it rolled forward by the delay");
   bool split_iteration = false;
-  app.add_flag("--split-iteration", split_iteration,
-               "realtime: take the newest state between an iteration's halves (real-time iteration)");
+  app.add_flag(
+      "--split-iteration", split_iteration,
+      "realtime: take the newest state between an iteration's halves (real-time iteration)");
   bool fresh_state = false;
   app.add_flag("--fresh-state", fresh_state,
                "realtime: start each iteration on a state that arrived after the last plan");
@@ -79,7 +80,8 @@ int main(int argc, char** argv) {
     config.compensate_latency = !no_latency_compensation;
     config.split_iteration = split_iteration;
     config.fresh_state = fresh_state;
-    // NAME=NUMBER flags, each checked strictly (bus/name_value_flag.h); a repeated name keeps the last.
+    // NAME=NUMBER flags, each checked strictly (bus/name_value_flag.h); a repeated name keeps the
+    // last.
     auto assignments = [](const std::vector<std::string>& args, std::string_view flag) {
       std::map<std::string, double> values;
       for (const std::string& arg : args) {
@@ -89,27 +91,29 @@ int main(int argc, char** argv) {
       return values;
     };
     const std::map<std::string, double> settings = assignments(setting_args, "--setting");
-    model::ModelPtr model = model::LoadModel(model::ResolveScene(scene.empty() ? config.task : scene));
+    model::ModelPtr model =
+        model::LoadModel(model::ResolveScene(scene.empty() ? config.task : scene));
     if (!check_config.empty()) {
-      const mpc_server::ConfigToCheck to_check{config.task, config.cost,
-                                               assignments(cost_param_args, "--cost-param"),
-                                               check_config == "all", planner_name, settings};
+      const mpc_server::ConfigToCheck to_check{
+          config.task,           config.cost,  assignments(cost_param_args, "--cost-param"),
+          check_config == "all", planner_name, settings};
       if (const auto refusal = mpc_server::CheckConfig(model.get(), to_check)) {
         std::printf("%s\n", refusal->Line().c_str());
         return 2;
       }
       return 0;
     }
-    std::unique_ptr<mpc_server::Planner> planner = mpc_server::MakePlanner(planner_name, model.get(), settings);
+    std::unique_ptr<mpc_server::Planner> planner =
+        mpc_server::MakePlanner(planner_name, model.get(), settings);
     if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     mpc_server::ThreadPool pool(threads);
     bus::Bus bus(lcm_url);
     bus::InstallStopSignals();
     const mjModel* m = model.get();
     mpc_server::MpcServer server(config, channels, &bus, m, planner.get(), &pool,
-                               [m](const std::string& task, const std::string& variant) {
-                                 return costs::MakeTaskCost(m, task, variant);
-                               });
+                                 [m](const std::string& task, const std::string& variant) {
+                                   return costs::MakeTaskCost(m, task, variant);
+                                 });
     spdlog::info("mpc_server: {} planner, {} mode, {} threads, bus {}", planner_name, mode, threads,
                  lcm_url);
     return server.Run();

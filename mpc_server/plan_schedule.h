@@ -113,8 +113,8 @@ class PlanSchedule {
   ScheduleConfig config_;
   bool has_pending_ = false;
   StateStamp pending_, planned_;
-  int64_t newest_seq_ = -1;    // the newest state taken this episode
-  int64_t states_taken_ = 0;   // over all episodes
+  int64_t newest_seq_ = -1;   // the newest state taken this episode
+  int64_t states_taken_ = 0;  // over all episodes
 };
 
 }  // namespace hbmpc::mpc_server

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "plan/plan.h"
 #include "costs/cost.h"
+#include "plan/plan.h"
 
 namespace hbmpc::mpc_server {
 
@@ -26,7 +26,7 @@ struct PlannerState {
 
 // Wall time of the last iteration by phase (ms), and what it achieved.
 struct IterationStats {
-  int iteration = 0;            // iterations run since the last SetState
+  int iteration = 0;  // iterations run since the last SetState
   double total_ms = 0;
   double derivatives_ms = 0;    // dynamics and cost derivatives (iLQG)
   int derivative_knots = 0;     // knots with their own finite-difference derivatives (iLQG)

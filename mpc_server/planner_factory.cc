@@ -50,7 +50,8 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
     const Setters<S> setters = {
         {"horizon", [](S* s, double v) { s->horizon = v; }},
         {"planning_timestep", [](S* s, double v) { s->planning_timestep = v; }},
-        {"derivative_skip", [](S* s, double v) { s->derivative_skip = AsInt("derivative_skip", v); }},
+        {"derivative_skip",
+         [](S* s, double v) { s->derivative_skip = AsInt("derivative_skip", v); }},
         Flag<S>("contact_knots", &S::contact_knots),
         Flag<S>("end_link_contacts", &S::end_link_contacts),
         {"num_step_sizes", [](S* s, double v) { s->num_step_sizes = AsInt("num_step_sizes", v); }},
@@ -61,7 +62,9 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
         {"regularization_min", [](S* s, double v) { s->regularization_min = v; }},
         {"regularization_max", [](S* s, double v) { s->regularization_max = v; }},
         {"max_regularization_retries",
-         [](S* s, double v) { s->max_regularization_retries = AsInt("max_regularization_retries", v); }},
+         [](S* s, double v) {
+           s->max_regularization_retries = AsInt("max_regularization_retries", v);
+         }},
         {"finite_difference_eps", [](S* s, double v) { s->finite_difference_eps = v; }},
         {"feedback_horizon", [](S* s, double v) { s->feedback_horizon = v; }},
     };

@@ -35,8 +35,7 @@ MpcServer::MpcServer(MpcServerConfig config, bus::Channels channels, bus::Bus* b
       planner_(planner),
       pool_(pool),
       make_cost_(std::move(make_cost)),
-      heartbeat_(bus, channels_.heartbeat, "mpc_server", config_.heartbeat_period_s,
-                 fingerprint_),
+      heartbeat_(bus, channels_.heartbeat, "mpc_server", config_.heartbeat_period_s, fingerprint_),
       schedule_(ScheduleConfig{
           .mode = config_.mode,
           .iterations = config_.iterations,
@@ -49,8 +48,8 @@ MpcServer::MpcServer(MpcServerConfig config, bus::Channels channels, bus::Bus* b
     if (config_.mode == Mode::kRealtime) {
       compensator_.emplace(model);
     } else if (config_.plan_delay_steps > 0) {
-      compensator_.emplace(model, LatencyCompensatorSettings{
-                                      .fixed_delay_steps = config_.plan_delay_steps});
+      compensator_.emplace(
+          model, LatencyCompensatorSettings{.fixed_delay_steps = config_.plan_delay_steps});
     }
   }
   UseCost(config_.task, config_.cost);
@@ -195,9 +194,8 @@ void MpcServer::RepeatPlanned() { pending_ = planning_; }
 int MpcServer::LoadState(const hbmpc_msgs::robot_state_t& state) {
   FromStateMessage(state, &planner_state_);
   // The received state's time and markers, before any prediction moves the time on.
-  cost_->BeginPlanning({.time = state.time,
-                        .nmocap = state.nmocap,
-                        .mocap_pos = planner_state_.mocap_pos.data()});
+  cost_->BeginPlanning(
+      {.time = state.time, .nmocap = state.nmocap, .mocap_pos = planner_state_.mocap_pos.data()});
   return compensator_ ? compensator_->Predict(&planner_state_) : 0;
 }
 
@@ -283,9 +281,9 @@ void MpcServer::ObserveDelay(double planned_time, double newest_time) {
 void MpcServer::FreshStateTimedOut() { bus_->counters().Increment("fresh_state_timeout"); }
 
 void MpcServer::Beat() {
-  heartbeat_.Tick(episode_id_ < 0 ? hbmpc_msgs::heartbeat_t::READY
-                                  : hbmpc_msgs::heartbeat_t::RUNNING,
-                  planner_->name() + " on " + task_ + "/" + variant_);
+  heartbeat_.Tick(
+      episode_id_ < 0 ? hbmpc_msgs::heartbeat_t::READY : hbmpc_msgs::heartbeat_t::RUNNING,
+      planner_->name() + " on " + task_ + "/" + variant_);
 }
 
 int MpcServer::Run() {

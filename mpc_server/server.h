@@ -27,6 +27,7 @@
 #include "bus/bus.h"
 #include "bus/channels.h"
 #include "bus/heartbeat.h"
+#include "costs/cost.h"
 #include "hbmpc_msgs/episode_command_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
@@ -36,7 +37,6 @@
 #include "mpc_server/planner.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/plan.h"
-#include "costs/cost.h"
 
 namespace hbmpc::mpc_server {
 
@@ -67,8 +67,8 @@ struct MpcServerConfig {
 
 // Builds the cost for (task, cost variant) on the planner's model; throws std::invalid_argument
 // naming what is allowed.
-using CostFactory =
-    std::function<std::unique_ptr<costs::Cost>(const std::string& task, const std::string& variant)>;
+using CostFactory = std::function<std::unique_ptr<costs::Cost>(const std::string& task,
+                                                               const std::string& variant)>;
 
 class MpcServer : private PlanSchedule::Host {
  public:
@@ -129,10 +129,11 @@ class MpcServer : private PlanSchedule::Host {
   hbmpc_msgs::plan_t plan_msg_{};
   hbmpc_msgs::planner_status_t status_msg_{};
   PlannerState planner_state_;
-  int predicted_steps_ = 0;  // by the latency compensator, for the plan being made
+  int predicted_steps_ = 0;       // by the latency compensator, for the plan being made
   IterationStats iteration_sum_;  // over the iterations of the plan being made
   int64_t iterations_run_ = 0, derivative_knots_run_ = 0;  // for the exit log
-  std::optional<LatencyCompensator> compensator_;  // with compensate_latency, realtime or delayed lockstep
+  std::optional<LatencyCompensator>
+      compensator_;  // with compensate_latency, realtime or delayed lockstep
 };
 
 }  // namespace hbmpc::mpc_server

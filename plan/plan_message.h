@@ -19,7 +19,7 @@ namespace hbmpc::plan {
 // (outer and inner) against the counts; then ValidatePlan (sizes against the model, times,
 // finiteness, quaternions). Without feedback knots nq, nv and na may each be 0 or the model's.
 PlanValidation FromMessage(const hbmpc_msgs::plan_t& msg, const mjModel* m, int64_t fingerprint,
-                      Plan* out);
+                           Plan* out);
 
 // Fills the plan part of msg (interpolation, knots, actions, feedback; gains rounded to float, so
 // a gain beyond float range arrives as Inf and is rejected). The plan's array lengths must match

@@ -164,9 +164,9 @@ RewardResult Reward::ComputeWithBox(std::span<const double> sensordata,
   }
   // HumanoidBench's forward speed is world x; the extended protocol's goal direction turns it.
   // Direction 0 takes vx itself, so HumanoidBench's own numbers stay bit for bit.
-  const double forward_speed =
-      direction == 0.0 ? com_velocity[0]
-                       : com_velocity[0] * std::cos(direction) + com_velocity[1] * std::sin(direction);
+  const double forward_speed = direction == 0.0 ? com_velocity[0]
+                                                : com_velocity[0] * std::cos(direction) +
+                                                      com_velocity[1] * std::sin(direction);
   const double move =
       (5.0 * Tolerance(forward_speed, speed, kInf, speed, Sigmoid::kLinear, 0.0) + 1.0) / 6.0;
   Set(&result, Factor::kMove, move);

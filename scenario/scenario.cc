@@ -13,8 +13,10 @@ namespace {
 // One scenario key: how to set it from a YAML node, and what is allowed (for messages).
 struct Key {
   std::string allowed;
-  // prefix: the file (or the --set argument); key: the key's full name, e.g. planner_settings.horizon.
-  std::function<void(Scenario*, const YAML::Node&, const std::string& prefix, const std::string& key)>
+  // prefix: the file (or the --set argument); key: the key's full name, e.g.
+  // planner_settings.horizon.
+  std::function<void(Scenario*, const YAML::Node&, const std::string& prefix,
+                     const std::string& key)>
       set;
 };
 
@@ -73,20 +75,19 @@ Key Path(std::string Scenario::*field) {
 
 template <class T>
 Key Ranged(T Scenario::*field, double lo, double hi, const std::string& allowed) {
-  return {allowed, [=](Scenario* s, const YAML::Node& n, const std::string& prefix,
-                       const std::string& key) {
+  return {allowed,
+          [=](Scenario* s, const YAML::Node& n, const std::string& prefix, const std::string& key) {
             const std::string where = Where(prefix, key);
-            const double v = std::is_integral_v<T> ? static_cast<double>(Integer(n, where))
-                                                   : Number(n, where);
+            const double v =
+                std::is_integral_v<T> ? static_cast<double>(Integer(n, where)) : Number(n, where);
             if (v < lo || v > hi) Fail(where, Text(n) + " is outside " + allowed);
             s->*field = static_cast<T>(v);
           }};
 }
 
 Key NumberMap(std::map<std::string, double> Scenario::*field) {
-  return {"a map of name: number",
-          [field](Scenario* s, const YAML::Node& n, const std::string& prefix,
-                  const std::string& key) {
+  return {"a map of name: number", [field](Scenario* s, const YAML::Node& n,
+                                           const std::string& prefix, const std::string& key) {
             if (!n.IsMap()) Fail(Where(prefix, key), "expected a map of name: number");
             for (const auto& entry : n) {
               const std::string name = entry.first.as<std::string>();
@@ -140,7 +141,8 @@ const std::map<std::string, Key>& Keys() {
       {"task", Choice(&Scenario::task, {"stand", "walk", "push"})},
       {"scene", Path(&Scenario::scene)},
       {"protocol", Choice(&Scenario::protocol, {"humanoidbench", "paper", "extended"})},
-      {"episode_seconds", Ranged(&Scenario::episode_seconds, 0, 1e6, "[0, 1e6] s (0: the protocol's)")},
+      {"episode_seconds",
+       Ranged(&Scenario::episode_seconds, 0, 1e6, "[0, 1e6] s (0: the protocol's)")},
       {"physics_steps_per_reward",
        Ranged(&Scenario::physics_steps_per_reward, 0, 1e6, "[0, 1e6] (0: the protocol's)")},
       {"reward_variant", Choice(&Scenario::reward_variant, {"humanoidbench", "mjpc_port"})},
@@ -149,7 +151,8 @@ const std::map<std::string, Key>& Keys() {
       {"cost", Choice(&Scenario::cost, {"shaped", "hb"})},
       {"cost_parameters", NumberMap(&Scenario::cost_parameters)},
       {"clock", Choice(&Scenario::clock, {"lockstep", "realtime"})},
-      {"realtime_rate", Ranged(&Scenario::realtime_rate, 1e-3, 100, "[0.001, 100] sim s per wall s")},
+      {"realtime_rate",
+       Ranged(&Scenario::realtime_rate, 1e-3, 100, "[0.001, 100] sim s per wall s")},
       {"plan_every", Ranged(&Scenario::plan_every, 1, 1e6, "[1, 1e6] physics steps")},
       {"publish_every",
        Ranged(&Scenario::publish_every, 0, 1e6, "[0, 1e6] physics steps (0: by the clock)")},
@@ -175,7 +178,8 @@ std::string AllowedKeys() {
   return all;
 }
 
-void Apply(Scenario* s, const std::string& key, const YAML::Node& value, const std::string& prefix) {
+void Apply(Scenario* s, const std::string& key, const YAML::Node& value,
+           const std::string& prefix) {
   const auto it = Keys().find(key);
   if (it == Keys().end()) {
     Fail(Where(prefix, key), "unknown key (allowed: " + AllowedKeys() + ")");
@@ -186,8 +190,9 @@ void Apply(Scenario* s, const std::string& key, const YAML::Node& value, const s
 // Applies a scenario file's keys to *s, its `base` file's first (a path relative to the file).
 void ApplyFile(Scenario* s, const std::string& path, int depth) {
   if (!std::filesystem::exists(path)) {
-    throw ScenarioError(path + ": no such scenario file (scenarios/ has stand.yaml, walk.yaml, "
-                               "push.yaml, ...)");
+    throw ScenarioError(path +
+                        ": no such scenario file (scenarios/ has stand.yaml, walk.yaml, "
+                        "push.yaml, ...)");
   }
   YAML::Node root;
   try {
@@ -279,8 +284,8 @@ std::string ToYaml(const Scenario& s) {
   out << YAML::Key << "walk_schedule" << YAML::Value << YAML::BeginSeq;
   for (const task_manager::WalkGoal& g : s.walk_schedule) {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "at" << YAML::Value << g.from_time
-        << YAML::Key << "speed" << YAML::Value << g.speed << YAML::Key << "direction"
-        << YAML::Value << g.direction_deg << YAML::EndMap;
+        << YAML::Key << "speed" << YAML::Value << g.speed << YAML::Key << "direction" << YAML::Value
+        << g.direction_deg << YAML::EndMap;
   }
   out << YAML::EndSeq;
   out << YAML::Key << "timeout_seconds" << YAML::Value << s.timeout_seconds;

@@ -14,9 +14,9 @@
 //   cost: shaped               # shaped | hb
 //   cost_parameters: {weight.posture: 0.025}                       # name: number
 //   clock: lockstep            # lockstep | realtime
-//   realtime_rate: 1.0         # realtime: sim seconds per wall second (e.g. 0.25 on a slow machine)
-//   plan_every: 10             # physics steps between plans (lockstep)
-//   publish_every: 0           # physics steps between states; divides the reward cadence
+//   realtime_rate: 1.0         # realtime: sim seconds per wall second (e.g. 0.25 on a slow
+//   machine) plan_every: 10             # physics steps between plans (lockstep) publish_every: 0
+//   # physics steps between states; divides the reward cadence
 //                              # (0: the reward cadence in lockstep, every step in realtime, so
 //                              # that a realtime planner always starts from a fresh state)
 //   iterations: 1              # planner iterations per plan (lockstep)

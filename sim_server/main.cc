@@ -50,8 +50,9 @@ int main(int argc, char** argv) {
   app.add_option("--heartbeat-period", config.heartbeat_period_s, "seconds between heartbeats")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--plan-timeout", config.plan_timeout_s,
-                 "lockstep: seconds to wait for a plan before stepping on the fallback (0: forever)")
+  app.add_option(
+         "--plan-timeout", config.plan_timeout_s,
+         "lockstep: seconds to wait for a plan before stepping on the fallback (0: forever)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--plan-delay-steps", config.plan_delay_steps,
@@ -61,7 +62,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--wait-for-episode-status", config.wait_for_episode_status,
                "lockstep: also wait at each boundary for the task manager's acknowledgement");
-  app.add_flag("--autostart", autostart, "reset (keyframe, --seed, --reset-noise) and start at once");
+  app.add_flag("--autostart", autostart,
+               "reset (keyframe, --seed, --reset-noise) and start at once");
   app.add_option("--keyframe", reset.keyframe, "autostart keyframe")->capture_default_str();
   app.add_option("--seed", seed, "autostart reset-noise seed")->capture_default_str();
   app.add_option("--reset-noise", reset.noise, "autostart half-width of the qpos noise")

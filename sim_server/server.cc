@@ -94,7 +94,8 @@ void SimServer::OnPlan(const hbmpc_msgs::plan_t& msg) {
   }
   if (!decision.accepted) {
     bus_->counters().Increment("plan_rejected_" + decision.reason);
-    log_.Warn("plan_" + decision.reason, "rejected a plan (" + decision.reason + "): " + decision.detail);
+    log_.Warn("plan_" + decision.reason,
+              "rejected a plan (" + decision.reason + "): " + decision.detail);
     return;
   }
   bus_->counters().Increment("plan_accepted");
@@ -157,8 +158,9 @@ void SimServer::OnCommand(const hbmpc_msgs::episode_command_t& msg) {
       sim_->SetTarget({msg.target[0], msg.target[1], msg.target[2]});
       break;
     default:
-      return reject("unknown_command", "command " + std::to_string(msg.command) +
-                                           " is not RESET (1), START (2), STOP (3) or SET_TARGET (4)");
+      return reject("unknown_command",
+                    "command " + std::to_string(msg.command) +
+                        " is not RESET (1), START (2), STOP (3) or SET_TARGET (4)");
   }
   bus_->counters().Increment("command_accepted");
   if (!running_) PublishState(false);
@@ -227,13 +229,14 @@ void SimServer::Beat() {
     case ControlSource::kHoldPlanExpired:
       return heartbeat_.Tick(heartbeat_t::DEGRADED, "holding the last posture: the plan ran out");
     default:
-      return heartbeat_.Tick(heartbeat_t::RUNNING, std::string("clock ") + ClockName(config_.clock));
+      return heartbeat_.Tick(heartbeat_t::RUNNING,
+                             std::string("clock ") + ClockName(config_.clock));
   }
 }
 
 bool SimServer::Finished() const {
-  // A bounded run (benchmarks, scripts) has nothing left to simulate once it diverged; an open-ended
-  // one waits for a RESET from whoever owns the episode.
+  // A bounded run (benchmarks, scripts) has nothing left to simulate once it diverged; an
+  // open-ended one waits for a RESET from whoever owns the episode.
   return config_.max_sim_seconds > 0 &&
          (sim_->diverged() || sim_->time() >= config_.max_sim_seconds - 1e-9);
 }

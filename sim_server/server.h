@@ -31,9 +31,9 @@ const char* ClockName(Clock clock);
 
 struct ServerConfig {
   Clock clock = Clock::kLockstep;
-  int plan_every = 10;        // lockstep: physics steps between planning boundaries
-  int publish_every = 1;      // physics steps between published states (boundaries always publish)
-  double realtime_rate = 1.0; // realtime: sim seconds per wall second
+  int plan_every = 10;         // lockstep: physics steps between planning boundaries
+  int publish_every = 1;       // physics steps between published states (boundaries always publish)
+  double realtime_rate = 1.0;  // realtime: sim seconds per wall second
   double heartbeat_period_s = 0.5;
   double plan_timeout_s = 0;  // lockstep: step on the fallback after this long (0: wait forever)
   // Lockstep: hold each plan back this many physics steps after the state it answers, the old plan
@@ -61,8 +61,8 @@ struct ServerSummary {
   int64_t plan_steps = 0;
   int64_t fallback_steps = 0;
   LatencyHistogram plan_latencies_ms;  // state published → first step under the answering plan
-  int64_t stale_plan_steps = 0;           // plan steps whose plan is older than stale_plan_age_s
-  double plan_age_sum_s = 0;              // over plan_steps: sim time since the answered state
+  int64_t stale_plan_steps = 0;        // plan steps whose plan is older than stale_plan_age_s
+  double plan_age_sum_s = 0;           // over plan_steps: sim time since the answered state
   double plan_age_max_s = 0;
   int64_t past_feedback_steps = 0;  // plan steps past the plan's feedback knots (feed-forward)
   bool diverged = false;

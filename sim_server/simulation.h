@@ -1,7 +1,7 @@
 #pragma once
 // The physics of sim_server without any transport: MuJoCo stepping under the latest accepted plan,
-// episode resets, the target marker, and divergence detection. sim_server's LCM loop drives it; unit
-// tests drive it directly.
+// episode resets, the target marker, and divergence detection. sim_server's LCM loop drives it;
+// unit tests drive it directly.
 
 #include <mujoco/mujoco.h>
 
@@ -26,7 +26,7 @@ struct ResetRequest {
   int64_t episode_id = 0;
   std::string keyframe = "home";
   uint64_t seed = 0;
-  double noise = 0.01;  // half-width of the uniform qpos noise
+  double noise = 0.01;                          // half-width of the uniform qpos noise
   std::optional<std::array<double, 3>> target;  // mocap marker position, if the scene has one
 };
 

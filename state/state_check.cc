@@ -39,10 +39,9 @@ const char* RejectionName(StateRejection r) {
 
 StateCheck CheckState(const hbmpc_msgs::robot_state_t& msg, const mjModel* m, int64_t fingerprint) {
   if (msg.model_fingerprint != fingerprint) {
-    return Reject(StateRejection::kWrongModel, "model_fingerprint " +
-                                                   std::to_string(msg.model_fingerprint) +
-                                                   " is not this model's " +
-                                                   std::to_string(fingerprint));
+    return Reject(StateRejection::kWrongModel,
+                  "model_fingerprint " + std::to_string(msg.model_fingerprint) +
+                      " is not this model's " + std::to_string(fingerprint));
   }
   std::string why;
   if (SizeMismatch("nq", msg.nq, msg.qpos.size(), m->nq, &why) ||
@@ -57,10 +56,14 @@ StateCheck CheckState(const hbmpc_msgs::robot_state_t& msg, const mjModel* m, in
     return Reject(StateRejection::kNonFinite, "time must be finite and physics_step >= 0");
   }
   const std::pair<const char*, const std::vector<double>*> arrays[] = {
-      {"qpos", &msg.qpos}, {"qvel", &msg.qvel}, {"act", &msg.act},
-      {"ctrl", &msg.ctrl}, {"sensordata", &msg.sensordata}};
+      {"qpos", &msg.qpos},
+      {"qvel", &msg.qvel},
+      {"act", &msg.act},
+      {"ctrl", &msg.ctrl},
+      {"sensordata", &msg.sensordata}};
   for (const auto& [name, values] : arrays) {
-    if (!AllFinite(*values)) return Reject(StateRejection::kNonFinite, std::string(name) + " has a non-finite entry");
+    if (!AllFinite(*values))
+      return Reject(StateRejection::kNonFinite, std::string(name) + " has a non-finite entry");
   }
   for (int i = 0; i < msg.nmocap; ++i) {
     if (msg.mocap_pos[i].size() != 3 || msg.mocap_quat[i].size() != 4) {

@@ -9,9 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rewards/reward.h"
 #include "task_manager/protocol.h"
 #include "task_manager/walk_schedule.h"
-#include "rewards/reward.h"
 
 namespace hbmpc::task_manager {
 namespace {

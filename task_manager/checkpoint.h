@@ -20,8 +20,8 @@
 #include <optional>
 #include <string>
 
-#include "task_manager/episode.h"
 #include "task_manager/config.h"
+#include "task_manager/episode.h"
 #include "task_manager/report.h"
 
 namespace hbmpc::task_manager {

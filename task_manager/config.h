@@ -17,10 +17,10 @@ struct TaskManagerConfig {
   int64_t episode_id = 1;
   std::string keyframe = "home";
   double reset_noise = 0.01;
-  std::string cost = "shaped";   // sent to the planner with the reset
-  std::map<std::string, double> cost_parameters;  // likewise, e.g. "weight.posture"
-  std::string clock = "lockstep";  // the sim's clock, for the report
-  double physics_timestep = 0.002;  // the scene's (s), for rates per minute
+  std::string cost = "shaped";                         // sent to the planner with the reset
+  std::map<std::string, double> cost_parameters;       // likewise, e.g. "weight.posture"
+  std::string clock = "lockstep";                      // the sim's clock, for the report
+  double physics_timestep = 0.002;                     // the scene's (s), for rates per minute
   std::vector<std::string> wait_for = {"sim_server"};  // processes that must be up first
   double ready_timeout_s = 30;
   double heartbeat_period_s = 0.5;

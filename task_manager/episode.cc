@@ -54,7 +54,8 @@ Episode::Episode(const mjModel* m, EpisodeConfig config)
     if (m->jnt_type[j] == mjJNT_HINGE) robot_hinge_dofs_.push_back(m->jnt_dofadr[j]);
   }
   if (config_.protocol.physics_steps_per_reward < 1 || config_.protocol.num_rewards < 1) {
-    throw std::invalid_argument("a protocol needs physics_steps_per_reward >= 1 and num_rewards >= 1");
+    throw std::invalid_argument(
+        "a protocol needs physics_steps_per_reward >= 1 and num_rewards >= 1");
   }
 }
 
@@ -111,8 +112,7 @@ void Episode::End(EndedBy why, const std::string& reason) {
 }
 
 Episode::Update Episode::OnState(int64_t physics_step, double time, std::span<const double> qpos,
-                                 std::span<const double> qvel,
-                                 std::span<const double> sensordata,
+                                 std::span<const double> qvel, std::span<const double> sensordata,
                                  std::span<const double> ctrl) {
   Update update;
   const int cadence = config_.protocol.physics_steps_per_reward;

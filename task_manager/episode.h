@@ -20,16 +20,15 @@
 #include <string>
 #include <vector>
 
+#include "rewards/reward.h"
 #include "task_manager/protocol.h"
 #include "task_manager/walk_schedule.h"
-#include "rewards/reward.h"
 
 namespace hbmpc::task_manager {
 
 struct EpisodeConfig {
   rewards::TaskKind task = rewards::TaskKind::kStand;
-  rewards::RewardVariant reward_variant =
-      rewards::RewardVariant::kHumanoidBench;
+  rewards::RewardVariant reward_variant = rewards::RewardVariant::kHumanoidBench;
   Protocol protocol;
   uint64_t seed = 0;
   double walk_speed = rewards::kWalkSpeed;
@@ -84,8 +83,8 @@ class Episode {
   const WalkGoal& walk_goal() const { return walk_schedule_[p_.walk_goal_index]; }
 
   struct Update {
-    bool scored = false;                          // this state was a protocol step
-    bool ended = false;                           // the episode ended at it
+    bool scored = false;                                    // this state was a protocol step
+    bool ended = false;                                     // the episode ended at it
     std::optional<std::array<double, 3>> respawned_target;  // command the sim to move the marker
     std::optional<WalkGoal> new_walk_goal;  // the schedule moved on: tell the planner
   };

@@ -24,17 +24,16 @@ const char* ProtocolName(ProtocolKind kind);
 struct Protocol {
   ProtocolKind kind = ProtocolKind::kHumanoidBench;
   int physics_steps_per_reward = 10;
-  int64_t num_rewards = 1000;      // episode length in protocol steps
-  bool end_on_fall = true;         // Stand/Walk: end when the pelvis falls below 0.2 m
-  bool end_on_success = true;      // Push: end at the first success
-  bool respawn_targets = false;    // Push: draw a new target at each success instead
+  int64_t num_rewards = 1000;    // episode length in protocol steps
+  bool end_on_fall = true;       // Stand/Walk: end when the pelvis falls below 0.2 m
+  bool end_on_success = true;    // Push: end at the first success
+  bool respawn_targets = false;  // Push: draw a new target at each success instead
 };
 
 // The protocol's defaults for a task. episode_seconds > 0 overrides the length (it must be a whole
 // number of protocol steps); physics_steps_per_reward > 0 overrides the reward cadence. Throws
 // std::invalid_argument with what is allowed.
-Protocol MakeProtocol(ProtocolKind kind, rewards::TaskKind task,
-                      double physics_timestep, double episode_seconds = 0,
-                      int physics_steps_per_reward = 0);
+Protocol MakeProtocol(ProtocolKind kind, rewards::TaskKind task, double physics_timestep,
+                      double episode_seconds = 0, int physics_steps_per_reward = 0);
 
 }  // namespace hbmpc::task_manager

@@ -1,7 +1,7 @@
 #pragma once
-// The episode's outcome and the run's measurements as the task manager accounts them (summary.json's
-// fields, summary_json.h). Apart from the loop (server.h): the logger's report from a log fills
-// the same struct, and the checkpoint saves it.
+// The episode's outcome and the run's measurements as the task manager accounts them
+// (summary.json's fields, summary_json.h). Apart from the loop (server.h): the logger's report from
+// a log fills the same struct, and the checkpoint saves it.
 
 #include <cstdint>
 #include <map>
@@ -20,7 +20,7 @@ struct TaskManagerReport {
   double realtime_factor = 0;
   std::vector<double> planner_ms;  // iteration_ms of every planner status
   int64_t planner_iterations = 0;
-  double planner_seconds = 0;      // planner time in the episode: Σ iterations × iteration_ms
+  double planner_seconds = 0;  // planner time in the episode: Σ iterations × iteration_ms
   std::string planner;
   std::map<std::string, int64_t> messages;  // received per channel
   int64_t state_gaps = 0;                   // states never received (sequence-number gaps)

@@ -13,9 +13,9 @@
 #include "hbmpc_msgs/episode_command_t.hpp"
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "model/fingerprint.h"
+#include "rewards/factor_list.h"
 #include "state/accept_state.h"
 #include "task_manager/checkpoint.h"
-#include "rewards/factor_list.h"
 
 namespace hbmpc::task_manager {
 namespace {
@@ -44,8 +44,8 @@ TaskManager::TaskManager(TaskManagerConfig config, bus::Channels channels, bus::
   bus_->Subscribe<hbmpc_msgs::heartbeat_t>(channels_.heartbeat, "heartbeat",
                                            [this](const auto& msg) { OnHeartbeat(msg); });
   bus_->Subscribe<hbmpc_msgs::planner_status_t>(
-      channels_.planner_status, "planner_status",
-      [this](const auto& msg) { OnPlannerStatus(msg); }, 1000, bus::Bus::Publishers::kOne);
+      channels_.planner_status, "planner_status", [this](const auto& msg) { OnPlannerStatus(msg); },
+      1000, bus::Bus::Publishers::kOne);
   LoadCheckpoint();
 }
 
@@ -154,9 +154,9 @@ void TaskManager::PublishStatus(int64_t state_seq, int64_t state_utime) {
   s.utime = state_utime;
   s.episode_id = config_.episode_id;
   s.state_seq = state_seq;
-  s.phase = episode_.ended() ? episode_status_t::PHASE_ENDED
-                             : (started_ ? episode_status_t::PHASE_RUNNING
-                                         : episode_status_t::PHASE_IDLE);
+  s.phase = episode_.ended()
+                ? episode_status_t::PHASE_ENDED
+                : (started_ ? episode_status_t::PHASE_RUNNING : episode_status_t::PHASE_IDLE);
   s.ended_by = static_cast<int8_t>(episode_.ended_by());
   s.reason = episode_.reason();
   s.task = std::string(rewards::TaskKindName(config_.episode.task));
@@ -326,7 +326,8 @@ int TaskManager::Run() {
   PublishStatus(last_state_seq_, static_cast<int64_t>(last_state_time_ * 1e6));
   report_.wall_seconds = bus::MonotonicSeconds() - started_wall_s_;
   report_.sim_seconds = last_state_time_ - first_state_time_;
-  if (report_.wall_seconds > 0) report_.realtime_factor = report_.sim_seconds / report_.wall_seconds;
+  if (report_.wall_seconds > 0)
+    report_.realtime_factor = report_.sim_seconds / report_.wall_seconds;
   report_.carried_out = episode_.ended_by() != EndedBy::kAborted;
   report_.reason = episode_.reason();
   heartbeat_.Publish(hbmpc_msgs::heartbeat_t::STOPPING, "episode ended: " + episode_.reason());

@@ -7,7 +7,8 @@
 //   env_steps — protocol steps scored; score — their reward sum; score_per_1000 — the sum scaled
 //     to 1000 protocol steps; rewards — every step's reward;
 //   terminated_by — time_limit | fell | success | stopped | aborted | diverged; reason;
-//   fell, fall_time (s, −1 if never); min_pelvis_height (m: a robot sitting on the floor stays above
+//   fell, fall_time (s, −1 if never); min_pelvis_height (m: a robot sitting on the floor stays
+//   above
 //     the 0.2 m fall line); success (Push: the box reached a target); targets_reached;
 //   smoothness — mean squared hinge-joint velocity (rad²/s²) over protocol steps, as the paper;
 //   wall_seconds, sim_seconds, realtime_factor (sim over wall time while the episode ran);

@@ -1,7 +1,7 @@
 #include "task_manager/walk_schedule.h"
 
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <numbers>
 #include <stdexcept>
 
@@ -56,7 +56,8 @@ void ValidateWalkSchedule(const std::vector<WalkGoal>& schedule) {
       throw std::invalid_argument(where + "speed must lie in (0, 10] m/s (got " +
                                   std::to_string(g.speed) + ")");
     }
-    if (!std::isfinite(g.direction_deg)) throw std::invalid_argument(where + "direction must be finite");
+    if (!std::isfinite(g.direction_deg))
+      throw std::invalid_argument(where + "direction must be finite");
   }
 }
 
@@ -76,8 +77,9 @@ std::vector<WalkGoal> ParseWalkSchedule(const std::string& text) {
     const size_t a = entry.find(':');
     const size_t b = a == std::string::npos ? a : entry.find(':', a + 1);
     if (b == std::string::npos || entry.find(':', b + 1) != std::string::npos) {
-      throw std::invalid_argument("walk schedule entry '" + entry +
-                                  "': expected TIME:SPEED:DIRECTION (s, m/s, degrees), e.g. 8:0.6:30");
+      throw std::invalid_argument(
+          "walk schedule entry '" + entry +
+          "': expected TIME:SPEED:DIRECTION (s, m/s, degrees), e.g. 8:0.6:30");
     }
     WalkGoal g;
     g.from_time = ParseNumber(entry.substr(0, a), entry, "time");

@@ -14,8 +14,8 @@
 namespace hbmpc::task_manager {
 
 struct WalkGoal {
-  double from_time = 0;  // s of sim time from the reset
-  double speed = 1.0;    // m/s, > 0
+  double from_time = 0;      // s of sim time from the reset
+  double speed = 1.0;        // m/s, > 0
   double direction_deg = 0;  // degrees, counter-clockwise from world x
 
   double direction_rad() const;

@@ -13,15 +13,15 @@
 #include <thread>
 #include <vector>
 
+#include "costs/task_cost.h"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "model/model.h"
 #include "model/reset.h"
 #include "mpc_server/planner_factory.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/plan_message.h"
-#include "sim_server/simulation.h"
-#include "costs/task_cost.h"
 #include "rewards/reward.h"
+#include "sim_server/simulation.h"
 
 namespace {
 
@@ -41,8 +41,7 @@ struct WindowMeans {
   int count = 0;
   double vx = 0, vy = 0, yaw = 0, head = 0, reward = 0, small_control = 0, move = 0, stand = 0;
 
-  void Add(double v, double v_y, double yaw_deg, double h,
-           const hbmpc::rewards::RewardResult& r) {
+  void Add(double v, double v_y, double yaw_deg, double h, const hbmpc::rewards::RewardResult& r) {
     ++count;
     vx += v;
     vy += v_y;

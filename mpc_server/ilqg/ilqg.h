@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "costs/cost_derivatives.h"
 #include "model/model.h"
 #include "mpc_server/ilqg/backward_pass.h"
 #include "mpc_server/ilqg/ilqg_settings.h"
@@ -36,7 +37,6 @@
 #include "mpc_server/rollout/rollout.h"
 #include "mpc_server/rollout/trajectory.h"
 #include "plan/plan.h"
-#include "costs/cost_derivatives.h"
 
 namespace hbmpc::mpc_server::ilqg {
 
@@ -108,8 +108,8 @@ class Ilqg : public mpc_server::Planner {
 
   std::vector<std::unique_ptr<ThreadScratch>> threads_;
   std::vector<double> knot_times_;
-  std::vector<int> regular_knots_;    // every (skip + 1)-th and the last
-  std::vector<int> evaluated_knots_;  // knots with their own mjd_transitionFD, ascending
+  std::vector<int> regular_knots_;      // every (skip + 1)-th and the last
+  std::vector<int> evaluated_knots_;    // knots with their own mjd_transitionFD, ascending
   std::vector<uint64_t> contact_sets_;  // per knot, for contact_knots
   std::vector<int> previous_evaluated_, next_evaluated_;  // per knot: the evaluated ones around it
   std::vector<KnotModel> knots_;

@@ -20,11 +20,11 @@
 
 #include <memory>
 
+#include "costs/cost.h"
 #include "mpc_server/planner.h"
 #include "mpc_server/rollout/trajectory.h"
 #include "plan/evaluator.h"
 #include "plan/plan.h"
-#include "costs/cost.h"
 
 namespace hbmpc::mpc_server::rollout {
 

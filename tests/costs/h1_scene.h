@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "model/model.h"
 #include "costs/cost.h"
+#include "model/model.h"
 
 namespace hbmpc::costs::testing {
 

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "model/reset.h"
-#include "random/rng.h"
 #include "costs/cost_derivatives.h"
 #include "costs/task_cost.h"
+#include "model/reset.h"
+#include "random/rng.h"
 #include "tests/costs/h1_scene.h"
 
 namespace hbmpc::costs {

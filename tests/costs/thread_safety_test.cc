@@ -4,8 +4,8 @@
 #include <thread>
 #include <vector>
 
-#include "model/reset.h"
 #include "costs/task_cost.h"
+#include "model/reset.h"
 #include "tests/costs/h1_scene.h"
 #include "tests/support/allocation_counter.h"
 

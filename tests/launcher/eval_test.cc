@@ -161,9 +161,8 @@ TEST_F(HbmpcEval, AFailedRunIsCountedNamedAndLeftNotDone) {
   fs::create_directories(dir);
   std::ofstream(dir / "campaign.yaml")
       << "name: failing\nbase: ../base.yaml\naxes: {scene: [stand, nowhere]}\n";
-  const std::string line = testing::BinPath("hbmpc") + " eval " +
-                           (dir / "campaign.yaml").string() + " --out " + (dir / "out").string() +
-                           " --quiet";
+  const std::string line = testing::BinPath("hbmpc") + " eval " + (dir / "campaign.yaml").string() +
+                           " --out " + (dir / "out").string() + " --quiet";
   EXPECT_EQ(Shell(line, dir / "eval.log"), 1) << Slurp(dir / "eval.log");
   const std::string log = Slurp(dir / "eval.log");
   EXPECT_NE(log.find("0 already done, 2 ran, 1 failed"), std::string::npos) << log;
@@ -181,8 +180,9 @@ TEST_F(HbmpcEval, AFailedRunIsCountedNamedAndLeftNotDone) {
 TEST(HbmpcSmokeCampaign, RunsEveryTaskAndCostIntoOneReport) {
   const fs::path out = Root() / "smoke";
   fs::create_directories(Root());
-  const std::string line = testing::BinPath("hbmpc") + " eval " HBMPC_SOURCE_DIR
-                           "/campaigns/smoke.yaml --out " + out.string() + " --quiet";
+  const std::string line = testing::BinPath("hbmpc") +
+                           " eval " HBMPC_SOURCE_DIR "/campaigns/smoke.yaml --out " + out.string() +
+                           " --quiet";
   ASSERT_EQ(Shell(line, Root() / "smoke.log"), 0) << Slurp(Root() / "smoke.log");
   const std::string report = Slurp(out / "report.md");
   EXPECT_NE(report.find("6 of 6 runs done."), std::string::npos) << report;
@@ -190,8 +190,8 @@ TEST(HbmpcSmokeCampaign, RunsEveryTaskAndCostIntoOneReport) {
     for (const char* cost : {"shaped", "hb"}) {
       const std::string row = std::string("| ") + task + " | scripted/" + cost + " | 1 |";
       EXPECT_NE(report.find(row), std::string::npos) << row << "\n" << report;
-      const fs::path summary = out / "runs" / (std::string(task) + "-" + cost + "-seed0") /
-                               "summary.json";
+      const fs::path summary =
+          out / "runs" / (std::string(task) + "-" + cost + "-seed0") / "summary.json";
       EXPECT_TRUE(fs::exists(summary)) << summary;
     }
   }

@@ -23,7 +23,7 @@ RunOptions Options() {
   return o;
 }
 
-// Walk with the defaults of launcher/scenario's Scenario, as LoadScenario resolves them.
+// Walk with the defaults of scenario/scenario.h's Scenario, as LoadScenario resolves them.
 scenario::Scenario Walk() {
   scenario::Scenario s;
   s.source = "walk.yaml";
@@ -95,27 +95,52 @@ TEST(EpisodeCommands, LockstepIlqgWithTheDefaults) {
   const ChildCommand& planner = e.services[0];
   EXPECT_EQ(planner.name, "mpc_server");
   EXPECT_EQ(planner.log, "/runs/a/logs/mpc_server.log");
-  EXPECT_EQ(planner.argv, (Argv{"/bin/mpc_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0",
-                                "--scene", "walk", "--planner", "ilqg", "--mode", "lockstep",
-                                "--iterations", "1", "--threads", "0", "--task", "walk", "--cost",
-                                "shaped"}));
+  EXPECT_EQ(planner.argv,
+            (Argv{"/bin/mpc_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--scene",
+                  "walk", "--planner", "ilqg", "--mode", "lockstep", "--iterations", "1",
+                  "--threads", "0", "--task", "walk", "--cost", "shaped"}));
   const ChildCommand& sim = e.services[1];
   EXPECT_EQ(sim.name, "sim_server");
   EXPECT_EQ(sim.log, "/runs/a/logs/sim_server.log");
-  EXPECT_EQ(sim.argv, (Argv{"/bin/sim_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0",
-                            "--scene", "walk", "--clock", "lockstep", "--plan-every", "10",
-                            "--publish-every", "10", "--summary-json", "/runs/a/sim_summary.json",
-                            "--wait-for-episode-status"}));
+  EXPECT_EQ(sim.argv,
+            (Argv{"/bin/sim_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--scene",
+                  "walk", "--clock", "lockstep", "--plan-every", "10", "--publish-every", "10",
+                  "--summary-json", "/runs/a/sim_summary.json", "--wait-for-episode-status"}));
   EXPECT_EQ(e.task_manager.name, "task_manager");
   EXPECT_EQ(e.task_manager.log, "/runs/a/logs/task_manager.log");
-  EXPECT_EQ(e.task_manager.argv,
-            (Argv{"/bin/task_manager", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--task",
-                  "walk", "--scene", "walk", "--protocol", "humanoidbench", "--episode-seconds",
-                  "0", "--physics-steps-per-reward", "10", "--reward-variant", "humanoidbench",
-                  "--seed", "0", "--reset-noise", "0.01", "--cost", "shaped", "--walk-speed", "1",
-                  "--clock", "lockstep", "--wait-for", "sim_server,mpc_server", "--summary-json",
-                  "/runs/a/summary.json", "--checkpoint", "/runs/a/checkpoint.json",
-                  "--git-commit", "abc123"}));
+  EXPECT_EQ(e.task_manager.argv, (Argv{"/bin/task_manager",
+                                       "--lcm-url",
+                                       "udpm://239.255.76.67:7701?ttl=0",
+                                       "--task",
+                                       "walk",
+                                       "--scene",
+                                       "walk",
+                                       "--protocol",
+                                       "humanoidbench",
+                                       "--episode-seconds",
+                                       "0",
+                                       "--physics-steps-per-reward",
+                                       "10",
+                                       "--reward-variant",
+                                       "humanoidbench",
+                                       "--seed",
+                                       "0",
+                                       "--reset-noise",
+                                       "0.01",
+                                       "--cost",
+                                       "shaped",
+                                       "--walk-speed",
+                                       "1",
+                                       "--clock",
+                                       "lockstep",
+                                       "--wait-for",
+                                       "sim_server,mpc_server",
+                                       "--summary-json",
+                                       "/runs/a/summary.json",
+                                       "--checkpoint",
+                                       "/runs/a/checkpoint.json",
+                                       "--git-commit",
+                                       "abc123"}));
 }
 
 TEST(EpisodeCommands, RealtimeSamplingWithEveryOptionalFlag) {
@@ -138,25 +163,71 @@ TEST(EpisodeCommands, RealtimeSamplingWithEveryOptionalFlag) {
   const RunFiles f("/runs/a");
   const EpisodeCommands e = MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
   // Settings in name order (a map), each number with all its digits.
-  EXPECT_EQ(e.services[0].argv,
-            (Argv{"/bin/mpc_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--scene",
-                  "walk", "--planner", "sampling", "--mode", "realtime", "--iterations", "2",
-                  "--threads", "3", "--task", "walk", "--cost", "hb", "--no-latency-compensation",
-                  "--split-iteration", "--fresh-state", "--setting",
-                  "horizon=0.34999999999999998", "--setting", "num_candidates=8"}));
+  EXPECT_EQ(e.services[0].argv, (Argv{"/bin/mpc_server",
+                                      "--lcm-url",
+                                      "udpm://239.255.76.67:7701?ttl=0",
+                                      "--scene",
+                                      "walk",
+                                      "--planner",
+                                      "sampling",
+                                      "--mode",
+                                      "realtime",
+                                      "--iterations",
+                                      "2",
+                                      "--threads",
+                                      "3",
+                                      "--task",
+                                      "walk",
+                                      "--cost",
+                                      "hb",
+                                      "--no-latency-compensation",
+                                      "--split-iteration",
+                                      "--fresh-state",
+                                      "--setting",
+                                      "horizon=0.34999999999999998",
+                                      "--setting",
+                                      "num_candidates=8"}));
   EXPECT_EQ(e.services[1].argv,
             (Argv{"/bin/sim_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--scene",
                   "walk", "--clock", "realtime", "--plan-every", "10", "--publish-every", "1",
                   "--summary-json", "/runs/a/sim_summary.json", "--realtime-rate", "0.25"}));
-  EXPECT_EQ(e.task_manager.argv,
-            (Argv{"/bin/task_manager", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--task",
-                  "walk", "--scene", "walk", "--protocol", "extended", "--episode-seconds", "12",
-                  "--physics-steps-per-reward", "10", "--reward-variant", "humanoidbench",
-                  "--seed", "7", "--reset-noise", "0.01", "--cost", "hb", "--walk-speed", "1",
-                  "--clock", "realtime", "--wait-for", "sim_server,mpc_server", "--summary-json",
-                  "/runs/a/summary.json", "--checkpoint", "/runs/a/checkpoint.json",
-                  "--git-commit", "abc123", "--cost-param", "weight.posture=0.5",
-                  "--walk-schedule", "0:1:0,8:0.6:30"}));
+  EXPECT_EQ(e.task_manager.argv, (Argv{"/bin/task_manager",
+                                       "--lcm-url",
+                                       "udpm://239.255.76.67:7701?ttl=0",
+                                       "--task",
+                                       "walk",
+                                       "--scene",
+                                       "walk",
+                                       "--protocol",
+                                       "extended",
+                                       "--episode-seconds",
+                                       "12",
+                                       "--physics-steps-per-reward",
+                                       "10",
+                                       "--reward-variant",
+                                       "humanoidbench",
+                                       "--seed",
+                                       "7",
+                                       "--reset-noise",
+                                       "0.01",
+                                       "--cost",
+                                       "hb",
+                                       "--walk-speed",
+                                       "1",
+                                       "--clock",
+                                       "realtime",
+                                       "--wait-for",
+                                       "sim_server,mpc_server",
+                                       "--summary-json",
+                                       "/runs/a/summary.json",
+                                       "--checkpoint",
+                                       "/runs/a/checkpoint.json",
+                                       "--git-commit",
+                                       "abc123",
+                                       "--cost-param",
+                                       "weight.posture=0.5",
+                                       "--walk-schedule",
+                                       "0:1:0,8:0.6:30"}));
 }
 
 TEST(EpisodeCommands, LockstepPlanDelayReachesThePlannerAndTheSim) {

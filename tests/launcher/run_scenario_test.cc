@@ -16,7 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hbmpc_run_test_" + std::to_string(getpid())) / name;
+  const fs::path dir =
+      fs::temp_directory_path() / ("hbmpc_run_test_" + std::to_string(getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();
@@ -39,7 +40,8 @@ std::string Slurp(const std::string& path) {
 bool NothingLeftBehind(const std::string& dir) {
   for (const auto& entry : fs::directory_iterator("/proc")) {
     const std::string cmdline = Slurp(entry.path().string() + "/cmdline");
-    if (cmdline.find(dir) != std::string::npos && entry.path().filename() != std::to_string(getpid())) {
+    if (cmdline.find(dir) != std::string::npos &&
+        entry.path().filename() != std::to_string(getpid())) {
       return false;
     }
   }
@@ -48,14 +50,15 @@ bool NothingLeftBehind(const std::string& dir) {
 
 TEST(HbmpcRun, RunsAnEpisodeAndWritesTheSummary) {
   const std::string dir = TempDir("ok");
-  std::ofstream(dir + "/stand.yaml") << "task: stand\nplanner: scripted\nepisode_seconds: 1\nseed: 3\n";
+  std::ofstream(dir + "/stand.yaml")
+      << "task: stand\nplanner: scripted\nepisode_seconds: 1\nseed: 3\n";
   ASSERT_EQ(Hbmpc({dir + "/stand.yaml", "--out", dir + "/out", "--quiet"}, dir), 0)
       << Slurp(dir + "/hbmpc.log");
   std::ifstream in(dir + "/out/summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
-  for (const char* key : {"score", "score_per_1000", "fell", "success", "targets_reached",
-                          "smoothness", "realtime_factor", "planner_ms_median", "wall_seconds",
-                          "terminated_by"}) {
+  for (const char* key :
+       {"score", "score_per_1000", "fell", "success", "targets_reached", "smoothness",
+        "realtime_factor", "planner_ms_median", "wall_seconds", "terminated_by"}) {
     EXPECT_TRUE(s.contains(key)) << key;
   }
   EXPECT_EQ(s["task"], "stand");
@@ -86,14 +89,16 @@ TEST(HbmpcRun, ABadScenarioIsAClearErrorWithExitCodeTwoAndStartsNothing) {
 // exit 1: tests/reliability/process_loss_test.cc.)
 TEST(HbmpcRun, PlannerSettingsThePlannerRefusesAreAConfigurationError) {
   const std::string dir = TempDir("broken");
-  std::ofstream(dir + "/broken.yaml") << "task: stand\nplanner: ilqg\nplanner_settings: {horizon: -1}\n"
-                                          "episode_seconds: 1\ntimeout_seconds: 60\n";
+  std::ofstream(dir + "/broken.yaml")
+      << "task: stand\nplanner: ilqg\nplanner_settings: {horizon: -1}\n"
+         "episode_seconds: 1\ntimeout_seconds: 60\n";
   EXPECT_EQ(Hbmpc({dir + "/broken.yaml", "--out", dir + "/out", "--quiet"}, dir), 2);
   const std::string out = Slurp(dir + "/hbmpc.log");
-  EXPECT_NE(out.find("broken.yaml: key 'planner_settings' (planner ilqg)"), std::string::npos) << out;
+  EXPECT_NE(out.find("broken.yaml: key 'planner_settings' (planner ilqg)"), std::string::npos)
+      << out;
   EXPECT_NE(out.find("horizon"), std::string::npos) << out;
   std::ofstream(dir + "/unknown.yaml") << "task: stand\nplanner: sampling\n"
-                                           "planner_settings: {num_candidate: 8}\n";
+                                          "planner_settings: {num_candidate: 8}\n";
   EXPECT_EQ(Hbmpc({dir + "/unknown.yaml", "--out", dir + "/out2", "--quiet"}, dir), 2);
   EXPECT_NE(Slurp(dir + "/hbmpc.log").find("num_candidate"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir + "/out/summary.json"));

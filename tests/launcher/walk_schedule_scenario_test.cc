@@ -34,7 +34,8 @@ double Goal(const hbmpc_msgs::planner_status_t& s, const std::string& name) {
 }
 
 TEST(WalkSchedule, PlansForEveryLaterStateAreMadeForTheNewGoal) {
-  const fs::path dir = fs::temp_directory_path() / ("hbmpc_walk_schedule_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("hbmpc_walk_schedule_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   // A short horizon keeps iLQG cheap; the goal changes after 0.1 s of a 0.3 s episode.
@@ -43,18 +44,20 @@ TEST(WalkSchedule, PlansForEveryLaterStateAreMadeForTheNewGoal) {
          "planner_settings: {horizon: 0.1}\nthreads: 1\nclock: lockstep\n"
          "walk_schedule: '0:1:0,0.1:0.6:30'\n";
   testing::Process run({testing::BinPath("hbmpc"), "run", (dir / "walk.yaml").string(), "--out",
-                         (dir / "out").string(), "--quiet"},
-                        (dir / "hbmpc.log").string());
+                        (dir / "out").string(), "--quiet"},
+                       (dir / "hbmpc.log").string());
   ASSERT_EQ(run.Wait(300).value_or(-1), 0) << Slurp((dir / "hbmpc.log").string());
 
-  const logger::DecodedLog log = logger::LoadLog((dir / "out/run.lcmlog").string(), bus::Channels{});
+  const logger::DecodedLog log =
+      logger::LoadLog((dir / "out/run.lcmlog").string(), bus::Channels{});
   std::map<int64_t, double> state_time;  // robot_state_t seq → sim time
   double goal_time = NAN;
   int set_targets = 0;
   std::vector<const hbmpc_msgs::planner_status_t*> statuses;
   std::vector<const hbmpc_msgs::episode_status_t*> episode;
   for (const auto& e : log.events) {
-    if (const auto* s = std::get_if<hbmpc_msgs::robot_state_t>(&e.message)) state_time[s->seq] = s->time;
+    if (const auto* s = std::get_if<hbmpc_msgs::robot_state_t>(&e.message))
+      state_time[s->seq] = s->time;
     if (const auto* c = std::get_if<episode_command_t>(&e.message)) {
       if (c->command == episode_command_t::SET_TARGET) {
         ++set_targets;
@@ -64,7 +67,8 @@ TEST(WalkSchedule, PlansForEveryLaterStateAreMadeForTheNewGoal) {
         EXPECT_TRUE(std::isnan(c->target[0]));  // no marker to move
       }
     }
-    if (const auto* p = std::get_if<hbmpc_msgs::planner_status_t>(&e.message)) statuses.push_back(p);
+    if (const auto* p = std::get_if<hbmpc_msgs::planner_status_t>(&e.message))
+      statuses.push_back(p);
     if (const auto* s = std::get_if<hbmpc_msgs::episode_status_t>(&e.message)) episode.push_back(s);
   }
   ASSERT_EQ(set_targets, 1);

@@ -19,12 +19,12 @@
 #include "costs/task_cost.h"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
-#include "launcher/scenario.h"
 #include "model/model.h"
 #include "mpc_server/planner_factory.h"
 #include "mpc_server/state_message.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/plan_message.h"
+#include "scenario/scenario.h"
 #include "sim_server/simulation.h"
 
 namespace hbmpc {
@@ -65,7 +65,7 @@ struct Messages {
 };
 
 // What the scenario's sim and planner publish first, as they fill the messages.
-Messages Publish(const launcher::Scenario& s) {
+Messages Publish(const scenario::Scenario& s) {
   Messages out;
   sim_server::Simulation sim(model::LoadModel(model::ResolveScene(s.scene)));
   sim_server::ResetRequest reset;
@@ -109,7 +109,7 @@ TEST(EncodedSizeTest, ReadmeStatesTheSizesOfEveryShippedScenariosMessages) {
   for (const fs::path& path : scenarios) {
     const std::string name = path.filename().string();
     SCOPED_TRACE(name);
-    const launcher::Scenario s = launcher::LoadScenario(path.string());
+    const scenario::Scenario s = scenario::LoadScenario(path.string());
     const Messages msg = Publish(s);
     const hbmpc_msgs::robot_state_t& st = msg.state;
     const hbmpc_msgs::plan_t& p = msg.plan;
@@ -145,8 +145,8 @@ TEST(EncodedSizeTest, ReadmeStatesTheSizesOfEveryShippedScenariosMessages) {
 
 // The realtime scenarios publish a plan per iteration (30–90 a second): theirs stay small.
 TEST(EncodedSizeTest, RealtimeStandPlansFitIn16KB) {
-  const launcher::Scenario s =
-      launcher::LoadScenario((kSource / "scenarios" / "stand_realtime.yaml").string());
+  const scenario::Scenario s =
+      scenario::LoadScenario((kSource / "scenarios" / "stand_realtime.yaml").string());
   EXPECT_LT(Publish(s).plan.getEncodedSize(), 16 * 1024);
 }
 

@@ -20,10 +20,10 @@ namespace hbmpc::logger {
 namespace {
 
 namespace fs = std::filesystem;
+using hbmpc::testing::BinPath;
 using recording::ReadText;
 using recording::RunToEnd;
 using recording::TestDir;
-using hbmpc::testing::BinPath;
 
 struct BadFile {
   std::string name;

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include "logger/report.h"
-
 #include "tests/logger/raw_event.h"
 
 namespace hbmpc::logger {

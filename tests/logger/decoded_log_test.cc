@@ -12,7 +12,6 @@
 
 #include "logger/check.h"
 #include "logger/export_csv.h"
-
 #include "tests/logger/raw_event.h"
 
 namespace hbmpc::logger {

@@ -23,11 +23,11 @@
 namespace hbmpc::logger {
 namespace {
 
+using hbmpc::testing::BinPath;
+using hbmpc::testing::Process;
 using recording::ReadText;
 using recording::TestDir;
 using recording::WaitForLogger;
-using hbmpc::testing::BinPath;
-using hbmpc::testing::Process;
 namespace fs = std::filesystem;
 
 constexpr char kProbeChannel[] = "FLUSH_PROBE";

@@ -35,6 +35,8 @@ namespace hbmpc::logger {
 namespace {
 
 namespace fs = std::filesystem;
+using hbmpc::testing::BinPath;
+using hbmpc::testing::Process;
 using hbmpc_msgs::episode_command_t;
 using hbmpc_msgs::episode_status_t;
 using hbmpc_msgs::planner_status_t;
@@ -42,8 +44,6 @@ using hbmpc_msgs::robot_state_t;
 using recording::ReadText;
 using recording::RunToEnd;
 using recording::TestDir;
-using hbmpc::testing::BinPath;
-using hbmpc::testing::Process;
 
 std::string HostName() {
   char host[256] = {};
@@ -355,10 +355,10 @@ TEST_F(RecordedRun, ResimReproducesEveryStateBitForBit) {
   EXPECT_EQ(want_step, 500);   // 1 s of 2 ms physics steps
 
   const std::string output = (*dir_ / "resim.log").string();
-  EXPECT_EQ(
-      RunToEnd({BinPath("logger"), "--lcm-url", hbmpc::testing::TestBusUrl(7811), "resim", log_path()},
-               output, 300),
-      0)
+  EXPECT_EQ(RunToEnd({BinPath("logger"), "--lcm-url", hbmpc::testing::TestBusUrl(7811), "resim",
+                      log_path()},
+                     output, 300),
+            0)
       << ReadText(output);
   const std::string text = ReadText(output);
   std::smatch m;

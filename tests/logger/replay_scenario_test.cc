@@ -17,12 +17,12 @@
 namespace hbmpc::logger {
 namespace {
 
+using hbmpc::testing::BinPath;
+using hbmpc::testing::Process;
 using recording::ReadText;
 using recording::RunToEnd;
 using recording::TestDir;
 using recording::WaitForLogger;
-using hbmpc::testing::BinPath;
-using hbmpc::testing::Process;
 namespace fs = std::filesystem;
 
 using Payloads = std::map<std::string, std::vector<std::vector<uint8_t>>>;

@@ -16,10 +16,11 @@ class CheckConfigTest : public ::testing::Test {
 };
 
 TEST_F(CheckConfigTest, TheShippedDefaultsFit) {
-  EXPECT_FALSE(CheckConfig(stand_.get(), {"stand", "shaped", {{"weight.posture", 0.1}}, true,
-                                          "ilqg", {{"horizon", 0.35}}}));
-  EXPECT_FALSE(CheckConfig(stand_.get(), {"stand", "hb", {}, true, "sampling",
-                                          {{"num_candidates", 8}}}));
+  EXPECT_FALSE(CheckConfig(
+      stand_.get(),
+      {"stand", "shaped", {{"weight.posture", 0.1}}, true, "ilqg", {{"horizon", 0.35}}}));
+  EXPECT_FALSE(
+      CheckConfig(stand_.get(), {"stand", "hb", {}, true, "sampling", {{"num_candidates", 8}}}));
 }
 
 TEST_F(CheckConfigTest, ACostOfAnotherSceneIsRefusedOnTheCostFlag) {
@@ -32,8 +33,8 @@ TEST_F(CheckConfigTest, ACostOfAnotherSceneIsRefusedOnTheCostFlag) {
 }
 
 TEST_F(CheckConfigTest, AnUnknownCostParameterIsRefusedByName) {
-  const auto refusal = CheckConfig(
-      stand_.get(), {"stand", "shaped", {{"weight.speed", 1}}, true, "ilqg", {}});
+  const auto refusal =
+      CheckConfig(stand_.get(), {"stand", "shaped", {{"weight.speed", 1}}, true, "ilqg", {}});
   ASSERT_TRUE(refusal);
   EXPECT_EQ(refusal->flag, "--cost-param");
   EXPECT_EQ(refusal->name, "weight.speed");

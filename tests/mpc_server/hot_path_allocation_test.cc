@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "costs/task_cost.h"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
@@ -25,7 +26,6 @@
 #include "plan/plan.h"
 #include "plan/plan_message.h"
 #include "sim_server/simulation.h"
-#include "costs/task_cost.h"
 #include "tests/support/allocation_counter.h"
 
 namespace hbmpc::mpc_server {
@@ -50,9 +50,8 @@ struct HotPath {
   void Pass(const hbmpc_msgs::robot_state_t& received, Planner* planner, costs::Cost* cost,
             LatencyCompensator* compensator, ThreadPool* pool, int iterations) {
     FromStateMessage(received, &state);
-    cost->BeginPlanning({.time = received.time,
-                         .nmocap = received.nmocap,
-                         .mocap_pos = state.mocap_pos.data()});
+    cost->BeginPlanning(
+        {.time = received.time, .nmocap = received.nmocap, .mocap_pos = state.mocap_pos.data()});
     compensator->Predict(&state);
     planner->SetState(state);
     for (int i = 0; i < iterations; ++i) planner->Iterate(pool);

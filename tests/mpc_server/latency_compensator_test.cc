@@ -122,7 +122,8 @@ TEST(LatencyCompensator, PredictsWhatTheSimDoesUnderTheSamePlan) {
   EXPECT_GT(moved, 1e-2);  // the prediction really moved the state, by far more than that
 }
 
-hbmpc_msgs::plan_t PlanMessage(const plan::Plan& plan, const sim_server::Simulation& sim, int64_t seq) {
+hbmpc_msgs::plan_t PlanMessage(const plan::Plan& plan, const sim_server::Simulation& sim,
+                               int64_t seq) {
   hbmpc_msgs::plan_t msg{};
   plan::ToMessage(plan, &msg);
   msg.seq = seq;
@@ -158,8 +159,10 @@ TEST(LatencyCompensator, BeforeTheNewPlansTakeoverThePredictionRunsThePlanBefore
   ASSERT_EQ(c.Predict(&state), 8);
   const mjData* d = sim.data();
   EXPECT_NEAR(state.time, d->time, 1e-12);
-  for (int i = 0; i < m->nq; ++i) EXPECT_NEAR(state.qpos[i], d->qpos[i], 1e-6) << "qpos[" << i << "]";
-  for (int u = 0; u < m->nu; ++u) EXPECT_NEAR(state.ctrl[u], d->ctrl[u], 2e-4) << "ctrl[" << u << "]";
+  for (int i = 0; i < m->nq; ++i)
+    EXPECT_NEAR(state.qpos[i], d->qpos[i], 1e-6) << "qpos[" << i << "]";
+  for (int u = 0; u < m->nu; ++u)
+    EXPECT_NEAR(state.ctrl[u], d->ctrl[u], 2e-4) << "ctrl[" << u << "]";
 
   // B from the start instead is another trajectory, by far more than those tolerances.
   LatencyCompensator at_once(m, {.fixed_delay_steps = 8});

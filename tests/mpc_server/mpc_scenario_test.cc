@@ -45,12 +45,25 @@ class MpcServerScenario : public ::testing::Test {
   }
   void SetUp() override {
     // Sampling with few candidates keeps each answer cheap; the checks are about messages.
-    std::vector<std::string> args{testing::BinPath("mpc_server"), "--lcm-url", url_, "--scene",
-                                  "push", "--planner", "sampling", "--task", "push", "--threads",
-                                  "1", "--setting", "num_candidates=2", "--setting", "horizon=0.2"};
+    std::vector<std::string> args{testing::BinPath("mpc_server"),
+                                  "--lcm-url",
+                                  url_,
+                                  "--scene",
+                                  "push",
+                                  "--planner",
+                                  "sampling",
+                                  "--task",
+                                  "push",
+                                  "--threads",
+                                  "1",
+                                  "--setting",
+                                  "num_candidates=2",
+                                  "--setting",
+                                  "horizon=0.2"};
     for (const std::string& arg : ModeArgs()) args.push_back(arg);
     planner_ = std::make_unique<testing::Process>(args);
-    ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return heartbeats_.count("mpc_server") > 0; }, 20));
+    ASSERT_TRUE(testing::HandleUntil(
+        bus_, [&] { return heartbeats_.count("mpc_server") > 0; }, 20));
   }
   void TearDown() override {
     if (planner_) planner_->Stop();
@@ -74,7 +87,8 @@ class MpcServerScenario : public ::testing::Test {
   }
   bool FreshHeartbeat() {
     const int64_t after = bus::WallMicros();
-    return testing::HandleUntil(bus_, [&] { return heartbeats_["mpc_server"].utime > after; }, 5);
+    return testing::HandleUntil(
+        bus_, [&] { return heartbeats_["mpc_server"].utime > after; }, 5);
   }
   // Publishes state `seq` of the sim as it is and waits until the planner has answered it (its
   // `plans` th plan); with `step_first`, the sim steps once before.
@@ -82,7 +96,8 @@ class MpcServerScenario : public ::testing::Test {
     if (step_first) sim_.Step();
     const robot_state_t state = State(seq);
     raw->publish("HBMPC_STATE", &state);
-    return testing::HandleUntil(bus_, [&] { return plans_.size() == plans; }, 10);
+    return testing::HandleUntil(
+        bus_, [&] { return plans_.size() == plans; }, 10);
   }
   // A SET_TARGET like the task manager's re-announcement: no target, only parameters.
   static episode_command_t SetTarget(int64_t episode_id, std::vector<std::string> names,
@@ -111,7 +126,8 @@ TEST_F(MpcServerScenario, AnswersEveryAwaitingStateWithAPlanTaggedWithIt) {
   for (int64_t seq = 0; seq < 5; ++seq) {
     robot_state_t s = State(seq);
     raw.publish("HBMPC_STATE", &s);
-    ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return plans_.size() == size_t(seq + 1); }, 10));
+    ASSERT_TRUE(testing::HandleUntil(
+        bus_, [&] { return plans_.size() == size_t(seq + 1); }, 10));
     const plan_t& p = plans_.back();
     EXPECT_EQ(p.answers_state_seq, seq);
     EXPECT_EQ(p.model_fingerprint, sim_.fingerprint());
@@ -122,14 +138,16 @@ TEST_F(MpcServerScenario, AnswersEveryAwaitingStateWithAPlanTaggedWithIt) {
     EXPECT_EQ(p.knot_times[0], s.time);
     sim_.Step();
   }
-  ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return statuses_.size() == 5; }, 5));
+  ASSERT_TRUE(testing::HandleUntil(
+      bus_, [&] { return statuses_.size() == 5; }, 5));
   EXPECT_EQ(statuses_.back().plan_seq, plans_.back().seq);
   EXPECT_EQ(statuses_.back().iterations, 1);
   // A state that does not await a plan gets none in lockstep.
   robot_state_t quiet = State(10);
   quiet.awaiting_plan = false;
   raw.publish("HBMPC_STATE", &quiet);
-  testing::HandleUntil(bus_, [] { return false; }, 0.5);
+  testing::HandleUntil(
+      bus_, [] { return false; }, 0.5);
   EXPECT_EQ(plans_.size(), 5u);
 }
 
@@ -142,13 +160,15 @@ TEST_F(MpcServerThreeIterations, LockstepRunsExactlyTheIterationsAskedPerStateAn
   for (int64_t seq = 0; seq < 3; ++seq) {
     robot_state_t s = State(seq);
     raw.publish("HBMPC_STATE", &s);
-    ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return statuses_.size() == size_t(seq + 1); }, 10));
+    ASSERT_TRUE(testing::HandleUntil(
+        bus_, [&] { return statuses_.size() == size_t(seq + 1); }, 10));
     EXPECT_EQ(statuses_.back().iterations, 3);
     EXPECT_EQ(statuses_.back().answers_state_seq, seq);
     sim_.Step();
   }
   // Then nothing more until the next state awaits a plan: one plan per state.
-  testing::HandleUntil(bus_, [] { return false; }, 0.5);
+  testing::HandleUntil(
+      bus_, [] { return false; }, 0.5);
   EXPECT_EQ(plans_.size(), 3u);
   EXPECT_EQ(statuses_.size(), 3u);
 }
@@ -162,16 +182,20 @@ class MpcServerRealtime : public MpcServerScenario {
     robot_state_t first = State(0);
     first.awaiting_plan = false;  // realtime plans whether or not the sim waits
     raw.publish("HBMPC_STATE", &first);
-    ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return statuses_.size() >= 5; }, 10));
+    ASSERT_TRUE(testing::HandleUntil(
+        bus_, [&] { return statuses_.size() >= 5; }, 10));
     sim_.Step();
     robot_state_t second = State(1);
     second.awaiting_plan = false;
     raw.publish("HBMPC_STATE", &second);
     ASSERT_TRUE(testing::HandleUntil(
-        bus_, [&] { return !plans_.empty() && plans_.back().answers_state_seq == 1 &&
-                           statuses_.size() >= 10; },
+        bus_,
+        [&] {
+          return !plans_.empty() && plans_.back().answers_state_seq == 1 && statuses_.size() >= 10;
+        },
         10));
-    testing::HandleUntil(bus_, [] { return false; }, 0.1);
+    testing::HandleUntil(
+        bus_, [] { return false; }, 0.1);
     // One iteration per plan, a status for each, and the newest state answered from the moment it
     // arrived: never an older one after a newer.
     size_t matched = 0;
@@ -209,7 +233,8 @@ TEST_F(MpcServerRealtime, AnOvertakenStateNeverReplacesANewerOne) {
   robot_state_t state = State(0);
   state.awaiting_plan = false;
   raw.publish("HBMPC_STATE", &state);
-  ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return statuses_.size() >= 3; }, 10));
+  ASSERT_TRUE(testing::HandleUntil(
+      bus_, [&] { return statuses_.size() >= 3; }, 10));
   sim_.Step();
   robot_state_t newer = State(2), older = State(1);
   newer.awaiting_plan = older.awaiting_plan = false;
@@ -218,7 +243,8 @@ TEST_F(MpcServerRealtime, AnOvertakenStateNeverReplacesANewerOne) {
   raw.publish("HBMPC_STATE", &newer);
   ASSERT_TRUE(testing::HandleUntil(
       bus_, [&] { return !plans_.empty() && plans_.back().answers_state_seq == 2; }, 10));
-  testing::HandleUntil(bus_, [] { return false; }, 0.3);
+  testing::HandleUntil(
+      bus_, [] { return false; }, 0.3);
   ASSERT_TRUE(FreshHeartbeat());
   EXPECT_EQ(Counter("state_stale"), 1);
   EXPECT_EQ(Counter("state_duplicate"), 1);
@@ -243,9 +269,11 @@ TEST_F(MpcServerRealtimeFresh, PlansEachStateOnceWhileTheyKeepComing) {
     robot_state_t state = State(seq);
     state.awaiting_plan = false;
     raw.publish("HBMPC_STATE", &state);
-    testing::HandleUntil(bus_, [] { return false; }, 0.005);
+    testing::HandleUntil(
+        bus_, [] { return false; }, 0.005);
   }
-  testing::HandleUntil(bus_, [] { return false; }, 0.1);
+  testing::HandleUntil(
+      bus_, [] { return false; }, 0.1);
   std::map<int64_t, int> plans_per_state;
   for (const plan_t& p : plans_) ++plans_per_state[p.answers_state_seq];
   int repeats = 0;
@@ -261,7 +289,8 @@ TEST_F(MpcServerRealtimeFresh, RefinesTheLastStateWhenNoneArrives) {
   robot_state_t state = State(0);
   state.awaiting_plan = false;
   raw.publish("HBMPC_STATE", &state);
-  ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return plans_.size() >= 5; }, 10));
+  ASSERT_TRUE(testing::HandleUntil(
+      bus_, [&] { return plans_.size() >= 5; }, 10));
   ASSERT_TRUE(FreshHeartbeat());
   EXPECT_GE(Counter("fresh_state_timeout"), 4);
   for (const plan_t& p : plans_) EXPECT_EQ(p.answers_state_seq, 0);
@@ -310,7 +339,8 @@ TEST_F(MpcServerScenario, RejectsAndCountsEveryBadMessageAndStillAnswersGoodOnes
     raw.publish("HBMPC_EPISODE_COMMAND", &bad_task);
     pace();
   }
-  testing::HandleUntil(bus_, [] { return false; }, 1.0);
+  testing::HandleUntil(
+      bus_, [] { return false; }, 1.0);
   ASSERT_TRUE(FreshHeartbeat());
   EXPECT_TRUE(planner_->Running());
   EXPECT_EQ(plans_.size(), 0u) << "a bad state was answered";
@@ -323,7 +353,8 @@ TEST_F(MpcServerScenario, RejectsAndCountsEveryBadMessageAndStillAnswersGoodOnes
 
   robot_state_t s = State(200);
   raw.publish("HBMPC_STATE", &s);
-  ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return !plans_.empty(); }, 10));
+  ASSERT_TRUE(testing::HandleUntil(
+      bus_, [&] { return !plans_.empty(); }, 10));
   EXPECT_EQ(plans_.back().answers_state_seq, 200);
 }
 
@@ -334,7 +365,8 @@ TEST_F(MpcServerScenario, RepeatedAndOvertakenStatesAreCountedAndNotAnswered) {
   lcm::LCM raw(url_);
   const robot_state_t s5 = State(5);
   raw.publish("HBMPC_STATE", &s5);
-  ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return plans_.size() == 1; }, 10));
+  ASSERT_TRUE(testing::HandleUntil(
+      bus_, [&] { return plans_.size() == 1; }, 10));
   raw.publish("HBMPC_STATE", &s5);
   const robot_state_t s3 = State(3);
   raw.publish("HBMPC_STATE", &s3);
@@ -343,8 +375,10 @@ TEST_F(MpcServerScenario, RepeatedAndOvertakenStatesAreCountedAndNotAnswered) {
   raw.publish("HBMPC_STATE", &s4);
   const robot_state_t s7 = State(7);
   raw.publish("HBMPC_STATE", &s7);
-  ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return plans_.size() == 2; }, 10));
-  testing::HandleUntil(bus_, [] { return false; }, 0.5);
+  ASSERT_TRUE(testing::HandleUntil(
+      bus_, [&] { return plans_.size() == 2; }, 10));
+  testing::HandleUntil(
+      bus_, [] { return false; }, 0.5);
   ASSERT_TRUE(FreshHeartbeat());
   EXPECT_EQ(Counter("state_duplicate"), 2);
   EXPECT_EQ(Counter("state_stale"), 2);
@@ -414,7 +448,8 @@ TEST_F(MpcServerScenario, PushPlansUseTheTargetOfTheStateTheyAnswer) {
   reset.task = "push";
   reset.cost = "hb";
   raw.publish("HBMPC_EPISODE_COMMAND", &reset);
-  ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return Counter("command_accepted") == 1; }, 5));
+  ASSERT_TRUE(testing::HandleUntil(
+      bus_, [&] { return Counter("command_accepted") == 1; }, 5));
 
   const double* box = sim_.data()->sensordata + sim_.model()->nsensordata - 3;  // box_pos
   auto distance = [&](const std::array<double, 3>& t) {
@@ -427,7 +462,8 @@ TEST_F(MpcServerScenario, PushPlansUseTheTargetOfTheStateTheyAnswer) {
     s.mocap_pos[0].assign(target.begin(), target.end());
     raw.publish("HBMPC_STATE", &s);
     const size_t want = returns.size() + 1;
-    ASSERT_TRUE(testing::HandleUntil(bus_, [&] { return statuses_.size() == want; }, 10));
+    ASSERT_TRUE(testing::HandleUntil(
+        bus_, [&] { return statuses_.size() == want; }, 10));
     returns.push_back(statuses_.back().total_return);
   }
   EXPECT_GT(returns[0], 1000.0);

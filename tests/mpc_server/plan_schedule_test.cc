@@ -116,8 +116,8 @@ TEST(PlanSchedule, LockstepAnswersExactlyEachAwaitedStateWithItsIterations) {
   host.Arrive(0.0, Streamed(2, 0.01));  // the sim awaits no plan for it
   host.Arrive(0.1, Awaited(3, 0.02));
   RunPasses(&schedule, &host, 6);
-  EXPECT_EQ(host.trace, (Trace{"load 1", "iterate", "iterate", "iterate", "publish 1 x3",
-                               "load 3", "iterate", "iterate", "iterate", "publish 3 x3"}));
+  EXPECT_EQ(host.trace, (Trace{"load 1", "iterate", "iterate", "iterate", "publish 1 x3", "load 3",
+                               "iterate", "iterate", "iterate", "publish 3 x3"}));
   EXPECT_EQ(host.offered,
             (std::vector<Offered>{Offered::kTaken, Offered::kNotAwaited, Offered::kTaken}));
   EXPECT_FALSE(schedule.has_pending());  // nothing is planned again without a new awaited state
@@ -156,7 +156,7 @@ TEST(PlanSchedule, RealtimeRefinesTheNewestStateAndReplansTheLastWhenNothingNewA
   PlanSchedule schedule({.mode = Mode::kRealtime, .iterations = 5});  // iterations: lockstep's
   FakeHost host(&schedule);
   host.Arrive(0.0, Streamed(1, 0.000));
-  host.Arrive(0.0, Streamed(2, 0.002));  // both before the first pass: the newest is planned
+  host.Arrive(0.0, Streamed(2, 0.002));    // both before the first pass: the newest is planned
   host.Arrive(0.025, Streamed(3, 0.004));  // during the third iteration
   RunPasses(&schedule, &host, 4);
   EXPECT_EQ(host.trace, (Trace{"load 2", "iterate", "publish 2 x1", "repeat 2",  //
@@ -176,7 +176,7 @@ TEST(PlanSchedule, RealtimeTellsHowFarTheSimMovedOnWhileAPlanWasMade) {
   // Only the first plan saw a newer state arrive; the later ones, on 3 again, had nothing to tell.
   ASSERT_EQ(host.delays.size(), 1u);
   EXPECT_EQ(host.delays[0], std::make_pair(0.100, 0.108));
-  EXPECT_EQ(host.trace, (Trace{"load 1", "iterate", "publish 1 x1",  //
+  EXPECT_EQ(host.trace, (Trace{"load 1", "iterate", "publish 1 x1",              //
                                "load 3", "iterate", "publish 3 x1", "repeat 3",  //
                                "load 3", "iterate", "publish 3 x1", "repeat 3"}));
 }
@@ -219,9 +219,9 @@ TEST(PlanSchedule, FreshStateTimesOutAndRefinesWhatItHasEveryTime) {
   host.Arrive(0.0, Streamed(1, 0.0));
   RunPasses(&schedule, &host, 3);
   EXPECT_EQ(host.timeouts, 3);
-  EXPECT_EQ(host.trace, (Trace{"load 1", "iterate", "publish 1 x1", "timeout", "repeat 1",
-                               "load 1", "iterate", "publish 1 x1", "timeout", "repeat 1",
-                               "load 1", "iterate", "publish 1 x1", "timeout", "repeat 1"}));
+  EXPECT_EQ(host.trace, (Trace{"load 1", "iterate", "publish 1 x1", "timeout", "repeat 1", "load 1",
+                               "iterate", "publish 1 x1", "timeout", "repeat 1", "load 1",
+                               "iterate", "publish 1 x1", "timeout", "repeat 1"}));
   EXPECT_DOUBLE_EQ(host.NowS(), 3 * (kIterationS + kFreshStateWaitS));
 }
 

@@ -217,9 +217,8 @@ TEST(BadConfig, ANumberFlagWithTrailingCharactersIsExitTwoNamingTheFlag) {
     testing::Process process(argv, log);
     EXPECT_EQ(process.Wait(30).value_or(-1), 2) << Slurp(log);
     const std::string message = Slurp(log);
-    EXPECT_NE(message.find(c.message), std::string::npos)
-        << "missing '" << c.message << "' in:\n"
-        << message;
+    EXPECT_NE(message.find(c.message), std::string::npos) << "missing '" << c.message << "' in:\n"
+                                                          << message;
   }
 }
 

@@ -6,9 +6,9 @@
 // test writes a copy of the Stand scene whose only change is the timestep, 0.1 s instead of 0.002
 // s. Euler integration of the H1's stiff position actuators and contacts is unstable at that step,
 // and MuJoCo raises its bad-acceleration warning within about ten physics steps, which
-// sim_server::Simulation::CheckDivergence turns into a diverged state. The control case runs the same
-// generated scene with the original timestep and must not diverge, so it is the timestep that does
-// it. (That the planners discard diverging rollouts is unit-tested in
+// sim_server::Simulation::CheckDivergence turns into a diverged state. The control case runs the
+// same generated scene with the original timestep and must not diverge, so it is the timestep that
+// does it. (That the planners discard diverging rollouts is unit-tested in
 // tests/mpc_server/sampling/sampling_planner_test.cc, where every rollout starts above mjMAXVAL.)
 
 #include <gtest/gtest.h>

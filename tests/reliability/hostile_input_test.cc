@@ -152,10 +152,10 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   // the loaded machine starves the sim for a few tenths of a second, hostile plans sent meanwhile
   // were dropped by the kernel, uncounted (11 and 5 of 500 in two of nine runs; RcvbufErrors 5 in
   // /proc/net/snmp for the second).
-  Process sim({BinPath("sim_server"), "--lcm-url", url + "&recv_buf_size=8388608", "--clock",
-               "realtime", "--realtime-rate", "0.25", "--publish-every", "10",
-               "--heartbeat-period", "0.2"},
-              dir + "/sim_server.log");
+  Process sim(
+      {BinPath("sim_server"), "--lcm-url", url + "&recv_buf_size=8388608", "--clock", "realtime",
+       "--realtime-rate", "0.25", "--publish-every", "10", "--heartbeat-period", "0.2"},
+      dir + "/sim_server.log");
   Process planner({BinPath("mpc_server"), "--lcm-url", url, "--planner", "ilqg", "--mode",
                    "realtime", "--task", "stand", "--threads", "1", "--setting", "horizon=0.2"},
                   dir + "/mpc_server.log");
@@ -163,7 +163,8 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
                    "extended", "--episode-seconds", "60", "--clock", "realtime", "--wait-for",
                    "sim_server,mpc_server", "--summary-json", dir + "/summary.json"},
                   dir + "/task_manager.log");
-  ASSERT_TRUE(HandleUntil(bus, [&] { return last_state && last_state->time > 0.5; }, 60.0))
+  ASSERT_TRUE(HandleUntil(
+      bus, [&] { return last_state && last_state->time > 0.5; }, 60.0))
       << Slurp(dir + "/task_manager.log");
   const std::map<std::string, int> pids = {{"sim_server", sim.pid()},
                                            {"mpc_server", planner.pid()},
@@ -185,9 +186,9 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   std::mt19937 rng(7);
   // 10 000 messages of random bytes, spread over every channel in turn.
   constexpr int kRandom = 10000;
-  const std::vector<std::string> channels = {"HBMPC_STATE", "HBMPC_PLAN", "HBMPC_EPISODE_COMMAND",
-                                             "HBMPC_EPISODE_STATUS", "HBMPC_PLANNER_STATUS",
-                                             "HBMPC_HEARTBEAT", "HBMPC_RUN_METADATA"};
+  const std::vector<std::string> channels = {
+      "HBMPC_STATE",          "HBMPC_PLAN",      "HBMPC_EPISODE_COMMAND", "HBMPC_EPISODE_STATUS",
+      "HBMPC_PLANNER_STATUS", "HBMPC_HEARTBEAT", "HBMPC_RUN_METADATA"};
   std::map<std::string, int> random_on;
   for (int i = 0; i < kRandom; ++i) {
     const std::string& channel = channels[i % channels.size()];
@@ -368,7 +369,8 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
               3 * kEach);
   // The episode goes on: the sim keeps stepping under plans.
   const double time_after = last_state ? last_state->time : 0.0;
-  HandleUntil(bus, [] { return false; }, 1.0);
+  HandleUntil(
+      bus, [] { return false; }, 1.0);
   EXPECT_GT(last_state->time, time_after);
 
   manager.Signal(SIGTERM);

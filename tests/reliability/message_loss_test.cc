@@ -62,9 +62,9 @@ TEST(MessageLoss, StaleAndDuplicatePlansAreNeverAppliedAndStandHoldsAtFivePercen
   Process planner({BinPath("mpc_server"), "--lcm-url", planner_url, "--planner", "ilqg", "--mode",
                    "realtime", "--task", "stand", "--threads", "2", "--setting", "horizon=0.2"},
                   dir + "/mpc_server.log");
-  Process manager({BinPath("task_manager"), "--lcm-url", robot_url, "--task", "stand",
-                   "--protocol", "extended", "--episode-seconds", "4", "--clock", "realtime",
-                   "--wait-for", "sim_server,mpc_server", "--summary-json", dir + "/summary.json"},
+  Process manager({BinPath("task_manager"), "--lcm-url", robot_url, "--task", "stand", "--protocol",
+                   "extended", "--episode-seconds", "4", "--clock", "realtime", "--wait-for",
+                   "sim_server,mpc_server", "--summary-json", dir + "/summary.json"},
                   dir + "/task_manager.log");
   ASSERT_TRUE(HandleUntil(
       robot_bus,
@@ -180,7 +180,8 @@ TEST(MessageLoss, LockstepResendsAreTheRepeatsThePlannerCounts) {
                    "extended", "--episode-seconds", "0.4", "--clock", "lockstep", "--wait-for",
                    "sim_server,mpc_server", "--summary-json", dir + "/summary.json"},
                   dir + "/task_manager.log");
-  ASSERT_TRUE(HandleUntil(bus, [&] { return !manager.Running(); }, 120.0))
+  ASSERT_TRUE(HandleUntil(
+      bus, [&] { return !manager.Running(); }, 120.0))
       << Slurp(dir + "/task_manager.log");
   ASSERT_EQ(manager.Wait(0.0), std::optional<int>(0)) << Slurp(dir + "/task_manager.log");
   // The sim has stopped (the episode ended): the next heartbeats of both count everything.

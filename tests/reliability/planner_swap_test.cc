@@ -143,7 +143,8 @@ TEST(PlannerSwap, IlqgStoppedMidStandAndSamplingStartedTheEpisodeGoesOnUnderBoth
   std::map<int32_t, heartbeat_t> planner_heartbeats;  // by pid, the last one
   std::map<int64_t, int64_t> state_episode;           // state seq → its episode id
   for (const auto& e : log.events) {
-    if (const auto* st = std::get_if<robot_state_t>(&e.message)) state_episode[st->seq] = st->episode_id;
+    if (const auto* st = std::get_if<robot_state_t>(&e.message))
+      state_episode[st->seq] = st->episode_id;
   }
   for (size_t i = 0; i < log.events.size(); ++i) {
     const auto& m = log.events[i].message;

@@ -81,10 +81,10 @@ class StandSystem {
   struct Options {
     double rate = kSlowedRate;  // the sim's --realtime-rate
     double episode_seconds = 4.0;
-    std::string planner = "mpc_server";        // or "scripted_planner"
-    std::vector<std::string> manager_flags;    // more task_manager flags (cost parameters)
+    std::string planner = "mpc_server";      // or "scripted_planner"
+    std::vector<std::string> manager_flags;  // more task_manager flags (cost parameters)
     double sim_heartbeat_s = kSimHeartbeatS;
-    int publish_every = 10;                    // physics steps per published state
+    int publish_every = 10;  // physics steps per published state
     std::vector<std::string> planner_settings = kSlowedPlannerSettings;  // iLQG --setting
   };
 
@@ -119,10 +119,19 @@ class StandSystem {
                                  std::to_string(options.sim_heartbeat_s)},
         dir + "/sim_server.log");
     StartPlanner();
-    std::vector<std::string> manager_argv = {
-        BinPath("task_manager"), "--lcm-url", url_, "--task", "stand", "--episode-seconds",
-        std::to_string(episode_seconds), "--clock", "realtime", "--wait-for",
-        "sim_server," + planner_name_, "--summary-json", dir + "/summary.json"};
+    std::vector<std::string> manager_argv = {BinPath("task_manager"),
+                                             "--lcm-url",
+                                             url_,
+                                             "--task",
+                                             "stand",
+                                             "--episode-seconds",
+                                             std::to_string(episode_seconds),
+                                             "--clock",
+                                             "realtime",
+                                             "--wait-for",
+                                             "sim_server," + planner_name_,
+                                             "--summary-json",
+                                             dir + "/summary.json"};
     manager_argv.insert(manager_argv.end(), manager_flags.begin(), manager_flags.end());
     manager_ = std::make_unique<Process>(manager_argv, dir + "/task_manager.log");
   }
@@ -137,8 +146,9 @@ class StandSystem {
       planner_ = std::make_unique<Process>(
           std::vector<std::string>{BinPath("scripted_planner"), "--lcm-url", url_}, log);
     } else {
-      std::vector<std::string> argv = {BinPath("mpc_server"), "--lcm-url", url_, "--planner",
-                                       "ilqg", "--mode", "realtime", "--threads", "2"};
+      std::vector<std::string> argv = {
+          BinPath("mpc_server"), "--lcm-url", url_, "--planner", "ilqg", "--mode", "realtime",
+          "--threads",           "2"};
       for (const std::string& setting : planner_settings_) {
         argv.insert(argv.end(), {"--setting", setting});
       }
@@ -226,9 +236,8 @@ double ShortOutage(const std::string& name, int port, const StandSystem::Options
   EXPECT_GT(Counter(before, "plan_accepted"), 5) << "no plans before the outage";
   system.KillPlanner();
   const double killed_at = system.sim_time();
-  const double last_plan_from = system.planner_statuses().empty()
-                                    ? NAN
-                                    : system.planner_statuses().back().utime * 1e-6;
+  const double last_plan_from =
+      system.planner_statuses().empty() ? NAN : system.planner_statuses().back().utime * 1e-6;
   if (restart_after > 0) {
     EXPECT_TRUE(system.WaitForSimTime(killed_at + restart_after, 10.0));
   }
@@ -253,9 +262,8 @@ double ShortOutage(const std::string& name, int port, const StandSystem::Options
   const heartbeat_t after = *system.FreshHeartbeat("sim_server", 2.0);
   EXPECT_GT(Counter(after, "plan_accepted"), Counter(at_restart, "plan_accepted") + 5);
   EXPECT_GT(Counter(after, "fallback_steps"), Counter(before, "fallback_steps"));
-  const double first_plan_from = system.planner_statuses().empty()
-                                     ? NAN
-                                     : system.planner_statuses().front().utime * 1e-6;
+  const double first_plan_from =
+      system.planner_statuses().empty() ? NAN : system.planner_statuses().front().utime * 1e-6;
   const double outage = first_plan_from - last_plan_from;
   std::cout << name << ": killed at t = " << killed_at << " s, restarted " << restart_after
             << " s later; outage " << outage << " s (last plan from t = " << last_plan_from
@@ -338,8 +346,8 @@ TEST(PlannerLoss, APlannerRestartedWithOtherOrNoTaskFlagsTakesTheEpisodeFromTheB
       EXPECT_NE(own, std::string::npos) << log;
       EXPECT_NE(log.find("planning stand with the shaped cost", own), std::string::npos) << log;
     }
-    std::cout << (flags.empty() ? "no flags" : "--task walk --cost hb") << ": restarted at t = "
-              << kill_at << " s, " << other << " of " << statuses.size()
+    std::cout << (flags.empty() ? "no flags" : "--task walk --cost hb")
+              << ": restarted at t = " << kill_at << " s, " << other << " of " << statuses.size()
               << " statuses before the re-announcement\n";
     kill_at = system.sim_time() + 0.75;
   }

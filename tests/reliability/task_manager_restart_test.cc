@@ -213,9 +213,9 @@ TEST(TaskManagerRestart, ACheckpointOfAnotherEpisodeUnderTheSameIdIsRefused) {
     EXPECT_EQ(a.sim().Stop(), 0);
   }
   const std::string saved = Slurp(checkpoint);
-  Process other({BinPath("task_manager"), "--lcm-url", testing::TestBusUrl(7913), "--task",
-                 "stand", "--episode-seconds", std::to_string(kEpisodeSeconds), "--seed", "6",
-                 "--wait-for", "sim_server", "--ready-timeout", "1", "--checkpoint", checkpoint},
+  Process other({BinPath("task_manager"), "--lcm-url", testing::TestBusUrl(7913), "--task", "stand",
+                 "--episode-seconds", std::to_string(kEpisodeSeconds), "--seed", "6", "--wait-for",
+                 "sim_server", "--ready-timeout", "1", "--checkpoint", checkpoint},
                 dir + "/other.log");
   EXPECT_EQ(other.Wait(30.0), std::optional<int>(2));
   const std::string log = Slurp(dir + "/other.log");

@@ -12,8 +12,9 @@ namespace {
 
 std::string Write(const std::string& text) {
   static int n = 0;
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("hbmpc_scenario_test_" + std::to_string(getpid()) + "_" + std::to_string(n++) + ".yaml");
+  const auto path =
+      std::filesystem::temp_directory_path() /
+      ("hbmpc_scenario_test_" + std::to_string(getpid()) + "_" + std::to_string(n++) + ".yaml");
   std::ofstream(path) << text;
   return path.string();
 }
@@ -104,7 +105,8 @@ TEST(Scenario, ErrorsNameTheFileTheKeyAndWhatIsAllowed) {
   EXPECT_NE(ErrorOf("- task\n- stand\n").find("YAML map"), std::string::npos);
   EXPECT_NE(ErrorOf("task: stand\n", {"seed"}).find("--set seed: expected key=value"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("task: stand\n", {"clock=fast"}).find("lockstep | realtime"), std::string::npos);
+  EXPECT_NE(ErrorOf("task: stand\n", {"clock=fast"}).find("lockstep | realtime"),
+            std::string::npos);
   try {
     LoadScenario("/nonexistent/walk.yaml");
     FAIL() << "a missing file must be an error";
@@ -116,8 +118,8 @@ TEST(Scenario, ErrorsNameTheFileTheKeyAndWhatIsAllowed) {
 
 TEST(Scenario, WalkScheduleAsAListOrAsTextAndRefusedWhereItCannotApply) {
   const std::string base = "task: walk\nprotocol: extended\nepisode_seconds: 20\n";
-  const Scenario list = LoadScenario(
-      Write(base + "walk_schedule:\n  - {at: 0, speed: 1.0}\n  - {at: 8, speed: 0.6, direction: 30}\n"));
+  const Scenario list = LoadScenario(Write(
+      base + "walk_schedule:\n  - {at: 0, speed: 1.0}\n  - {at: 8, speed: 0.6, direction: 30}\n"));
   ASSERT_EQ(list.walk_schedule.size(), 2u);
   EXPECT_EQ(list.walk_schedule[1].from_time, 8.0);
   EXPECT_EQ(list.walk_schedule[1].speed, 0.6);
@@ -135,7 +137,8 @@ TEST(Scenario, WalkScheduleAsAListOrAsTextAndRefusedWhereItCannotApply) {
   EXPECT_NE(late.find(where), std::string::npos) << late;
   EXPECT_NE(late.find("start at time 0"), std::string::npos) << late;
   const std::string field = ErrorOf(base + "walk_schedule: [{at: 0, speed: 1, heading: 9}]\n");
-  EXPECT_NE(field.find("key 'walk_schedule[0]': unknown field 'heading'"), std::string::npos) << field;
+  EXPECT_NE(field.find("key 'walk_schedule[0]': unknown field 'heading'"), std::string::npos)
+      << field;
   const std::string stand =
       ErrorOf("task: stand\nprotocol: extended\nepisode_seconds: 2\nwalk_schedule: '0:1:0'\n");
   EXPECT_NE(stand.find("only task walk"), std::string::npos) << stand;
@@ -165,16 +168,16 @@ TEST(Scenario, BaseFileFirstThenTheFilesOwnKeysWithMapsMerged) {
   EXPECT_EQ(s.task, "walk");
   EXPECT_EQ(s.clock, "realtime");
   EXPECT_EQ(s.seed, 7);
-  EXPECT_EQ(s.planner_settings, (std::map<std::string, double>{{"derivative_skip", 3},
-                                                               {"horizon", 0.5}}));
+  EXPECT_EQ(s.planner_settings,
+            (std::map<std::string, double>{{"derivative_skip", 3}, {"horizon", 0.5}}));
   EXPECT_EQ(s.cost_parameters.at("weight.walk"), 40);
 
   const std::string missing = ErrorOf("base: no_such_file.yaml\ntask: stand\n");
   EXPECT_NE(missing.find("no_such_file.yaml: no such scenario file"), std::string::npos) << missing;
   const std::string looped = Write("task: stand\n");
   std::ofstream(looped) << "base: " << std::filesystem::path(looped).filename().string() << "\n";
-  const std::string cycle = ErrorOf(std::string("base: ") +
-                                    std::filesystem::path(looped).filename().string() + "\n");
+  const std::string cycle =
+      ErrorOf(std::string("base: ") + std::filesystem::path(looped).filename().string() + "\n");
   EXPECT_NE(cycle.find("key 'base'"), std::string::npos) << cycle;
   EXPECT_NE(cycle.find("a cycle?"), std::string::npos) << cycle;
 }

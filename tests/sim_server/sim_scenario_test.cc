@@ -1,14 +1,13 @@
 // sim_server as a real process on a private bus, driven by the scripted planner and this test.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
 #include <map>
 #include <memory>
 #include <random>
-
-#include <unistd.h>
 
 #include "bus/bus.h"
 #include "bus/clock.h"
@@ -41,12 +40,14 @@ class System {
   System(int port, const std::string& clock, const std::vector<std::string>& sim_flags = {},
          const std::vector<std::string>& planner_flags = {})
       : url_(testing::TestBusUrl(port)), bus_(url_) {
-    bus_.Subscribe<robot_state_t>("HBMPC_STATE", "state", [this](const robot_state_t& s) {
-      states_.push_back({s, bus::MonotonicSeconds()});
-    }, 10000);
-    bus_.Subscribe<heartbeat_t>("HBMPC_HEARTBEAT", "heartbeat", [this](const heartbeat_t& h) {
-      heartbeats_[h.process] = h;
-    });
+    bus_.Subscribe<robot_state_t>(
+        "HBMPC_STATE", "state",
+        [this](const robot_state_t& s) {
+          states_.push_back({s, bus::MonotonicSeconds()});
+        },
+        10000);
+    bus_.Subscribe<heartbeat_t>("HBMPC_HEARTBEAT", "heartbeat",
+                                [this](const heartbeat_t& h) { heartbeats_[h.process] = h; });
     std::vector<std::string> planner = {BinPath("scripted_planner"), "--lcm-url", url_};
     planner.insert(planner.end(), planner_flags.begin(), planner_flags.end());
     planner_ = std::make_unique<Process>(planner);
@@ -54,7 +55,8 @@ class System {
     sim.insert(sim.end(), sim_flags.begin(), sim_flags.end());
     sim_ = std::make_unique<Process>(sim);
     const bool ready = HandleUntil(
-        bus_, [&] { return heartbeats_.count("sim_server") && heartbeats_.count("scripted_planner"); },
+        bus_,
+        [&] { return heartbeats_.count("sim_server") && heartbeats_.count("scripted_planner"); },
         20.0);
     if (!ready) throw std::runtime_error("sim_server and scripted_planner did not report ready");
   }
@@ -75,12 +77,13 @@ class System {
   void RunEpisode(int64_t episode, int64_t seed, double seconds, double timeout_s,
                   bool keep_running = false) {
     Command(episode_command_t::RESET, episode, seed);
-    HandleUntil(bus_, [&] { return LastEpisode() == episode; }, 5.0);
+    HandleUntil(
+        bus_, [&] { return LastEpisode() == episode; }, 5.0);
     states_.clear();
     Command(episode_command_t::START, episode);
-    const bool done = HandleUntil(bus_, [&] {
-      return !states_.empty() && states_.back().state.time >= seconds - 1e-9;
-    }, timeout_s);
+    const bool done = HandleUntil(
+        bus_, [&] { return !states_.empty() && states_.back().state.time >= seconds - 1e-9; },
+        timeout_s);
     if (!keep_running) Command(episode_command_t::STOP, episode);
     ASSERT_TRUE(done) << "episode did not reach " << seconds << " s of sim time";
   }
@@ -101,9 +104,10 @@ class System {
   // Waits for a sim heartbeat published after now.
   bool FreshSimHeartbeat(double timeout_s) {
     const int64_t after = bus::WallMicros();
-    return HandleUntil(bus_, [&] {
-      return heartbeats_.count("sim_server") && heartbeats_["sim_server"].utime > after;
-    }, timeout_s);
+    return HandleUntil(
+        bus_,
+        [&] { return heartbeats_.count("sim_server") && heartbeats_["sim_server"].utime > after; },
+        timeout_s);
   }
 
   int StopAll() {
@@ -187,10 +191,10 @@ TEST(SimServerScenario, LockstepPlanDelayHoldsEachPlanBackByThatManySteps) {
   // the planning period: the next boundary's state goes out while the plan before is still held.
   // The scripted planner answers only the awaited states, as mpc_server does in lockstep.
   for (int delay : {0, 3, 13}) {
-    System system(7704, "lockstep",
-                  {"--plan-every", "10", "--publish-every", "1", "--plan-delay-steps",
-                   std::to_string(delay)},
-                  {"--period-ms", "1e9"});
+    System system(
+        7704, "lockstep",
+        {"--plan-every", "10", "--publish-every", "1", "--plan-delay-steps", std::to_string(delay)},
+        {"--period-ms", "1e9"});
     system.RunEpisode(1, 7, 0.2, 60.0);
     const std::vector<int64_t> changes = PlanChanges(system.states(), 100);
     ASSERT_GE(changes.size(), 8u) << "delay " << delay;
@@ -260,9 +264,9 @@ TEST(SimServerScenario, MalformedMessagesOnEveryChannelAreCountedAndSurvived) {
   std::mt19937 rng(1);
   const int kRandom = 300, kTruncated = 100, kEach = 50;
   lcm::LCM raw(system.bus().url());
-  const std::vector<std::string> channels = {"HBMPC_PLAN", "HBMPC_EPISODE_COMMAND", "HBMPC_STATE",
-                                             "HBMPC_HEARTBEAT", "HBMPC_EPISODE_STATUS",
-                                             "HBMPC_PLANNER_STATUS", "HBMPC_RUN_METADATA"};
+  const std::vector<std::string> channels = {
+      "HBMPC_PLAN",           "HBMPC_EPISODE_COMMAND", "HBMPC_STATE",       "HBMPC_HEARTBEAT",
+      "HBMPC_EPISODE_STATUS", "HBMPC_PLANNER_STATUS",  "HBMPC_RUN_METADATA"};
   for (const auto& channel : channels) {
     for (int i = 0; i < kRandom; ++i) {
       std::vector<uint8_t> junk(1 + rng() % 2000);
@@ -296,7 +300,8 @@ TEST(SimServerScenario, MalformedMessagesOnEveryChannelAreCountedAndSurvived) {
   }
 
   // Still alive, still stepping under accepted plans, and every rejection counted.
-  testing::HandleUntil(lcm_bus, [] { return false; }, 1.5);
+  testing::HandleUntil(
+      lcm_bus, [] { return false; }, 1.5);
   ASSERT_TRUE(system.FreshSimHeartbeat(3.0));
   EXPECT_TRUE(system.sim().Running());
   EXPECT_EQ(system.SimCounter("plan_undecodable"), kRandom + kTruncated);

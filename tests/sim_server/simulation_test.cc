@@ -40,7 +40,8 @@ plan_t HoldPlan(const Simulation& sim, const std::vector<double>& action, double
 
 std::vector<double> KeyPosture(const mjModel* m) {
   std::vector<double> posture(m->nu);
-  for (int i = 0; i < m->nu; ++i) posture[i] = m->key_qpos[m->jnt_qposadr[m->actuator_trnid[2 * i]]];
+  for (int i = 0; i < m->nu; ++i)
+    posture[i] = m->key_qpos[m->jnt_qposadr[m->actuator_trnid[2 * i]]];
   return posture;
 }
 

@@ -55,7 +55,7 @@ TEST_F(StateCheckTest, RejectsSizesThatDisagreeWithTheModelOrTheirCounts) {
 
 TEST_F(StateCheckTest, RejectsNonFiniteNumbersAnywhere) {
   for (auto field : {&hbmpc_msgs::robot_state_t::qpos, &hbmpc_msgs::robot_state_t::qvel,
-                      &hbmpc_msgs::robot_state_t::ctrl, &hbmpc_msgs::robot_state_t::sensordata}) {
+                     &hbmpc_msgs::robot_state_t::ctrl, &hbmpc_msgs::robot_state_t::sensordata}) {
     auto s = good_;
     (s.*field)[3] = std::nan("");
     EXPECT_EQ(Check(s).rejection, StateRejection::kNonFinite);

@@ -38,7 +38,8 @@ TEST(Protocol, DefaultsFollowHumanoidBenchAndThePaper) {
 
 TEST(Protocol, RejectsWhatCannotBeRun) {
   EXPECT_THROW(ParseProtocol("gym"), std::invalid_argument);
-  EXPECT_THROW(MakeProtocol(ProtocolKind::kExtended, TaskKind::kPush, 0.002), std::invalid_argument);
+  EXPECT_THROW(MakeProtocol(ProtocolKind::kExtended, TaskKind::kPush, 0.002),
+               std::invalid_argument);
   EXPECT_THROW(MakeProtocol(ProtocolKind::kHumanoidBench, TaskKind::kStand, 0.002, 1.005),
                std::invalid_argument);  // not a whole number of 0.02 s steps
   EXPECT_THROW(MakeProtocol(ProtocolKind::kHumanoidBench, TaskKind::kStand, 0.002, 0, -1),
@@ -66,7 +67,8 @@ struct Scene {
       : model(model::LoadModel(model::ResolveScene(name))), data(model::MakeData(model.get())) {
     model::ResetToKeyframe(model.get(), data.get(), "home", 0, 0.0);
     const mjModel* m = model.get();
-    for (int i = 0; i < m->nu; ++i) data->ctrl[i] = data->qpos[m->jnt_qposadr[m->actuator_trnid[2 * i]]];
+    for (int i = 0; i < m->nu; ++i)
+      data->ctrl[i] = data->qpos[m->jnt_qposadr[m->actuator_trnid[2 * i]]];
     mj_forward(m, data.get());
   }
   std::span<const double> qpos() const { return {data->qpos, static_cast<size_t>(model->nq)}; }
@@ -115,7 +117,8 @@ TEST(Episode, ScoresEveryProtocolStepAndEndsAtTheTimeLimit) {
 TEST(Episode, CountsProtocolStepsWhoseStateNeverArrived) {
   Scene s("stand");
   Episode e(s.model.get(), Config(TaskKind::kStand, ProtocolKind::kHumanoidBench));
-  for (int64_t step : {10, 20, 50, 60}) e.OnState(step, 0.002 * step, s.qpos(), s.qvel(), s.sensors(), s.ctrl());
+  for (int64_t step : {10, 20, 50, 60})
+    e.OnState(step, 0.002 * step, s.qpos(), s.qvel(), s.sensors(), s.ctrl());
   EXPECT_EQ(e.env_step(), 6);
   EXPECT_EQ(e.rewards().size(), 4u);
   EXPECT_EQ(e.reward_steps_missed(), 2);
@@ -270,8 +273,8 @@ TEST(Episode, WithoutAScheduleTheWalkGoalNeverChanges) {
   c.walk_speed = 1.5;
   Episode e(s.model.get(), c);
   for (int64_t step = 10; step <= 10000; step += 10) {
-    EXPECT_FALSE(e.OnState(step, 0.002 * step, s.qpos(), s.qvel(), s.sensors(), s.ctrl())
-                     .new_walk_goal);
+    EXPECT_FALSE(
+        e.OnState(step, 0.002 * step, s.qpos(), s.qvel(), s.sensors(), s.ctrl()).new_walk_goal);
   }
   EXPECT_EQ(e.walk_goal().speed, 1.5);
   EXPECT_EQ(e.walk_goal().direction_deg, 0.0);
@@ -281,9 +284,9 @@ TEST(Episode, SmoothnessIsTheMeanSquaredHingeVelocity) {
   Scene s("push");  // the box's free joint must not count
   Episode e(s.model.get(), Config(TaskKind::kPush, ProtocolKind::kHumanoidBench));
   std::vector<double> qvel(s.qvel().begin(), s.qvel().end());
-  for (int i = 6; i < 25; ++i) qvel[i] = 2.0;  // every robot hinge at 2 rad/s
+  for (int i = 6; i < 25; ++i) qvel[i] = 2.0;     // every robot hinge at 2 rad/s
   for (int i = 25; i < 31; ++i) qvel[i] = 100.0;  // the box, ignored
-  qvel[0] = 50;                                    // the robot's base, ignored
+  qvel[0] = 50;                                   // the robot's base, ignored
   e.OnState(10, 0.02, s.qpos(), qvel, s.sensors(), s.ctrl());
   for (int i = 6; i < 25; ++i) qvel[i] = 0.0;
   e.OnState(20, 0.04, s.qpos(), qvel, s.sensors(), s.ctrl());

@@ -8,14 +8,13 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <lcm/lcm-cpp.hpp>
 #include <string>
 #include <thread>
 
@@ -214,9 +213,9 @@ TEST_F(ViewerOnARecordedRun, WithoutOpenGlTheErrorSaysWhatToInstall) {
 TEST_F(ViewerOnARecordedRun, WithoutADisplayTheLiveViewerSaysWhatToDo) {
   const fs::path dir = TestDir("no_display");
   ScopedEnv no_x("DISPLAY", nullptr), no_wayland("WAYLAND_DISPLAY", nullptr);
-  EXPECT_EQ(RunToEnd({BinPath("viewer"), "--lcm-url", testing::TestBusUrl(7931)},
-                     dir / "viewer.log", 30),
-            1);
+  EXPECT_EQ(
+      RunToEnd({BinPath("viewer"), "--lcm-url", testing::TestBusUrl(7931)}, dir / "viewer.log", 30),
+      1);
   const std::string out = ReadText(dir / "viewer.log");
   EXPECT_NE(out.find("needs a display"), std::string::npos) << out;
   EXPECT_NE(out.find("xvfb-run"), std::string::npos) << out;

@@ -5,10 +5,10 @@
 
 #include <cstdio>
 
-#include "wire/wire_check.h"
 #include "random/rng.h"
 #include "tests/support/known_messages.h"
 #include "tests/support/memory_limit.h"
+#include "wire/wire_check.h"
 
 namespace hbmpc::wire {
 namespace {

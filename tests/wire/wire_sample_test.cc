@@ -10,10 +10,10 @@
 
 #include "hbmpc_wire_sample/every_construct_t.hpp"
 #include "hbmpc_wire_sample/wire_schemas.h"
+#include "tests/support/known_messages.h"
 #include "wire/lcm_fingerprint.h"
 #include "wire/lcm_schema_parser.h"
 #include "wire/wire_check.h"
-#include "tests/support/known_messages.h"
 
 namespace hbmpc::wire {
 namespace {

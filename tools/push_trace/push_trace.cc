@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "costs/task_cost.h"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "model/model.h"
@@ -20,7 +21,6 @@
 #include "sim_server/simulation.h"
 #include "task_manager/episode.h"
 #include "task_manager/protocol.h"
-#include "costs/task_cost.h"
 
 namespace {
 

@@ -7,12 +7,12 @@
 #include <memory>
 #include <vector>
 
+#include "costs/task_cost.h"
 #include "model/model.h"
 #include "model/reset.h"
 #include "mpc_server/ilqg/ilqg.h"
 #include "mpc_server/thread_pool.h"
 #include "plan/plan_validation.h"
-#include "costs/task_cost.h"
 
 namespace hbmpc::mpc_server::ilqg {
 namespace {

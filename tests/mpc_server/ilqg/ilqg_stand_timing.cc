@@ -9,11 +9,11 @@
 #include <memory>
 #include <vector>
 
+#include "costs/task_cost.h"
 #include "model/model.h"
 #include "model/reset.h"
 #include "mpc_server/ilqg/ilqg.h"
 #include "mpc_server/thread_pool.h"
-#include "costs/task_cost.h"
 
 namespace {
 

@@ -521,7 +521,8 @@ TEST(IlqgTest, FinishNeedsAPreparationOfTheSameState) {
   planner.SetState(RestAt(0.0, 0.0));
   EXPECT_THROW(planner.FinishIteration(&pool), std::logic_error);
   planner.PrepareIteration(&pool);
-  planner.SetState(RestAt(0.01, 0.0, 0.02));  // a new state, not a fresh one: the preparation is void
+  planner.SetState(
+      RestAt(0.01, 0.0, 0.02));  // a new state, not a fresh one: the preparation is void
   EXPECT_THROW(planner.FinishIteration(&pool), std::logic_error);
   mpc_server::PlannerState wrong = RestAt(0.0, 0.0, 0.04);
   wrong.qpos = {0.0};

@@ -17,8 +17,8 @@ plan::testing::ModelPtr SlidingMassModel(double control_limit, bool with_wall) {
     <body name="mass">
       <joint name="x" type="slide" axis="1 0 0" damping="0.5"/>
       <joint name="y" type="slide" axis="0 1 0" damping="0.5"/>
-      <geom type="sphere" size="0.05" mass="1" contype=")" + collides + R"(" conaffinity=")" +
-                                      collides + R"("/>
+      <geom type="sphere" size="0.05" mass="1" contype=")" +
+                                      collides + R"(" conaffinity=")" + collides + R"("/>
       <site name="centre"/>
     </body>
   </worldbody>

@@ -40,8 +40,8 @@ TEST(AbsoluteNoiseSetting, TheFactoryGivesTheH1TheSameNoiseOnEveryJoint) {
   const int roll = model::RequireId(model.get(), mjOBJ_ACTUATOR, "left_hip_roll");
   const int pitch = model::RequireId(model.get(), mjOBJ_ACTUATOR, "left_hip_pitch");
   const auto scales = [&](double absolute) {
-    const auto planner = mpc_server::MakePlanner("sampling", model.get(),
-                                               {{"noise_std", 0.05}, {"absolute_noise", absolute}});
+    const auto planner = mpc_server::MakePlanner(
+        "sampling", model.get(), {{"noise_std", 0.05}, {"absolute_noise", absolute}});
     return dynamic_cast<const SamplingPlanner&>(*planner).noise_scales();
   };
   const std::vector<double> relative = scales(0);

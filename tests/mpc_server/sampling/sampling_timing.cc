@@ -51,8 +51,8 @@ void Time(const char* label, const mjModel* m, const mjData* d, const costs::Cos
   mpc_server::ThreadPool pools[2] = {mpc_server::ThreadPool(1), mpc_server::ThreadPool(2)};
   std::vector<std::unique_ptr<mpc_server::sampling::SamplingPlanner>> planners;
   for (int p = 0; p < 2; ++p) {
-    planners.push_back(
-        std::make_unique<mpc_server::sampling::SamplingPlanner>(m, mpc_server::sampling::SamplingSettings{}));
+    planners.push_back(std::make_unique<mpc_server::sampling::SamplingPlanner>(
+        m, mpc_server::sampling::SamplingSettings{}));
     planners[p]->SetCost(&cost);
     planners[p]->SetState(StateOf(m, d));
     planners[p]->Iterate(&pools[p]);  // warm-up: per-thread data
