@@ -31,6 +31,7 @@ COST_PARAMETERS = {  # scenarios/walk_schedule.yaml's
     "face_forward.p": 0.2, "face_forward.q": 2, "goal.speed_offset": 0.15, "weight.control": 1.0}
 # scenarios/walk_realtime.yaml's planner: keep the two in step.
 PLANNER_FLAGS = ["--setting", "derivative_skip=3", "--setting", "contact_knots=1",
+                 "--setting", "feedback_horizon=0.06", "--setting", "gain_horizon=0.015",
                  "--split-iteration"]
 LONG_LIVED = ("sim_server", "mpc_server", "logger")
 

@@ -41,6 +41,7 @@ void Fill(Row* r, const hbmpc_msgs::plan_t& m) {
   r->Set("num_knots", int64_t{m.num_knots});
   r->Set("nu", int64_t{m.nu});
   r->Set("num_feedback_knots", int64_t{m.num_feedback_knots});
+  r->Set("num_gain_knots", int64_t{m.num_gain_knots});
   r->SetArray("knot_time", m.knot_times.data(), m.knot_times.size());
   for (size_t k = 0; k < m.actions.size(); ++k) {
     r->SetArray("action_" + std::to_string(k), m.actions[k].data(), m.actions[k].size());

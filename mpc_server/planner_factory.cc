@@ -67,6 +67,7 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const mjModel* mod
          }},
         {"finite_difference_eps", [](S* s, double v) { s->finite_difference_eps = v; }},
         {"feedback_horizon", [](S* s, double v) { s->feedback_horizon = v; }},
+        {"gain_horizon", [](S* s, double v) { s->gain_horizon = v; }},
     };
     return std::make_unique<ilqg::Ilqg>(model, Apply(name, setters, settings));
   }

@@ -4,7 +4,8 @@
 //   ilqg:     horizon, planning_timestep, derivative_skip, contact_knots, end_link_contacts,
 //             num_step_sizes, min_step_size, max_step_size, regularization_initial,
 //             regularization_factor, regularization_min, regularization_max,
-//             max_regularization_retries, finite_difference_eps, feedback_horizon
+//             max_regularization_retries, finite_difference_eps, feedback_horizon,
+//             gain_horizon
 //   sampling: horizon, planning_timestep, num_knots, interpolation (0 zero, 1 linear, 2 cubic),
 //             num_candidates, noise_std, absolute_noise, seed, end_link_contacts
 

@@ -151,13 +151,17 @@ void PlanEvaluator::AddFeedback(const Plan& plan, int i, double s, const double*
   const double* a1 = plan.ActRef(w != 0 ? i + 1 : i);
   for (int k = 0; k < na; ++k) dx_[2 * nv + k] = act[k] - (a0[k] + w * (a1[k] - a0[k]));
 
-  // (1−w)·K_i·dx + w·K_{i+1}·dx equals the interpolated K(t)·dx without forming K(t).
-  const double* k0 = plan.Gains(i);
+  // (1−w)·K_i·dx + w·K_{i+1}·dx equals the interpolated K(t)·dx without forming K(t). Past the
+  // last gain knot its gain is held.
+  const int g = plan.NumGainKnots();
+  const int gain_knot = std::min(i, g - 1);
+  const double wg = i + 1 < g ? w : 0;
+  const double* k0 = plan.Gains(gain_knot);
   for (int u = 0; u < plan.nu; ++u) {
     double feedback = Dot(k0 + u * ndx, dx_.data(), ndx);
-    if (w != 0) {
-      const double* k1 = plan.Gains(i + 1);
-      feedback += w * (Dot(k1 + u * ndx, dx_.data(), ndx) - feedback);
+    if (wg != 0) {
+      const double* k1 = plan.Gains(gain_knot + 1);
+      feedback += wg * (Dot(k1 + u * ndx, dx_.data(), ndx) - feedback);
     }
     ctrl[u] += feedback;
   }

@@ -23,6 +23,11 @@
 //     F ≥ 2    on [t_0, t_{F-1}] (and before t_0, as above); reference and gains linear in time
 //              between feedback knots. Interpolated free/ball quaternions take the shorter arc and
 //              are renormalised. Outside: feedforward only.
+//   Gains may stop before the references: with G = NumGainKnots() < F gain knots (1 ≤ G ≤ F),
+//   K is interpolated on [t_0, t_{G-1}] and K_{G-1} is held on [t_{G-1}, t_{F-1}] against the
+//   reference, which goes on moving. A gain knot is most of a feedback knot's bytes (for the H1,
+//   3800 of 4208), and a gain changes slowly next to the state it corrects, so a plan can give
+//   feedback over its whole expected life for fewer bytes (iLQG's gain_horizon).
 //   A planner sends feedback only for the knots the sim reaches before the next plan (iLQG's
 //   feedback_horizon), so F < N is the rule. A plan that outlives its feedback knots (a slow or
 //   stalled planner) stays valid and runs feed-forward to its last knot: past t_{F-1} there is no
@@ -54,7 +59,7 @@ struct Plan {
   std::vector<double> qpos_ref;  // num_feedback_knots × nq
   std::vector<double> qvel_ref;  // num_feedback_knots × nv
   std::vector<double> act_ref;   // num_feedback_knots × na
-  std::vector<double> gains;     // num_feedback_knots × nu × ndx, row-major per knot
+  std::vector<double> gains;     // NumGainKnots() × nu × ndx, row-major per knot
 
   int NumKnots() const { return static_cast<int>(times.size()); }
   int Ndx() const { return 2 * nv + na; }
@@ -66,6 +71,11 @@ struct Plan {
   const double* QvelRef(int knot) const { return qvel_ref.data() + knot * nv; }
   const double* ActRef(int knot) const { return act_ref.data() + knot * na; }
   const double* Gains(int knot) const { return gains.data() + knot * nu * Ndx(); }
+  // Knots with gains: the first ones of the feedback knots, as many as `gains` holds.
+  int NumGainKnots() const {
+    const std::size_t per_knot = static_cast<std::size_t>(nu) * Ndx();
+    return per_knot == 0 ? 0 : static_cast<int>(gains.size() / per_knot);
+  }
 
   // Whether the evaluator adds feedback at sim time t (a t the plan covers, t ≤ EndTime()).
   bool FeedbackAt(double t) const {

@@ -50,8 +50,8 @@ PlanValidation ValidateLengths(const hbmpc_msgs::plan_t& msg) {
   for (const PlanValidation& c : matrices) {
     if (!c.ok()) return c;
   }
-  if (!HasLength(msg.gains.size(), f)) {
-    return WrongLength("gains", msg.gains.size(), "num_feedback_knots", f);
+  if (!HasLength(msg.gains.size(), msg.num_gain_knots)) {
+    return WrongLength("gains", msg.gains.size(), "num_gain_knots", msg.num_gain_knots);
   }
   for (std::size_t k = 0; k < msg.gains.size(); ++k) {
     const std::string field = "gains[" + std::to_string(k) + "]";
@@ -98,6 +98,11 @@ PlanValidation FromMessage(const hbmpc_msgs::plan_t& msg, const mjModel* m, int6
                   "num_feedback_knots is " + std::to_string(msg.num_feedback_knots) +
                       ", expected 0.." + std::to_string(msg.num_knots) + " (num_knots)");
   }
+  if (msg.num_gain_knots < 0 || msg.num_gain_knots > msg.num_feedback_knots) {
+    return Reject(PlanRejection::kNoKnots,
+                  "num_gain_knots is " + std::to_string(msg.num_gain_knots) + ", expected 0.." +
+                      std::to_string(msg.num_feedback_knots) + " (num_feedback_knots)");
+  }
   if (msg.interpolation != hbmpc_msgs::plan_t::INTERP_ZERO &&
       msg.interpolation != hbmpc_msgs::plan_t::INTERP_LINEAR &&
       msg.interpolation != hbmpc_msgs::plan_t::INTERP_CUBIC) {
@@ -127,7 +132,7 @@ PlanValidation FromMessage(const hbmpc_msgs::plan_t& msg, const mjModel* m, int6
   AppendRows(msg.qpos_ref, &plan.qpos_ref);
   AppendRows(msg.qvel_ref, &plan.qvel_ref);
   AppendRows(msg.act_ref, &plan.act_ref);
-  plan.gains.reserve(static_cast<std::size_t>(msg.num_feedback_knots) * msg.nu * msg.ndx);
+  plan.gains.reserve(static_cast<std::size_t>(msg.num_gain_knots) * msg.nu * msg.ndx);
   for (const auto& knot_gains : msg.gains) AppendRows(knot_gains, &plan.gains);
 
   if (PlanValidation c = ValidatePlan(plan, m); !c.ok()) return c;
@@ -150,8 +155,10 @@ void ToMessage(const Plan& plan, hbmpc_msgs::plan_t* msg) {
   FillRows(plan.qvel_ref.data(), f, plan.nv, &msg->qvel_ref);
   FillRows(plan.act_ref.data(), f, plan.na, &msg->act_ref);
   msg->ndx = ndx;
-  msg->gains.resize(f);
-  for (int k = 0; k < f; ++k) FillRows(plan.Gains(k), plan.nu, ndx, &msg->gains[k]);
+  const int g = plan.NumGainKnots();
+  msg->num_gain_knots = g;
+  msg->gains.resize(g);
+  for (int k = 0; k < g; ++k) FillRows(plan.Gains(k), plan.nu, ndx, &msg->gains[k]);
 }
 
 }  // namespace hbmpc::plan

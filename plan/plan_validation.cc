@@ -123,10 +123,24 @@ PlanValidation ValidatePlan(const Plan& plan, const mjModel* m) {
       ValidateLength("qpos_ref", plan.qpos_ref.size(), nf * nq, "num_feedback_knots*nq"),
       ValidateLength("qvel_ref", plan.qvel_ref.size(), nf * nv, "num_feedback_knots*nv"),
       ValidateLength("act_ref", plan.act_ref.size(), nf * na, "num_feedback_knots*na"),
-      ValidateLength("gains", plan.gains.size(), nf * nu * ndx, "num_feedback_knots*nu*ndx"),
   };
   for (const PlanValidation& c : lengths) {
     if (!c.ok()) return c;
+  }
+  // Gains at the first 1..F feedback knots (none without feedback): whole knots only.
+  const std::size_t per_gain_knot = nu * ndx;
+  const std::size_t gain_knots = per_gain_knot == 0 ? 0 : plan.gains.size() / per_gain_knot;
+  if (f == 0 || per_gain_knot == 0) {
+    if (PlanValidation c = ValidateLength("gains", plan.gains.size(), 0, "0 without feedback");
+        !c.ok()) {
+      return c;
+    }
+  } else if (plan.gains.size() % per_gain_knot != 0 || gain_knots < 1 || gain_knots > nf) {
+    return Reject(PlanRejection::kWrongSize,
+                  "gains has " + std::to_string(plan.gains.size()) +
+                      " entries, expected num_gain_knots*nu*ndx with num_gain_knots in 1.." +
+                      std::to_string(f) +
+                      " (num_feedback_knots), nu*ndx = " + std::to_string(per_gain_knot));
   }
 
   for (int k = 0; k < n; ++k) {

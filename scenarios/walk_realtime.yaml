@@ -11,5 +11,10 @@
 # 10.7–13.1 ms; skipping alone with whole iterations fell on 2 of 12, p95 22–26 ms.
 base: walk.yaml
 clock: realtime
-planner_settings: {derivative_skip: 3, contact_knots: 1}
+# feedback_horizon 0.06, gain_horizon 0.015: a realtime Walk plan applies from about 12 ms to
+# about 40 ms after its first knot, so its reference states go to 60 ms (5 knots) and its gains
+# to 15 ms (2 knots), the second held after that: 13.6 KB a plan instead of 20.8 KB with gains at
+# all 5 knots (issue 18: realtime plans under 16 KB). With the lockstep default (3 knots, 30 ms)
+# 37–65 % of physics steps ran feed-forward, past the plan's feedback.
+planner_settings: {derivative_skip: 3, contact_knots: 1, feedback_horizon: 0.06, gain_horizon: 0.015}
 split_iteration: on

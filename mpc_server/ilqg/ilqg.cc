@@ -138,7 +138,8 @@ void Ilqg::GetPlan(plan::Plan* out) const {
     return;
   }
   // The held plan's first knots, element for element: what the sim evaluates inside them is what
-  // the planner's own rollout of the held plan evaluated.
+  // the planner's own rollout of the held plan evaluated (with gains at every published feedback
+  // knot; a shorter gain_horizon holds the last one instead).
   const int f = std::min(settings_.PublishedFeedbackKnots(), held_.num_feedback_knots);
   const std::size_t nf = f;
   out->interpolation = held_.interpolation;
@@ -152,7 +153,8 @@ void Ilqg::GetPlan(plan::Plan* out) const {
   out->qpos_ref.assign(held_.qpos_ref.begin(), held_.qpos_ref.begin() + nf * held_.nq);
   out->qvel_ref.assign(held_.qvel_ref.begin(), held_.qvel_ref.begin() + nf * held_.nv);
   out->act_ref.assign(held_.act_ref.begin(), held_.act_ref.begin() + nf * held_.na);
-  out->gains.assign(held_.gains.begin(), held_.gains.begin() + nf * held_.nu * held_.Ndx());
+  const std::size_t ng = std::min(settings_.PublishedGainKnots(), f);
+  out->gains.assign(held_.gains.begin(), held_.gains.begin() + ng * held_.nu * held_.Ndx());
 }
 
 void Ilqg::FillKnotTimes() {

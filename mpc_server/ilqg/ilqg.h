@@ -59,7 +59,8 @@ class Ilqg : public mpc_server::Planner {
   void SetFreshState(const mpc_server::PlannerState& state) override;
   // Throws std::logic_error without a PrepareIteration before it.
   void FinishIteration(mpc_server::ThreadPool* pool) override;
-  // The held plan with feedback at its first settings().PublishedFeedbackKnots() knots only.
+  // The held plan with feedback at its first settings().PublishedFeedbackKnots() knots only, and
+  // gains at the first settings().PublishedGainKnots() of those.
   void GetPlan(plan::Plan* out) const override;
   const mpc_server::IterationStats& stats() const override { return stats_; }
   void Reset() override;

@@ -1,5 +1,6 @@
 #include "mpc_server/ilqg/ilqg_settings.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -17,12 +18,26 @@ int IlqgSettings::Steps() const {
   return static_cast<int>(std::floor(horizon / planning_timestep + 1));
 }
 
+namespace {
+
+// 1 + the planning steps a horizon spans, at most `steps`. A horizon that is a whole number of
+// planning steps (0.03 / 0.015) must not round up to one more knot through floating-point error.
+int KnotsWithin(double horizon, double planning_timestep, int steps) {
+  const double intervals = std::ceil(horizon / planning_timestep * (1 - 1e-9));
+  return intervals >= steps - 1 ? steps : 1 + static_cast<int>(intervals);
+}
+
+}  // namespace
+
 int IlqgSettings::PublishedFeedbackKnots() const {
   if (feedback_horizon <= 0) return 0;
-  // A horizon that is a whole number of planning steps (0.03 / 0.015) must not round up to one
-  // more knot through floating-point error.
-  const double intervals = std::ceil(feedback_horizon / planning_timestep * (1 - 1e-9));
-  return intervals >= Steps() - 1 ? Steps() : 1 + static_cast<int>(intervals);
+  return KnotsWithin(feedback_horizon, planning_timestep, Steps());
+}
+
+int IlqgSettings::PublishedGainKnots() const {
+  const int feedback = PublishedFeedbackKnots();
+  if (feedback == 0) return 0;
+  return std::min(feedback, KnotsWithin(gain_horizon, planning_timestep, Steps()));
 }
 
 void ValidateSettings(const IlqgSettings& s) {
@@ -48,6 +63,9 @@ void ValidateSettings(const IlqgSettings& s) {
   Require(!std::isnan(s.feedback_horizon) && s.feedback_horizon >= 0,
           "feedback_horizon must be >= 0 (s after a published plan's first knot that its feedback "
           "gains cover; 0: feed-forward only)");
+  Require(!std::isnan(s.gain_horizon) && s.gain_horizon >= 0,
+          "gain_horizon must be >= 0 (s after a published plan's first knot that its gains reach; "
+          "past it the last gain is held up to feedback_horizon)");
 }
 
 }  // namespace hbmpc::mpc_server::ilqg

@@ -1,6 +1,8 @@
 #pragma once
 // iLQG's settings. Defaults are the MJPC port's (mpc-port.md).
 
+#include <limits>
+
 #include "mpc_server/ilqg/box_qp.h"
 
 namespace hbmpc::mpc_server::ilqg {
@@ -49,11 +51,20 @@ struct IlqgSettings {
   // cut. Each feedback knot costs 8·(nq + nv + na) + 4·nu·ndx bytes on the wire (4.2 KB for the
   // H1).
   double feedback_horizon = 0.02;
+  // How far (s after the first knot) the published gains reach; past it, up to feedback_horizon,
+  // the last gain is held against the reference (plan/plan.h). A reference knot is 408 bytes for
+  // the H1 and a gain knot 3800, so a plan that lives long after its first knot (realtime Walk:
+  // ≈ 40 ms) gets feedback over its whole life within one small datagram with a short
+  // gain_horizon and a long feedback_horizon. Infinite by default: gains at every feedback knot.
+  double gain_horizon = std::numeric_limits<double>::infinity();
 
   int Steps() const;
   // Knots of a published plan with feedback: 1 + ⌈feedback_horizon / planning_timestep⌉ (0 for
   // a zero horizon), at most Steps().
   int PublishedFeedbackKnots() const;
+  // Of those, the knots with gains: 1 + ⌈gain_horizon / planning_timestep⌉, at least 1 and at
+  // most PublishedFeedbackKnots() (0 without feedback).
+  int PublishedGainKnots() const;
 };
 
 // Throws std::invalid_argument naming the first bad setting (non-positive timestep, fewer than two

@@ -77,10 +77,11 @@ public final class JavaDecodeCheck {
     m.nv = 2;
     m.na = 1;
     m.ndx = 2 * m.nv + m.na;
+    m.num_gain_knots = m.num_feedback_knots;
     m.qpos_ref = new double[m.num_feedback_knots][];
     m.qvel_ref = new double[m.num_feedback_knots][];
     m.act_ref = new double[m.num_feedback_knots][];
-    m.gains = new float[m.num_feedback_knots][m.nu][m.ndx];
+    m.gains = new float[m.num_gain_knots][m.nu][m.ndx];
     for (int k = 0; k < m.num_feedback_knots; ++k) {
       m.qpos_ref[k] = ramp(m.nq, 1.0 + k, 0.25);
       m.qvel_ref[k] = ramp(m.nv, -k, -0.125);

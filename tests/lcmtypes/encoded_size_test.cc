@@ -34,9 +34,10 @@ namespace fs = std::filesystem;
 
 const fs::path kSource = HBMPC_SOURCE_DIR;
 
-// One row of the README's table: | `stand.yaml` | state | plan | knots | feedback knots |
+// One row of the README's table:
+//   | `stand.yaml` | state | plan | knots | feedback knots | gain knots |
 struct Row {
-  int state_bytes = 0, plan_bytes = 0, knots = 0, feedback_knots = 0;
+  int state_bytes = 0, plan_bytes = 0, knots = 0, feedback_knots = 0, gain_knots = 0;
 };
 
 std::map<std::string, Row> ReadmeTable() {
@@ -50,11 +51,11 @@ std::map<std::string, Row> ReadmeTable() {
     std::vector<std::string> cells;
     std::stringstream cells_in(line.substr(1));
     for (std::string cell; std::getline(cells_in, cell, '|');) cells.push_back(cell);
-    if (cells.size() < 5) continue;
+    if (cells.size() < 6) continue;
     const std::string name =
         cells[0].substr(cells[0].find('`') + 1, cells[0].rfind('`') - cells[0].find('`') - 1);
     rows[name] = {std::stoi(cells[1]), std::stoi(cells[2]), std::stoi(cells[3]),
-                  std::stoi(cells[4])};
+                  std::stoi(cells[4]), std::stoi(cells[5])};
   }
   return rows;
 }
@@ -117,23 +118,25 @@ TEST(EncodedSizeTest, ReadmeStatesTheSizesOfEveryShippedScenariosMessages) {
     // six int32 counts 24 (99 bytes), then 8 per double.
     EXPECT_EQ(st.getEncodedSize(),
               99 + 8 * (st.nq + st.nv + st.na + st.nu + 7 * st.nmocap + st.nsensordata));
-    // plan_t: hash 8, five int64 40, the planner's name (4 + length + 1), an int8 1, seven int32
-    // 28 (77 bytes + name), 8 per knot time and action, and per feedback knot 8 (nq + nv + na)
-    // and 4 nu ndx.
-    EXPECT_EQ(p.getEncodedSize(),
-              77 + 5 + static_cast<int>(p.planner.size()) + 8 * p.num_knots * (1 + p.nu) +
-                  p.num_feedback_knots * (8 * (p.nq + p.nv + p.na) + 4 * p.nu * p.ndx));
+    // plan_t: hash 8, five int64 40, the planner's name (4 + length + 1), an int8 1, eight int32
+    // 32 (81 bytes + name), 8 per knot time and action, 8 (nq + nv + na) per feedback knot and
+    // 4 nu ndx per gain knot.
+    EXPECT_EQ(p.getEncodedSize(), 81 + 5 + static_cast<int>(p.planner.size()) +
+                                      8 * p.num_knots * (1 + p.nu) +
+                                      p.num_feedback_knots * 8 * (p.nq + p.nv + p.na) +
+                                      p.num_gain_knots * 4 * p.nu * p.ndx);
     const auto row = table.find(name);
     if (row == table.end()) {
       ADD_FAILURE() << "lcmtypes/README.md has no row | `" << name << "` | " << st.getEncodedSize()
                     << " | " << p.getEncodedSize() << " | " << p.num_knots << " | "
-                    << p.num_feedback_knots << " |";
+                    << p.num_feedback_knots << " | " << p.num_gain_knots << " |";
       continue;
     }
     EXPECT_EQ(row->second.state_bytes, st.getEncodedSize());
     EXPECT_EQ(row->second.plan_bytes, p.getEncodedSize());
     EXPECT_EQ(row->second.knots, p.num_knots);
     EXPECT_EQ(row->second.feedback_knots, p.num_feedback_knots);
+    EXPECT_EQ(row->second.gain_knots, p.num_gain_knots);
     // One UDP datagram each: LCM 1.3.1 fragments larger messages, and one lost fragment loses it.
     EXPECT_LT(p.getEncodedSize(), 60000);
   }
@@ -143,11 +146,13 @@ TEST(EncodedSizeTest, ReadmeStatesTheSizesOfEveryShippedScenariosMessages) {
   }
 }
 
-// The realtime scenarios publish a plan per iteration (30–90 a second): theirs stay small.
-TEST(EncodedSizeTest, RealtimeStandPlansFitIn16KB) {
-  const scenario::Scenario s =
-      scenario::LoadScenario((kSource / "scenarios" / "stand_realtime.yaml").string());
-  EXPECT_LT(Publish(s).plan.getEncodedSize(), 16 * 1024);
+// The realtime scenarios publish a plan per iteration (30–140 a second): theirs stay small.
+TEST(EncodedSizeTest, RealtimeStandAndWalkPlansFitIn16KB) {
+  for (const char* name : {"stand_realtime.yaml", "walk_realtime.yaml"}) {
+    SCOPED_TRACE(name);
+    const scenario::Scenario s = scenario::LoadScenario((kSource / "scenarios" / name).string());
+    EXPECT_LT(Publish(s).plan.getEncodedSize(), 16000);
+  }
 }
 
 }  // namespace

@@ -112,6 +112,55 @@ TEST_F(ArmFeedbackTest, FeedbackAtTellsWhereEvaluateAddsFeedback) {
   EXPECT_FALSE(plan_.FeedbackAt(1.0001));
 }
 
+// Gains at fewer knots than the references: past the last gain knot its gain is held against the
+// reference, which goes on. References at knots 0, 1, 2 with x_ref(2) = (q 2 4 | v 4 8 | a 2);
+// gains at knots 0 and 1. At t = 1.5:
+//   x_ref = (1.5 3 | 3 6 | 1.5),  K = K1 = [3 0 0 0 0; 0 2 0 0 0; 0 0 0 0 3]
+//   x = (2 3 | 3 6 | 2)  →  dx = (0.5 0 | 0 0 | 0.5),  K1·dx = (1.5, 0, 1.5)
+//   ctrl = (1.6, 0.2, 1.8).
+// Before the last gain knot nothing changes, and the plan equals one that repeats K1 at knot 2,
+// bit for bit.
+TEST_F(ArmFeedbackTest, PastTheLastGainKnotItsGainIsHeldAgainstTheMovingReference) {
+  plan_.num_feedback_knots = 3;
+  plan_.qpos_ref.insert(plan_.qpos_ref.end(), {2, 4});
+  plan_.qvel_ref.insert(plan_.qvel_ref.end(), {4, 8});
+  plan_.act_ref.push_back(2);
+  ASSERT_EQ(plan_.NumGainKnots(), 2);
+  ASSERT_TRUE(ValidatePlan(plan_, model_.get()).ok());
+  ExpectNear(EvaluateAt(1.5, {2, 3}, {3, 6}, {2}), {1.6, 0.2, 1.8});
+  ExpectNear(EvaluateAt(0.5, {0.6, 0.7}, {1.5, 2}, {0}), {0.3, 0.15, -0.7});  // as with F = 2
+
+  Plan repeated = plan_;
+  repeated.gains.insert(repeated.gains.end(), plan_.gains.begin() + 15, plan_.gains.end());
+  ASSERT_EQ(repeated.NumGainKnots(), 3);
+  const std::vector<double> qpos = {0.6, 0.7}, qvel = {1.5, 2}, act = {0};
+  for (double t : {-0.5, 0.0, 0.5, 1.0, 1.25, 1.999, 2.0}) {
+    std::vector<double> held(3), copied(3);
+    ASSERT_TRUE(evaluator_.Evaluate(plan_, t, qpos.data(), qvel.data(), act.data(), held.data()));
+    ASSERT_TRUE(
+        evaluator_.Evaluate(repeated, t, qpos.data(), qvel.data(), act.data(), copied.data()));
+    EXPECT_EQ(held, copied) << "t = " << t;
+  }
+}
+
+// Gains must come in whole knots, at least one and at most one per feedback knot.
+TEST_F(ArmFeedbackTest, GainsInWholeKnotsWithinTheFeedbackKnots) {
+  Plan plan = plan_;
+  plan.gains.pop_back();
+  EXPECT_EQ(ValidatePlan(plan, model_.get()).rejection, PlanRejection::kWrongSize);
+  plan = plan_;
+  plan.gains.insert(plan.gains.end(), plan_.gains.begin(), plan_.gains.begin() + 15);  // 3 > F
+  EXPECT_EQ(ValidatePlan(plan, model_.get()).rejection, PlanRejection::kWrongSize);
+  plan = plan_;
+  plan.gains.clear();  // references without gains
+  EXPECT_EQ(ValidatePlan(plan, model_.get()).rejection, PlanRejection::kWrongSize);
+  plan.num_feedback_knots = 0;
+  plan.qpos_ref.clear();
+  plan.qvel_ref.clear();
+  plan.act_ref.clear();
+  EXPECT_TRUE(ValidatePlan(plan, model_.get()).ok());
+}
+
 // Before t_0 knot 0 holds: dx = (0.6 0.7 | 1.5 2 | 0), K0·dx = (0.6, 1.5, 0).
 TEST_F(ArmFeedbackTest, BeforeTheFirstKnotUsesTheFirstFeedbackKnot) {
   ExpectNear(EvaluateAt(-1, {0.6, 0.7}, {1.5, 2}, {0}), {0.7, 1.7, 0.3});

@@ -186,6 +186,40 @@ TEST_F(PlanMessageTest, RejectsMissingKnotsOrBadFeedbackKnotCount) {
                  "num_feedback_knots is -1");
   ExpectRejected([](auto& msg) { msg.num_feedback_knots = 4; }, PlanRejection::kNoKnots,
                  "num_feedback_knots is 4, expected 0..3");
+  ExpectRejected([](auto& msg) { msg.num_gain_knots = 3; }, PlanRejection::kNoKnots,
+                 "num_gain_knots is 3, expected 0..2 (num_feedback_knots)");
+  ExpectRejected([](auto& msg) { msg.num_gain_knots = -1; }, PlanRejection::kNoKnots,
+                 "num_gain_knots is -1");
+  // References without any gain: feedback needs at least the first knot's gain.
+  ExpectRejected(
+      [](auto& msg) {
+        msg.num_gain_knots = 0;
+        msg.gains.clear();
+      },
+      PlanRejection::kWrongSize, "num_gain_knots in 1..2 (num_feedback_knots)");
+}
+
+// Gains at fewer knots than the references (iLQG's gain_horizon): the count goes on the wire and
+// the plan comes back with exactly those gains.
+TEST_F(PlanMessageTest, FewerGainKnotsThanFeedbackKnotsRoundTrip) {
+  Plan in = ArmPlan();
+  in.gains.resize(in.gains.size() / 2);  // knot 0's gains only
+  ASSERT_EQ(in.NumGainKnots(), 1);
+  hbmpc_msgs::plan_t msg{};
+  ToMessage(in, &msg);
+  msg.model_fingerprint = kFingerprint;
+  EXPECT_EQ(msg.num_feedback_knots, 2);
+  EXPECT_EQ(msg.num_gain_knots, 1);
+  ASSERT_EQ(msg.gains.size(), 1u);
+  Plan out;
+  ASSERT_TRUE(FromMessage(msg, model_.get(), kFingerprint, &out).ok());
+  EXPECT_EQ(out.num_feedback_knots, 2);
+  EXPECT_EQ(out.NumGainKnots(), 1);
+  EXPECT_EQ(out.qpos_ref, in.qpos_ref);
+  ASSERT_EQ(out.gains.size(), in.gains.size());
+  for (size_t k = 0; k < in.gains.size(); ++k) {
+    EXPECT_EQ(out.gains[k], static_cast<double>(static_cast<float>(in.gains[k]))) << k;
+  }
 }
 
 TEST_F(PlanMessageTest, RejectsUnknownInterpolation) {
@@ -226,6 +260,7 @@ TEST_F(PlanMessageTest, RejectsSizesThatDisagreeWithTheModel) {
         msg.qpos_ref.clear();
         msg.qvel_ref.clear();
         msg.act_ref.clear();
+        msg.num_gain_knots = 0;
         msg.gains.clear();
         msg.nv = 5;
         msg.ndx = 11;
@@ -249,7 +284,7 @@ TEST_F(PlanMessageTest, RejectsArrayLengthsThatDisagreeWithTheCounts) {
   ExpectRejected([](auto& msg) { msg.act_ref[1].clear(); }, PlanRejection::kWrongSize,
                  "act_ref[1] has 0 entries, na is 1");
   ExpectRejected([](auto& msg) { msg.gains.pop_back(); }, PlanRejection::kWrongSize,
-                 "gains has 1 entries, num_feedback_knots is 2");
+                 "gains has 1 entries, num_gain_knots is 2");
   ExpectRejected([](auto& msg) { msg.gains[1].pop_back(); }, PlanRejection::kWrongSize,
                  "gains[1] has 2 entries, nu is 3");
   ExpectRejected([](auto& msg) { msg.gains[0][2].push_back(0); }, PlanRejection::kWrongSize,
@@ -333,7 +368,9 @@ TEST(ValidatePlanTest, RejectsInconsistentPlanBuiltInProcess) {
   plan.gains.pop_back();
   PlanValidation validation = ValidatePlan(plan, model.get());
   EXPECT_EQ(validation.rejection, PlanRejection::kWrongSize);
-  EXPECT_EQ(validation.detail, "gains has 29 entries, expected num_feedback_knots*nu*ndx = 30");
+  EXPECT_EQ(validation.detail,
+            "gains has 29 entries, expected num_gain_knots*nu*ndx with num_gain_knots in 1..2 "
+            "(num_feedback_knots), nu*ndx = 15");
 
   plan = ArmPlan();
   plan.interpolation = static_cast<Interpolation>(7);

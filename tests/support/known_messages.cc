@@ -60,6 +60,7 @@ hbmpc_msgs::plan_t KnownPlan() {
   m.nv = 2;
   m.na = 1;
   m.ndx = 2 * m.nv + m.na;
+  m.num_gain_knots = m.num_feedback_knots;
   for (int k = 0; k < m.num_feedback_knots; ++k) {
     m.qpos_ref.push_back(Ramp(m.nq, 1.0 + k, 0.25));
     m.qvel_ref.push_back(Ramp(m.nv, -k, -0.125));

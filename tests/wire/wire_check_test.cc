@@ -156,9 +156,10 @@ constexpr size_t kRobotStateNqOffset = 75;
 constexpr size_t kPlanPlannerLengthOffset = 48;
 constexpr size_t kPlanNuOffset = 94;
 // An empty plan_t (planner "", every count 0): num_knots 54, nu 58, num_feedback_knots 62, nq 66,
-// nv 70, na 74, ndx 78, 82 bytes in all.
+// nv 70, na 74, ndx 78, num_gain_knots 82, 86 bytes in all.
 constexpr size_t kEmptyPlanNumFeedbackKnotsOffset = 62;
 constexpr size_t kEmptyPlanNuOffset = 58;
+constexpr size_t kEmptyPlanNumGainKnotsOffset = 82;
 
 hbmpc_msgs::plan_t EmptyPlan() {
   hbmpc_msgs::plan_t plan{};
@@ -172,15 +173,17 @@ TEST(WireCheck, HandWorkedOffsetsHoldTheCounts) {
   EXPECT_EQ(GetInt32(plan, kPlanPlannerLengthOffset), 5);
   EXPECT_EQ(GetInt32(plan, kPlanNuOffset), 3);
   std::vector<uint8_t> empty = Encode(EmptyPlan());
-  ASSERT_EQ(empty.size(), 82u);
+  ASSERT_EQ(empty.size(), 86u);
   PutInt32(empty, kEmptyPlanNumFeedbackKnotsOffset, 2);
   PutInt32(empty, kEmptyPlanNuOffset, 5);
+  PutInt32(empty, kEmptyPlanNumGainKnotsOffset, 1);
   WireCheck why;
   const auto decoded =
       DecodeChecked<hbmpc_msgs::plan_t>(empty.data(), static_cast<int>(empty.size()), &why);
   ASSERT_TRUE(decoded.has_value()) << why.detail;
   EXPECT_EQ(decoded->num_feedback_knots, 2);
   EXPECT_EQ(decoded->nu, 5);
+  EXPECT_EQ(decoded->num_gain_knots, 1);
 }
 
 TEST(WireCheck, NegativeCountIsRejected) {
@@ -243,6 +246,7 @@ TEST(WireCheck, OuterCountOverEmptyRowsIsRejected) {
 TEST(WireCheck, MiddleCountOverEmptyRowsIsRejected) {
   std::vector<uint8_t> bytes = Encode(EmptyPlan());
   PutInt32(bytes, kEmptyPlanNumFeedbackKnotsOffset, 1);
+  PutInt32(bytes, kEmptyPlanNumGainKnotsOffset, 1);
   PutInt32(bytes, kEmptyPlanNuOffset, INT32_MAX);  // gains[1][nu][0]; actions[0][nu] is empty
   const WireCheck check =
       CheckWire<hbmpc_msgs::plan_t>(bytes.data(), static_cast<int>(bytes.size()));

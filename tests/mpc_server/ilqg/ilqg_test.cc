@@ -103,6 +103,31 @@ TEST(IlqgSettingsTest, PublishedFeedbackKnotsFollowTheFeedbackHorizon) {
   }
 }
 
+TEST(IlqgSettingsTest, PublishedGainKnotsFollowTheGainHorizonWithinTheFeedbackKnots) {
+  IlqgSettings settings;  // planning_timestep 0.015, 24 knots, feedback_horizon 0.02: 3 knots
+  EXPECT_EQ(settings.PublishedGainKnots(), 3);  // infinite gain_horizon: every feedback knot
+  settings.feedback_horizon = 0.045;            // 4 feedback knots
+  const std::pair<double, int> cases[] = {{0.0, 1},  {0.01, 2},  {0.015, 2}, {0.0150001, 3},
+                                          {0.03, 3}, {0.045, 4}, {0.3, 4}};
+  for (const auto& [horizon, knots] : cases) {
+    settings.gain_horizon = horizon;
+    EXPECT_EQ(settings.PublishedGainKnots(), knots) << "gain_horizon " << horizon;
+    EXPECT_NO_THROW(ValidateSettings(settings));
+  }
+  settings.feedback_horizon = 0;  // feed-forward only: no gains whatever gain_horizon says
+  EXPECT_EQ(settings.PublishedGainKnots(), 0);
+  for (double bad : {-0.01, std::nan("")}) {
+    settings.gain_horizon = bad;
+    try {
+      ValidateSettings(settings);
+      ADD_FAILURE() << "gain_horizon " << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("gain_horizon must be >= 0"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(IlqgSettingsTest, StepSizeRangeIsValidated) {
   IlqgSettings settings;
   settings.max_step_size = 1.5;
@@ -363,6 +388,37 @@ bool SameDoubles(const std::vector<double>& a, const std::vector<double>& b) {
 // rollouts, line search) are the same bit for bit as with every gain published, the published
 // plan is the full one's first knots, and evaluated it gives the full plan's controls up to its
 // last feedback knot and the feed-forward action after it.
+// A gain_horizon shorter than feedback_horizon sends the references of every feedback knot and
+// the gains of the first ones: the same plan as with every gain, less the later gain knots.
+TEST(IlqgTest, GainHorizonCutsOnlyTheLaterGains) {
+  const auto model = testing::SlidingMassModel(0.5);
+  testing::SlidingMassCost cost(kGoalX, kGoalY);
+  IlqgSettings settings = TestSettings();
+  settings.feedback_horizon = 0.05;  // 4 feedback knots
+  Ilqg every_gain(model.get(), settings);
+  settings.gain_horizon = 0.02;  // 1 + ⌈0.02 / 0.02⌉ = 2 gain knots
+  Ilqg two_gains(model.get(), settings);
+  mpc_server::ThreadPool pool(1);
+  for (Ilqg* planner : {&every_gain, &two_gains}) {
+    planner->SetCost(&cost);
+    planner->SetState(RestAt(0.05, 0.02, 1.0));
+    for (int i = 0; i < 3; ++i) planner->Iterate(&pool);
+  }
+  plan::Plan all, cut;
+  every_gain.GetPlan(&all);
+  two_gains.GetPlan(&cut);
+  ASSERT_EQ(all.num_feedback_knots, 4);
+  ASSERT_EQ(all.NumGainKnots(), 4);
+  ASSERT_EQ(cut.num_feedback_knots, 4);
+  ASSERT_EQ(cut.NumGainKnots(), 2);
+  EXPECT_TRUE(plan::ValidatePlan(cut, model.get()).ok());
+  EXPECT_TRUE(SameDoubles(cut.actions, all.actions));
+  EXPECT_TRUE(SameDoubles(cut.qpos_ref, all.qpos_ref));
+  EXPECT_TRUE(SameDoubles(cut.qvel_ref, all.qvel_ref));
+  EXPECT_TRUE(SameDoubles(cut.gains,
+                          std::vector<double>(all.gains.begin(), all.gains.begin() + 2 * 2 * 4)));
+}
+
 TEST(IlqgTest, FeedbackHorizonTrimsOnlyThePublishedPlan) {
   const auto model = testing::SlidingMassModel(0.5);
   testing::SlidingMassCost cost(kGoalX, kGoalY);
