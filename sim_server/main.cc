@@ -14,6 +14,7 @@
 #include "bus/stop_signal.h"
 #include "model/model.h"
 #include "model/mujoco_log.h"
+#include "plant/plant.h"
 #include "sim_server/server.h"
 #include "sim_server/simulation.h"
 #include "sim_server/summary_json.h"
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
   sim_server::ResetRequest reset;
   int64_t seed = 0;
   std::string summary_path;
+  std::string plant_json, plant_randomization_json;
   app.add_option("--scene", scene, "scene name (stand, walk, push) or path to an MJCF file")
       ->capture_default_str();
   app.add_option("--clock", clock, "lockstep | realtime | free")->capture_default_str();
@@ -74,6 +76,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--summary-json", summary_path, "also write the exit summary to this file");
+  app.add_option("--plant", plant_json,
+                 "the sim's plant, not the planner's model: JSON of plant/README.md's keys, e.g. "
+                 "'{\"friction\": 0.5, \"payload\": {\"body\": \"torso_link\", \"mass\": 5}}'");
+  app.add_option("--plant-randomization", plant_randomization_json,
+                 "[lo, hi] ranges of plant keys, drawn at each reset from its seed on top of "
+                 "--plant, e.g. '{\"friction\": [0.5, 1.0]}'");
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("sim_server");
@@ -86,10 +94,29 @@ int main(int argc, char** argv) {
       config.autostart = reset;
     }
     sim_server::Simulation simulation(model::LoadModel(model::ResolveScene(scene)));
+    // Checked, against the scene, before the bus opens: a bad value starts nothing.
+    auto parse = [](const std::string& flag, const std::string& text) {
+      try {
+        return nlohmann::json::parse(text);
+      } catch (const nlohmann::json::parse_error& e) {
+        throw plant::PlantError(flag + ": not valid JSON (" + e.what() + "): " + text);
+      }
+    };
+    simulation.SetPlant(plant_json.empty() ? plant::PlantSpec{}
+                                           : plant::PlantSpecFromJson(parse("--plant", plant_json)),
+                        plant_randomization_json.empty()
+                            ? plant::PlantRandomization{}
+                            : plant::PlantRandomizationFromJson(
+                                  parse("--plant-randomization", plant_randomization_json)));
     bus::Bus bus(lcm_url);
     bus::InstallStopSignals();
     sim_server::SimServer server(config, channels, &bus, &simulation);
     spdlog::info("sim_server: scene '{}', clock {}, bus {}", scene, clock, lcm_url);
+    if (simulation.has_plant()) {
+      spdlog::info("plant (the sim's only; drawn at each reset): fixed {}, ranges {}",
+                   plant::Describe(simulation.fixed_plant()).dump(),
+                   plant::Describe(simulation.plant_randomization()).dump());
+    }
     const int code = server.Run();
     const std::string summary = sim_server::SummaryToJson(server.Summary()).dump();
     std::cout << summary << std::endl;

@@ -176,6 +176,13 @@ void SimServer::DoReset(const ResetRequest& request) {
   delayed_plans_.clear();
   spdlog::info("reset: episode {}, keyframe '{}', seed {}, noise {}", request.episode_id,
                request.keyframe, request.seed, request.noise);
+  if (sim_->has_plant()) {
+    plant_drawn_ = true;
+    plant_episode_id_ = request.episode_id;
+    plant_seed_ = request.seed;
+    spdlog::info("plant: episode {}, seed {}: {}", request.episode_id, request.seed,
+                 plant::Describe(sim_->plant()).dump());
+  }
 }
 
 const hbmpc_msgs::robot_state_t& SimServer::PublishState(bool awaiting_plan) {
@@ -364,6 +371,12 @@ ServerSummary SimServer::Summary() const {
   }
   s.diverged = sim_->diverged();
   s.divergence_reason = sim_->divergence_reason();
+  s.has_plant = sim_->has_plant();
+  s.plant = sim_->plant();
+  s.plant_randomization = sim_->plant_randomization();
+  s.plant_drawn = plant_drawn_;
+  s.plant_episode_id = plant_episode_id_;
+  s.plant_seed = plant_seed_;
   return s;
 }
 

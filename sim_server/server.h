@@ -67,6 +67,14 @@ struct ServerSummary {
   int64_t past_feedback_steps = 0;  // plan steps past the plan's feedback knots (feed-forward)
   bool diverged = false;
   std::string divergence_reason;
+  // With --plant / --plant-randomization: the plant of the last reset (every value drawn), the
+  // ranges, and the episode and seed it was drawn for. Absent from the JSON without them.
+  bool has_plant = false;
+  bool plant_drawn = false;  // a reset has drawn it (before one, the model is the shipped scene)
+  plant::PlantSpec plant;
+  plant::PlantRandomization plant_randomization;
+  int64_t plant_episode_id = -1;
+  uint64_t plant_seed = 0;
 };
 
 class SimServer {
@@ -114,6 +122,9 @@ class SimServer {
 
   int64_t last_state_seq_ = -1;
   double run_started_s_ = 0;
+  bool plant_drawn_ = false;
+  int64_t plant_episode_id_ = -1;
+  uint64_t plant_seed_ = 0;
   ServerSummary summary_;
 };
 

@@ -18,6 +18,7 @@ bool AllFinite(const double* x, int n) {
 
 Simulation::Simulation(model::ModelPtr model)
     : model_(std::move(model)),
+      shipped_(mj_copyModel(nullptr, model_.get())),
       data_(model::MakeData(model_.get())),
       fingerprint_(model::InterfaceFingerprint(model_.get())),
       evaluator_(model_.get()) {
@@ -28,6 +29,18 @@ Simulation::Simulation(model::ModelPtr model)
 void Simulation::Reset(const ResetRequest& request) {
   if (request.target && !has_target()) {
     throw std::runtime_error("this scene has no target marker (mocap body); drop the target");
+  }
+  // An unknown keyframe throws here, before the plant changes the running episode's model.
+  if (mj_name2id(model_.get(), mjOBJ_KEY, request.keyframe.c_str()) < 0) {
+    model::ResetToKeyframe(model_.get(), data_.get(), request.keyframe, request.seed,
+                           request.noise);
+  }
+  if (has_plant() || plant_applied_) {
+    // Draws and copies only: the values were checked against this scene in SetPlant. A reset
+    // without a plant after one with it copies the shipped scene back.
+    plant_ = plant::Draw(plant_randomization_, request.seed, fixed_plant_);
+    plant::ApplyPlantTo(plant_, shipped_.get(), model_.get());
+    plant_applied_ = !plant_.IsDefault();
   }
   model::ResetToKeyframe(model_.get(), data_.get(), request.keyframe, request.seed, request.noise);
   if (request.target) {
@@ -42,6 +55,22 @@ void Simulation::Reset(const ResetRequest& request) {
   diverged_ = false;
   divergence_reason_.clear();
   HoldCurrentPosture();
+}
+
+void Simulation::SetPlant(const plant::PlantSpec& fixed,
+                          const plant::PlantRandomization& randomization) {
+  plant::ValidatePlantSpec(fixed, shipped_.get());
+  // What needs the model (the payload body, the servo groups) is the same for every seed; the
+  // values drawn are within the ranges ValidatePlantRandomization checked.
+  try {
+    plant::ValidatePlantSpec(plant::Draw(randomization, 0, fixed), shipped_.get());
+  } catch (const plant::PlantError& e) {
+    const std::string what = e.what();
+    throw plant::PlantError(what.rfind("plant.", 0) == 0 ? "plant_randomization." + what.substr(6)
+                                                         : what);
+  }
+  fixed_plant_ = fixed;
+  plant_randomization_ = randomization;
 }
 
 void Simulation::SetTarget(const std::array<double, 3>& position) {

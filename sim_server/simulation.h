@@ -16,6 +16,7 @@
 #include "plan/evaluator.h"
 #include "plan/plan.h"
 #include "plan/plan_message.h"
+#include "plant/plant.h"
 
 namespace hbmpc::sim_server {
 
@@ -55,7 +56,23 @@ class Simulation {
 
   // Resets to the keyframe with seeded noise. Holds the reset posture until a plan arrives.
   // Throws std::runtime_error for an unknown keyframe or a target on a scene without a marker.
+  // With a plant (SetPlant), each reset first makes the sim's model the shipped scene with the
+  // episode's plant applied: Draw(randomization, request.seed, fixed), then ApplyPlantTo.
   void Reset(const ResetRequest& request);
+
+  // The plant of every later episode: `fixed` with the randomized keys drawn at each reset from
+  // the reset's seed (plant/README.md). The planner never sees it: the fingerprint is the
+  // interface's, which no plant key changes. Both default: later resets restore the shipped scene.
+  // Throws plant::PlantError naming the key when a value does not fit this scene (an unknown
+  // payload body, a servo group without servos, a push_box key without the box).
+  void SetPlant(const plant::PlantSpec& fixed, const plant::PlantRandomization& randomization);
+  bool has_plant() const { return !fixed_plant_.IsDefault() || !plant_randomization_.IsEmpty(); }
+  const plant::PlantSpec& fixed_plant() const { return fixed_plant_; }
+  const plant::PlantRandomization& plant_randomization() const { return plant_randomization_; }
+  // The plant the sim's model has now: the last reset's draw (default before any reset).
+  const plant::PlantSpec& plant() const { return plant_; }
+  // The scene as loaded, which the planner's model matches.
+  const mjModel* shipped_model() const { return shipped_.get(); }
   void SetTarget(const std::array<double, 3>& position);
   bool has_target() const { return model_->nmocap > 0; }
 
@@ -96,6 +113,13 @@ class Simulation {
   void CheckDivergence();
 
   model::ModelPtr model_;
+  // A pristine copy of the scene as loaded: each episode's plant is applied to a fresh copy of it
+  // (into model_, whose address the evaluator and data_ keep).
+  model::ModelPtr shipped_;
+  plant::PlantSpec fixed_plant_;
+  plant::PlantRandomization plant_randomization_;
+  plant::PlantSpec plant_;
+  bool plant_applied_ = false;  // model_ differs from shipped_ (a plant was applied at a reset)
   model::DataPtr data_;
   int64_t fingerprint_;
   plan::PlanEvaluator evaluator_;

@@ -1,8 +1,10 @@
 #include "sim_server/summary_json.h"
 
+#include "plant/plant.h"
+
 namespace hbmpc::sim_server {
 nlohmann::json SummaryToJson(const ServerSummary& s) {
-  return {
+  nlohmann::json j = {
       {"physics_steps", s.physics_steps},
       {"sim_seconds", s.sim_seconds},
       {"wall_seconds", s.wall_seconds},
@@ -26,6 +28,14 @@ nlohmann::json SummaryToJson(const ServerSummary& s) {
       {"diverged", s.diverged},
       {"divergence_reason", s.divergence_reason},
   };
+  if (s.has_plant) {
+    // Before any reset the model is the shipped scene: no plant was drawn yet.
+    j["plant"] = s.plant_drawn ? plant::Describe(s.plant) : nlohmann::json(nullptr);
+    j["plant_episode_id"] = s.plant_episode_id;
+    j["plant_seed"] = s.plant_seed;
+    j["plant_randomization"] = plant::Describe(s.plant_randomization);
+  }
+  return j;
 }
 
 }  // namespace hbmpc::sim_server

@@ -7,8 +7,10 @@
 #include <cmath>
 #include <cstring>
 
+#include "model/fingerprint.h"
 #include "model/model.h"
 #include "plan/plan_message.h"
+#include "plant/plant.h"
 
 namespace hbmpc::sim_server {
 namespace {
@@ -245,6 +247,129 @@ TEST(Simulation, TwoSimulationsUnderTheSamePlanStayBitIdentical) {
   }
   EXPECT_EQ(std::memcmp(a.data()->qpos, b.data()->qpos, sizeof(double) * a.model()->nq), 0);
   EXPECT_EQ(std::memcmp(a.data()->qvel, b.data()->qvel, sizeof(double) * a.model()->nv), 0);
+}
+
+// The sim's model against the shipped scene, buffer and options: every compiled number.
+bool SameModel(const mjModel* a, const mjModel* b) {
+  return a->nbuffer == b->nbuffer && std::memcmp(a->buffer, b->buffer, a->nbuffer) == 0 &&
+         std::memcmp(&a->opt, &b->opt, sizeof(mjOption)) == 0;
+}
+
+int Body(const mjModel* m, const char* name) { return mj_name2id(m, mjOBJ_BODY, name); }
+
+// A robot geom that collides (the left foot's first colliding geom).
+int RobotFootGeom(const mjModel* m) {
+  const int foot = Body(m, "left_ankle_link");
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_bodyid[g] == foot && (m->geom_contype[g] || m->geom_conaffinity[g])) return g;
+  }
+  return -1;
+}
+
+TEST(Simulation, APlantChangesTheSimsModelAtTheResetAndLeavesThePlannersInterface) {
+  Simulation sim = MakeSim();
+  const mjModel* m = sim.model();
+  const int torso = Body(m, "torso_link");
+  const int geom = RobotFootGeom(m);
+  ASSERT_GE(geom, 0);
+  const double shipped_mass = m->body_mass[torso];
+  const double shipped_friction = m->geom_friction[3 * geom];
+  ASSERT_EQ(shipped_friction, 1.0);  // MuJoCo's default: the H1 sets none
+  const int64_t fingerprint = sim.fingerprint();
+  plant::PlantSpec spec;
+  spec.friction = 0.5;
+  spec.payload = plant::Payload{"torso_link", 5.0, {0, 0, 0}};
+  sim.SetPlant(spec, {});
+  EXPECT_TRUE(SameModel(sim.model(), sim.shipped_model())) << "the plant waits for the reset";
+
+  sim.Reset({.episode_id = 1, .seed = 3, .noise = 0.01});
+  EXPECT_EQ(sim.model(), m) << "the model keeps its address (the evaluator holds it)";
+  EXPECT_DOUBLE_EQ(m->body_mass[torso], shipped_mass + 5.0);
+  EXPECT_EQ(m->geom_friction[3 * geom], 0.5);
+  EXPECT_EQ(sim.shipped_model()->body_mass[torso], shipped_mass);
+  EXPECT_EQ(sim.shipped_model()->geom_friction[3 * geom], shipped_friction);
+  EXPECT_EQ(plant::Describe(sim.plant()), plant::Describe(spec));
+  EXPECT_EQ(sim.fingerprint(), fingerprint);
+  EXPECT_EQ(model::InterfaceFingerprint(m), fingerprint);
+  // A plan made for the shipped scene applies.
+  const PlanDecision decision = sim.OfferPlan(HoldPlan(sim, KeyPosture(m), 0.0, 0.1, 0, 0));
+  ASSERT_TRUE(decision.accepted) << decision.reason << ": " << decision.detail;
+  ASSERT_TRUE(sim.Step());
+  EXPECT_EQ(sim.control_source(), ControlSource::kPlan);
+
+  // A later episode without a plant is the shipped scene again, to the last bit.
+  sim.SetPlant({}, {});
+  sim.Reset({.episode_id = 2, .seed = 3, .noise = 0.01});
+  EXPECT_TRUE(SameModel(m, sim.shipped_model()));
+  EXPECT_EQ(m->body_mass[torso], shipped_mass);
+  EXPECT_TRUE(sim.plant().IsDefault());
+}
+
+TEST(Simulation, APlantEpisodeFromTheShippedSceneEachTimeAndADrawPerSeed) {
+  Simulation sim = MakeSim();
+  const mjModel* m = sim.model();
+  const int geom = RobotFootGeom(m);
+  const int torso = Body(m, "torso_link");
+  const double shipped_mass = m->body_mass[torso];
+  plant::PlantSpec fixed;
+  fixed.payload = plant::Payload{"torso_link", 2.0, {0, 0, 0}};
+  plant::PlantRandomization ranges;
+  ranges.friction = plant::Range{0.4, 0.8};
+  sim.SetPlant(fixed, ranges);
+  std::vector<double> frictions;
+  for (uint64_t seed : {5u, 6u, 5u}) {
+    sim.Reset({.episode_id = static_cast<int64_t>(seed), .seed = seed, .noise = 0.01});
+    const plant::PlantSpec expected = plant::Draw(ranges, seed, fixed);
+    EXPECT_EQ(plant::Describe(sim.plant()), plant::Describe(expected));
+    EXPECT_EQ(m->geom_friction[3 * geom], *expected.friction);
+    // Applied to the shipped scene, not on top of the last episode's: 2 kg once, not twice.
+    EXPECT_DOUBLE_EQ(m->body_mass[torso], shipped_mass + 2.0);
+    frictions.push_back(m->geom_friction[3 * geom]);
+  }
+  EXPECT_NE(frictions[0], frictions[1]);
+  EXPECT_EQ(frictions[0], frictions[2]);
+  EXPECT_GE(frictions[1], 0.4);
+  EXPECT_LT(frictions[1], 0.8);
+}
+
+TEST(Simulation, APlantStepsOtherwiseAndNoPlantStepsBitForBitAsBefore) {
+  Simulation plain = MakeSim(), defaulted = MakeSim(), heavy = MakeSim();
+  defaulted.SetPlant({}, {});  // a plant of defaults is no plant
+  plant::PlantSpec spec;
+  spec.payload = plant::Payload{"torso_link", 5.0, {0.1, 0, 0}};
+  heavy.SetPlant(spec, {});
+  for (Simulation* sim : {&plain, &defaulted, &heavy}) {
+    sim->Reset({.episode_id = 1, .seed = 9, .noise = 0.01});
+    for (int k = 0; k < 100; ++k) ASSERT_TRUE(sim->Step());
+  }
+  const int nq = plain.model()->nq;
+  EXPECT_EQ(std::memcmp(plain.data()->qpos, defaulted.data()->qpos, sizeof(double) * nq), 0);
+  EXPECT_NE(std::memcmp(plain.data()->qpos, heavy.data()->qpos, sizeof(double) * nq), 0);
+}
+
+TEST(Simulation, APlantThatDoesNotFitTheSceneIsRefusedNamingTheKey) {
+  Simulation sim = MakeSim();
+  plant::PlantSpec box;
+  box.payload = plant::Payload{"box", 1.0, {0, 0, 0}};
+  try {
+    sim.SetPlant(box, {});
+    FAIL() << "a payload on a body that is not the robot's was accepted";
+  } catch (const plant::PlantError& e) {
+    EXPECT_EQ(
+        std::string(e.what()).rfind("plant.payload.body: 'box' is not a body of the robot", 0), 0u)
+        << e.what();
+  }
+  plant::PlantRandomization ranges;
+  ranges.payload_body = "head";
+  ranges.payload_mass = plant::Range{0, 1};
+  try {
+    sim.SetPlant({}, ranges);
+    FAIL() << "a payload range on a body the scene lacks was accepted";
+  } catch (const plant::PlantError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("plant_randomization.payload.body: 'head'", 0), 0u)
+        << e.what();
+  }
+  EXPECT_FALSE(sim.has_plant()) << "a refused plant is not kept";
 }
 
 }  // namespace
