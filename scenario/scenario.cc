@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 namespace hbmpc::scenario {
@@ -136,6 +137,108 @@ Key Schedule(std::vector<task_manager::WalkGoal> Scenario::*field) {
           }};
 }
 
+// A YAML value as JSON, the form plant/ reads: plain scalars that read as numbers are numbers,
+// quoted ones stay text.
+nlohmann::json ToJson(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar: {
+      double number = 0;
+      if (n.Tag() != "!" && YAML::convert<double>::decode(n, number)) return number;
+      return n.Scalar();
+    }
+    case YAML::NodeType::Sequence: {
+      nlohmann::json out = nlohmann::json::array();
+      for (const auto& e : n) out.push_back(ToJson(e));
+      return out;
+    }
+    case YAML::NodeType::Map: {
+      nlohmann::json out = nlohmann::json::object();
+      for (const auto& e : n) out[e.first.as<std::string>()] = ToJson(e.second);
+      return out;
+    }
+    default:
+      return nullptr;
+  }
+}
+
+// JSON as flow YAML that ToJson reads back to the same values (numbers in nlohmann's shortest
+// text that reads back as the same double).
+void EmitJson(YAML::Emitter& out, const nlohmann::json& j) {
+  if (j.is_null()) {
+    out << YAML::Null;
+  } else if (j.is_object()) {
+    out << YAML::Flow << YAML::BeginMap;
+    for (const auto& [name, value] : j.items()) {
+      out << YAML::Key << name << YAML::Value;
+      EmitJson(out, value);
+    }
+    out << YAML::EndMap;
+  } else if (j.is_array()) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (const auto& value : j) EmitJson(out, value);
+    out << YAML::EndSeq;
+  } else if (j.is_string()) {
+    out << YAML::DoubleQuoted << j.get<std::string>();
+  } else {
+    out << j.dump();
+  }
+}
+
+// A PlantError names its key from the section down ("plant.payload.body: ..."): the scenario's
+// message names the file and that key.
+[[noreturn]] void FailPlant(const std::string& prefix, const std::string& section,
+                            const std::string& what) {
+  const size_t colon = what.find(": ");
+  if (colon != std::string::npos && what.rfind(section, 0) == 0 && what.find(' ') > colon) {
+    Fail(Where(prefix, what.substr(0, colon)), what.substr(colon + 2));
+  }
+  Fail(Where(prefix, section), what);
+}
+
+// A plant: or plant_randomization: section changes the keys it names (a JSON merge patch: null
+// drops a key) and keeps the others, so that a file may add to its base's plant and --set to the
+// file's; null as the whole section drops them all.
+void MergePlant(Scenario* s, const std::string& section, const nlohmann::json& patch,
+                const std::string& prefix) {
+  const bool ranges = section == "plant_randomization";
+  if (!patch.is_null() && !patch.is_object()) {
+    Fail(Where(prefix, section),
+         std::string("expected a map of ") + (ranges ? "key: [lo, hi]" : "key: value") +
+             " (keys: friction, payload, mass_scale, servo_gain_scale, joint_damping_scale, "
+             "armature_scale, push_box_mass, push_box_friction; plant/README.md)");
+  }
+  try {
+    if (ranges) {
+      nlohmann::json merged = plant::Describe(s->plant_randomization);
+      merged.merge_patch(patch);
+      s->plant_randomization =
+          patch.is_null() ? plant::PlantRandomization{} : plant::PlantRandomizationFromJson(merged);
+    } else {
+      nlohmann::json merged = plant::Describe(s->plant);
+      merged.merge_patch(patch);
+      s->plant = patch.is_null() ? plant::PlantSpec{} : plant::PlantSpecFromJson(merged);
+    }
+  } catch (const plant::PlantError& e) {
+    FailPlant(prefix, section, e.what());
+  }
+}
+
+// An error of the drawn plant (plant::Draw, or a check of its result) comes from the ranges: the
+// fixed keys were checked alone. The library names the spec's key ("plant.payload.body").
+std::string OnTopOfPlant(const std::string& what) {
+  return what.rfind("plant.", 0) == 0 ? "plant_randomization." + what.substr(6) : what;
+}
+
+Key PlantSection(const std::string& section) {
+  return {"a map of plant keys (plant/README.md)",
+          [section](Scenario* s, const YAML::Node& n, const std::string& prefix,
+                    const std::string& /*key*/) { MergePlant(s, section, ToJson(n), prefix); }};
+}
+
+bool IsPlantSection(const std::string& name) {
+  return name == "plant" || name == "plant_randomization";
+}
+
 const std::map<std::string, Key>& Keys() {
   static const std::map<std::string, Key> keys = {
       {"task", Choice(&Scenario::task, {"stand", "walk", "push"})},
@@ -168,6 +271,8 @@ const std::map<std::string, Key>& Keys() {
       {"walk_speed", Ranged(&Scenario::walk_speed, 1e-3, 10, "(0, 10] m/s")},
       {"walk_schedule", Schedule(&Scenario::walk_schedule)},
       {"timeout_seconds", Ranged(&Scenario::timeout_seconds, 0, 1e7, "[0, 1e7] s (0: none)")},
+      {"plant", PlantSection("plant")},
+      {"plant_randomization", PlantSection("plant_randomization")},
   };
   return keys;
 }
@@ -220,6 +325,14 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   Scenario s;
   s.source = path;
   ApplyFile(&s, path, 0);
+  // Consecutive plant.* (or plant_randomization.*) overrides make one patch, so that a payload's
+  // keys may come one --set at a time (a body alone is not yet a payload).
+  std::string plant_head, plant_where;
+  nlohmann::json plant_patch;
+  auto flush_plant = [&] {
+    if (!plant_head.empty()) MergePlant(&s, plant_head, plant_patch, plant_where);
+    plant_head.clear();
+  };
   for (const std::string& o : overrides) {
     const size_t eq = o.find('=');
     const std::string where = "--set " + o;
@@ -228,13 +341,42 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     const YAML::Node value = YAML::Load(o.substr(eq + 1));
     const size_t dot = key.find('.');
     const std::string head = key.substr(0, dot);
-    if (dot != std::string::npos && (head == "planner_settings" || head == "cost_parameters")) {
+    if (head != plant_head || dot == std::string::npos) flush_plant();
+    if (dot != std::string::npos && IsPlantSection(head)) {
+      if (plant_head.empty()) {
+        plant_head = head;
+        plant_where = where;
+        plant_patch = nlohmann::json::object();
+      } else {
+        plant_where += " " + where;
+      }
+      nlohmann::json* at = &plant_patch;
+      for (size_t from = dot + 1;;) {
+        const size_t next = key.find('.', from);
+        const std::string part = key.substr(from, next - from);
+        if (part.empty()) Fail(where, "expected " + head + ".KEY[.SUBKEY]=value");
+        if (!at->is_object()) *at = nlohmann::json::object();
+        at = &(*at)[part];
+        if (next == std::string::npos) break;
+        from = next + 1;
+      }
+      *at = ToJson(value);
+    } else if (dot != std::string::npos &&
+               (head == "planner_settings" || head == "cost_parameters")) {
       YAML::Node map;
       map[key.substr(dot + 1)] = value;
       Apply(&s, head, map, where);
     } else {
       Apply(&s, key, value, where);
     }
+  }
+  flush_plant();
+  // The ranges drawn on top of the fixed keys must make a plant too (a servo group ranged while
+  // an overlapping one is fixed does not); what needs the scene is CheckPlantFitsScene's.
+  try {
+    DrawnPlant(s);
+  } catch (const plant::PlantError& e) {
+    FailPlant(path, "plant_randomization", OnTopOfPlant(e.what()));
   }
   if (s.task.empty()) throw ScenarioError(path + ": key 'task' is required (stand | walk | push)");
   if (s.scene.empty()) s.scene = s.task;
@@ -289,8 +431,31 @@ std::string ToYaml(const Scenario& s) {
   }
   out << YAML::EndSeq;
   out << YAML::Key << "timeout_seconds" << YAML::Value << s.timeout_seconds;
+  out << YAML::Key << "plant" << YAML::Value;
+  EmitJson(out, plant::Describe(s.plant));
+  out << YAML::Key << "plant_randomization" << YAML::Value;
+  EmitJson(out, plant::Describe(s.plant_randomization));
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
+}
+
+void CheckPlantFitsScene(const Scenario& s, const mjModel* scene) {
+  try {
+    plant::ValidatePlantSpec(s.plant, scene);
+  } catch (const plant::PlantError& e) {
+    FailPlant(s.source, "plant", e.what());
+  }
+  // What the ranges need of the model (their payload body, their servo groups, the box) is the
+  // same for every seed; the drawn values are within ranges LoadScenario checked.
+  try {
+    plant::ValidatePlantSpec(DrawnPlant(s), scene);
+  } catch (const plant::PlantError& e) {
+    FailPlant(s.source, "plant_randomization", OnTopOfPlant(e.what()));
+  }
+}
+
+plant::PlantSpec DrawnPlant(const Scenario& s) {
+  return plant::Draw(s.plant_randomization, static_cast<uint64_t>(s.seed), s.plant);
 }
 
 }  // namespace hbmpc::scenario

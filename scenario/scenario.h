@@ -36,14 +36,28 @@
 //     - {at: 8, speed: 0.6, direction: 30}
 //                              # or, e.g. with --set, the text form "0:1:0,8:0.6:30"
 //   timeout_seconds: 0         # wall-clock limit of the run (0: none)
+//   plant: {friction: 0.5, payload: {body: torso_link, mass: 5, pos: [0, 0, 0]}}
+//                              # the sim's plant, never the planner's model (plant/README.md:
+//                              # friction, payload, mass_scale, servo_gain_scale,
+//                              # joint_damping_scale, armature_scale, push_box_mass,
+//                              # push_box_friction); absent or null: the shipped scene
+//   plant_randomization: {friction: [0.5, 1.0], payload: {body: torso_link, mass: [0, 5]}}
+//                              # [lo, hi] per key, drawn uniformly on [lo, hi) once per episode
+//                              # from the seed, on top of plant
 //
-// `--set key=value` overrides any key; map entries as `planner_settings.horizon=0.5`.
+// `--set key=value` overrides any key; map entries as `planner_settings.horizon=0.5`, plant keys
+// as `plant.friction=0.5` or `plant_randomization.payload.mass=[0, 5]`. A plant: section (in a
+// file, its base or --set) changes the keys it names and keeps the others; a key set to null (~)
+// goes back to the shipped scene's value, and `plant: ~` drops them all.
+
+#include <mujoco/mujoco.h>
 
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "plant/plant.h"
 #include "task_manager/walk_schedule.h"
 
 namespace hbmpc::scenario {
@@ -77,6 +91,9 @@ struct Scenario {
   // schedule then owns the planner's goal.speed and goal.direction (use goal.speed_offset).
   std::vector<task_manager::WalkGoal> walk_schedule;
   double timeout_seconds = 0;
+  // The sim's plant and its per-episode ranges (plant/README.md); sim_server alone applies them.
+  plant::PlantSpec plant;
+  plant::PlantRandomization plant_randomization;
 };
 
 // Thrown for anything wrong in a scenario; what() names the file, the key and what is allowed.
@@ -89,5 +106,14 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 
 // The scenario as YAML with every key resolved (written beside each run's results).
 std::string ToYaml(const Scenario& scenario);
+
+// Throws ScenarioError naming the file and the key (e.g. "key 'plant.payload.body'") when the
+// plant or its ranges do not fit the scene's model: a payload on a body the robot does not have, a
+// servo group without servos, a push_box key on a scene without the box.
+void CheckPlantFitsScene(const Scenario& scenario, const mjModel* scene);
+
+// The plant sim_server applies in the run's episode: plant_randomization drawn from the seed the
+// task manager resets with (the scenario's) on top of plant — plant::Draw, so the same values.
+plant::PlantSpec DrawnPlant(const Scenario& scenario);
 
 }  // namespace hbmpc::scenario

@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
+
+#include "model/model.h"
 
 namespace hbmpc::scenario {
 namespace {
@@ -180,6 +183,116 @@ TEST(Scenario, BaseFileFirstThenTheFilesOwnKeysWithMapsMerged) {
       ErrorOf(std::string("base: ") + std::filesystem::path(looped).filename().string() + "\n");
   EXPECT_NE(cycle.find("key 'base'"), std::string::npos) << cycle;
   EXPECT_NE(cycle.find("a cycle?"), std::string::npos) << cycle;
+}
+
+TEST(Scenario, PlantAndItsRangesLoadMergeThroughBaseAndSetAndWriteBack) {
+  const std::string base = Write(
+      "task: walk\nplant: {friction: 0.5, payload: {body: torso_link, mass: 5, pos: [0, 0, "
+      "0.1]}}\n");
+  const std::string name = std::filesystem::path(base).filename().string();
+  const Scenario s = LoadScenario(
+      Write("base: " + name +
+            "\nplant: {mass_scale: 1.1}\n"
+            "plant_randomization: {friction: [0.4, 0.8], servo_gain_scale: {arms: [0.8, 1]}}\n"),
+      {"plant.payload.mass=7", "plant.servo_gain_scale.legs=0.9",
+       "plant_randomization.payload.body=pelvis", "plant_randomization.payload.mass=[1, 2]"});
+  ASSERT_TRUE(s.plant.friction.has_value());
+  EXPECT_EQ(*s.plant.friction, 0.5);  // the base's, kept: a section changes what it names
+  ASSERT_TRUE(s.plant.payload.has_value());
+  EXPECT_EQ(s.plant.payload->body, "torso_link");
+  EXPECT_EQ(s.plant.payload->mass, 7);  // the --set, on the base's payload
+  EXPECT_EQ(s.plant.payload->pos, (std::array<double, 3>{0, 0, 0.1}));
+  EXPECT_EQ(s.plant.mass_scale, 1.1);
+  EXPECT_EQ(s.plant.servo_gain_scale, (std::map<std::string, double>{{"legs", 0.9}}));
+  ASSERT_TRUE(s.plant_randomization.friction.has_value());
+  EXPECT_EQ(s.plant_randomization.friction->lo, 0.4);
+  EXPECT_EQ(s.plant_randomization.friction->hi, 0.8);
+  // Two consecutive --set make one payload (the body alone would be refused: no mass).
+  ASSERT_TRUE(s.plant_randomization.payload_body.has_value());
+  EXPECT_EQ(*s.plant_randomization.payload_body, "pelvis");
+  ASSERT_TRUE(s.plant_randomization.payload_mass.has_value());
+  EXPECT_EQ(s.plant_randomization.payload_mass->hi, 2);
+  EXPECT_EQ(s.plant_randomization.servo_gain_scale.at("arms").lo, 0.8);
+
+  // The resolved YAML loads back to the same plant and ranges.
+  const Scenario again = LoadScenario(Write(ToYaml(s)));
+  EXPECT_EQ(plant::Describe(again.plant), plant::Describe(s.plant));
+  EXPECT_EQ(plant::Describe(again.plant_randomization), plant::Describe(s.plant_randomization));
+  EXPECT_EQ(ToYaml(again), ToYaml(s));
+  // A nominal scenario writes every key at the shipped scene's value, and reads back nominal.
+  const Scenario nominal = LoadScenario(Write(ToYaml(LoadScenario(Write("task: stand\n")))));
+  EXPECT_TRUE(nominal.plant.IsDefault());
+  EXPECT_TRUE(nominal.plant_randomization.IsEmpty());
+  // null drops a key, or the whole section.
+  EXPECT_FALSE(LoadScenario(Write(ToYaml(s)), {"plant.friction=~"}).plant.friction.has_value());
+  EXPECT_TRUE(LoadScenario(Write(ToYaml(s)), {"plant=~"}).plant.IsDefault());
+
+  // The run's drawn plant: the ranges' draw from the seed on top of the fixed keys (plant::Draw).
+  const plant::PlantSpec drawn = DrawnPlant(s);
+  EXPECT_EQ(plant::Describe(drawn),
+            plant::Describe(plant::Draw(s.plant_randomization, 0, s.plant)));
+  ASSERT_TRUE(drawn.friction.has_value());
+  EXPECT_GE(*drawn.friction, 0.4);
+  EXPECT_LT(*drawn.friction, 0.8);
+  EXPECT_EQ(drawn.mass_scale, 1.1);
+  EXPECT_NE(*DrawnPlant(LoadScenario(Write(ToYaml(s)), {"seed=1"})).friction, *drawn.friction);
+}
+
+TEST(Scenario, BadPlantValuesNameTheFileAndTheKeyAndTheAllowedRange) {
+  const std::string negative = ErrorOf("task: stand\nplant: {friction: -0.1}\n");
+  EXPECT_NE(negative.find(".yaml: key 'plant.friction': got -0.1; allowed: [1e-05, inf)"),
+            std::string::npos)
+      << negative;
+  const std::string zero = ErrorOf("task: stand\n", {"plant.mass_scale=0"});
+  EXPECT_NE(zero.find("--set plant.mass_scale=0: key 'plant.mass_scale': got 0; allowed: (0, inf)"),
+            std::string::npos)
+      << zero;
+  const std::string mass = ErrorOf("task: stand\nplant: {payload: {body: pelvis, mass: -1}}\n");
+  EXPECT_NE(mass.find("key 'plant.payload.mass': got -1"), std::string::npos) << mass;
+  const std::string unknown = ErrorOf("task: stand\nplant: {frictoin: 0.5}\n");
+  EXPECT_NE(unknown.find("key 'plant.frictoin': unknown key; allowed: friction"), std::string::npos)
+      << unknown;
+  const std::string reversed =
+      ErrorOf("task: stand\nplant_randomization: {friction: [0.9, 0.5]}\n");
+  EXPECT_NE(reversed.find("key 'plant_randomization.friction': got [0.9, 0.5]; lo must be <= hi"),
+            std::string::npos)
+      << reversed;
+  const std::string scalar = ErrorOf("task: stand\nplant: 0.5\n");
+  EXPECT_NE(scalar.find("key 'plant': expected a map of key: value"), std::string::npos) << scalar;
+  const std::string overlap = ErrorOf(
+      "task: stand\nplant: {servo_gain_scale: {legs: 0.9}}\n"
+      "plant_randomization: {servo_gain_scale: {knees: [0.8, 1]}}\n");
+  EXPECT_NE(overlap.find("key 'plant_randomization.servo_gain_scale': groups 'knees' and 'legs' "
+                         "both contain actuator"),
+            std::string::npos)
+      << overlap;
+  const std::string body_alone = ErrorOf("task: stand\n", {"plant.payload.body=torso_link"});
+  EXPECT_NE(body_alone.find("key 'plant.payload.mass': missing"), std::string::npos) << body_alone;
+}
+
+TEST(Scenario, APlantThatDoesNotFitTheSceneIsRefusedNamingTheKey) {
+  const model::ModelPtr stand = model::LoadModel(model::ResolveScene("stand"));
+  auto error = [&](const std::string& yaml) -> std::string {
+    try {
+      CheckPlantFitsScene(LoadScenario(Write(yaml)), stand.get());
+    } catch (const ScenarioError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error("task: stand\nplant: {friction: 0.5, payload: {body: torso_link, mass: 5}}\n"),
+            "");
+  const std::string body = error("task: stand\nplant: {payload: {body: box, mass: 5}}\n");
+  EXPECT_NE(body.find(".yaml: key 'plant.payload.body': 'box' is not a body of the robot; allowed: "
+                      "pelvis"),
+            std::string::npos)
+      << body;
+  const std::string ranged =
+      error("task: stand\nplant_randomization: {payload: {body: head, mass: [0, 1]}}\n");
+  EXPECT_NE(ranged.find("key 'plant_randomization.payload.body': 'head'"), std::string::npos)
+      << ranged;
+  const std::string box = error("task: stand\nplant: {push_box_mass: 2}\n");
+  EXPECT_NE(box.find("key 'plant.push_box_mass'"), std::string::npos) << box;
 }
 
 TEST(Scenario, ShippedScenariosLoad) {
