@@ -127,6 +127,33 @@ ReferencePlannerSeconds ReferencePlannerTime(const std::string& task) {
   return {};
 }
 
+std::string PlantText(const nlohmann::json& plant) {
+  if (!plant.is_object()) return "nominal";
+  // Shortest text that reads back as the same double, as the summary holds it.
+  auto number = [](const nlohmann::json& v) { return v.dump(); };
+  std::string text;
+  auto add = [&](const std::string& part) { text += (text.empty() ? "" : ", ") + part; };
+  for (const auto& [key, value] : plant.items()) {
+    if (value.is_null()) continue;
+    if (key == "payload") {
+      const nlohmann::json pos = value.value("pos", nlohmann::json::array({0, 0, 0}));
+      std::string at;
+      for (const auto& x : pos) at += (at.empty() ? "" : ", ") + number(x);
+      add("payload " + number(value.value("mass", nlohmann::json(0.0))) + " kg on " +
+          value.value("body", std::string("?")) + " at (" + at + ")");
+    } else if (key == "servo_gain_scale") {
+      for (const auto& [group, scale] : value.items()) {
+        add("servo_gain_scale." + group + " " + number(scale));
+      }
+    } else if (value.is_number() && key.size() > 6 && key.substr(key.size() - 6) == "_scale") {
+      if (value.get<double>() != 1.0) add(key + " " + number(value));
+    } else {
+      add(key + " " + number(value));
+    }
+  }
+  return text.empty() ? "nominal" : text;
+}
+
 std::string MarkdownTable(const std::vector<std::string>& header,
                           const std::vector<std::vector<std::string>>& rows) {
   auto line = [](const std::vector<std::string>& cells) {
@@ -224,6 +251,29 @@ std::string ReportMarkdown(const ReportInput& input, const std::vector<std::stri
                     Fixed(s.max, 3)});
   }
   md += MarkdownTable({"task", "method", "seeds", "median", "min", "max"}, rows);
+
+  // Which plant each run's sim ran (the planner's model is always the shipped scene), when any
+  // run's differs from the shipped one: the score of a perturbation beside the nominal runs.
+  rows.clear();
+  bool any_plant = false;
+  for (size_t i = 0; i < input.runs.size(); ++i) {
+    const nlohmann::json& s = input.summaries[i];
+    if (s.is_null()) continue;
+    const std::string plant = PlantText(s.value("plant", nlohmann::json()));
+    any_plant |= plant != "nominal";
+    const bool fell = s.value("fell", false);
+    rows.push_back({input.runs[i].id, s.value("task", "?"), MethodOf(input.runs[i], s),
+                    s.contains("seed") ? s["seed"].dump() : "?", plant,
+                    Fixed(s.value("score", 0.0)),
+                    fell ? "at " + Fixed(s.value("fall_time", 0.0), 2) + " s" : "no"});
+  }
+  if (any_plant) {
+    md +=
+        "\n## Plant — what each run's sim ran\n\nThe sim's plant (plant/README.md; every value "
+        "drawn for the run, from its summary.json); the planner planned on the shipped scene "
+        "throughout.\n\n";
+    md += MarkdownTable({"run", "task", "method", "seed", "plant", "episode score", "fall"}, rows);
+  }
 
   md +=
       "\n## Table 2 — planner time per episode\n\nWall clock, so it varies with the machine and "

@@ -43,6 +43,11 @@ ReferencePlannerSeconds ReferencePlannerTime(const std::string& task);
 std::string MarkdownTable(const std::vector<std::string>& header,
                           const std::vector<std::vector<std::string>>& rows);
 
+// A run's plant as summary.json's "plant" (plant::Describe) gives it, the keys that differ from the
+// shipped scene only: "friction 0.5, payload 5 kg on torso_link at (0, 0, 0)"; "nominal" for a
+// summary without one (or with every key at its default).
+std::string PlantText(const nlohmann::json& plant);
+
 struct ReportInput {
   std::string campaign_name;
   std::vector<CampaignRun> runs;

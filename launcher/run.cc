@@ -20,6 +20,7 @@
 #include "launcher/progress_line.h"
 #include "launcher/run_commands.h"
 #include "model/model.h"
+#include "plant/plant.h"
 
 namespace hbmpc::launcher {
 
@@ -66,7 +67,7 @@ void CheckFitsTheTask(const Scenario& s, const mjModel* model, const RunOptions&
 // logger's counts.
 void PrepareOutput(const Scenario& s, const RunFiles& f) {
   fs::create_directories(f.logs);
-  std::ofstream(f.scenario_yaml) << scenario::ToYaml(s);
+  std::ofstream(f.scenario_yaml) << ScenarioFileText(s);
   fs::remove(f.summary);
   fs::remove(f.checkpoint);
   fs::remove(f.recorder_stats);
@@ -190,10 +191,30 @@ void AddToSummary(const std::string& path, const std::string& key, const nlohman
   std::filesystem::rename(tmp, path);
 }
 
+// The plant the sim applied (sim_summary.json, written as it exits) into summary.json: the sim's
+// own report is exact by construction, where a second draw elsewhere would be exact only as long
+// as every input matched. Warns if it is not the plant scenario.yaml announced.
+void AddPlantToSummary(const Scenario& s, const RunFiles& f) {
+  std::ifstream in(f.sim_summary);
+  const nlohmann::json sim = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!sim.is_object() || !sim.contains("plant")) {
+    spdlog::warn("hbmpc run: {} does not report the plant; summary.json has none", f.sim_summary);
+    return;
+  }
+  if (sim["plant"] != plant::Describe(scenario::DrawnPlant(s))) {
+    spdlog::warn("hbmpc run: the sim reports the plant {}, not the {} scenario.yaml announced",
+                 sim["plant"].dump(), plant::Describe(scenario::DrawnPlant(s)).dump());
+  }
+  AddToSummary(f.summary, "plant", sim["plant"]);
+  AddToSummary(f.summary, "plant_randomization",
+               sim.value("plant_randomization", nlohmann::json()));
+}
+
 }  // namespace
 
 int RunScenario(const Scenario& s, const RunOptions& o) {
   const model::ModelPtr model = LoadScene(s);
+  scenario::CheckPlantFitsScene(s, model.get());
   CheckFitsTheTask(s, model.get(), o);
   const Cadence cadence = ResolveCadence(s, model->opt.timestep);
   const RunFiles files(o.out_dir);
@@ -233,6 +254,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
     return 1;
   }
   AddToSummary(files.summary, "recording_complete", recording_problem.empty());
+  if (!s.plant.IsDefault() || !s.plant_randomization.IsEmpty()) AddPlantToSummary(s, files);
   return 0;
 }
 

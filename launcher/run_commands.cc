@@ -4,6 +4,7 @@
 #include <optional>
 #include <sstream>
 
+#include "plant/plant.h"
 #include "rewards/task_kind.h"
 #include "task_manager/protocol.h"
 #include "task_manager/walk_schedule.h"
@@ -105,7 +106,25 @@ ChildCommand SimCommand(const Scenario& s, const RunOptions& o, const RunFiles& 
     Append(&c.argv, {"--plan-delay-steps", std::to_string(s.plan_delay_steps)});
   }
   if (!lockstep) Append(&c.argv, {"--realtime-rate", FlagNumber(s.realtime_rate)});
+  // The sim's alone: the planner keeps the shipped scene. No flag without a plant, so that a
+  // nominal run's sim is what it always was.
+  if (!s.plant.IsDefault()) Append(&c.argv, {"--plant", plant::Describe(s.plant).dump()});
+  if (!s.plant_randomization.IsEmpty()) {
+    Append(&c.argv, {"--plant-randomization", plant::Describe(s.plant_randomization).dump()});
+  }
   return c;
+}
+
+std::string ScenarioFileText(const Scenario& s) {
+  std::string text = scenario::ToYaml(s);
+  if (s.plant.IsDefault() && s.plant_randomization.IsEmpty()) return text;
+  // A comment keeps the file a scenario (the logger's copy is read back as one) while the log's
+  // run metadata carries every value the sim draws.
+  return text + "# The plant sim_server draws for this run's episode (seed " +
+         std::to_string(s.seed) +
+         "): plant_randomization drawn on top of plant, every value (plant/README.md).\n"
+         "# plant_drawn: " +
+         plant::Describe(scenario::DrawnPlant(s)).dump() + "\n";
 }
 
 ChildCommand TaskManagerCommand(const Scenario& s, const RunOptions& o, const RunFiles& f,

@@ -46,8 +46,13 @@ struct ChildCommand {
 
 // The process that plans: mpc_server, or scripted_planner for `planner: scripted`.
 ChildCommand PlannerCommand(const scenario::Scenario& s, const RunOptions& o, const RunFiles& f);
+// With a plant: --plant and --plant-randomization (plant::Describe's JSON), the sim's only.
 ChildCommand SimCommand(const scenario::Scenario& s, const RunOptions& o, const RunFiles& f,
                         const Cadence& c);
+// DIR/scenario.yaml: ToYaml, and with a plant a last comment line `# plant_drawn: JSON`, the plant
+// sim_server applies in the run's episode (scenario::DrawnPlant), every value — what the logger
+// stores in the log's run_metadata_t.config_yaml.
+std::string ScenarioFileText(const scenario::Scenario& s);
 // wait_for: the processes the task manager waits for before it resets the episode (it re-announces
 // the episode to those of them other than sim_server that restart: the planners).
 ChildCommand TaskManagerCommand(const scenario::Scenario& s, const RunOptions& o, const RunFiles& f,

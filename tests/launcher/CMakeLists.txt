@@ -21,3 +21,8 @@ add_dependencies(system_scenario_test hbmpc mpc_server sim_server task_manager s
                  logger)
 
 hbmpc_unit_test(run_commands_test SOURCES run_commands_test.cc LIBS hbmpc_launcher)
+
+hbmpc_scenario_test(plant_scenario_test SOURCES plant_scenario_test.cc
+                    LIBS hbmpc_scenario_support hbmpc_logger hbmpc_model nlohmann_json::nlohmann_json
+                    TIMEOUT 600)
+add_dependencies(plant_scenario_test hbmpc mpc_server sim_server task_manager logger)

@@ -117,5 +117,52 @@ TEST(EvalReport, TablesGroupRunsByTaskAndMethod) {
   EXPECT_EQ(data["groups"][1]["cost"], "hb");
 }
 
+TEST(EvalReport, APlantIsWrittenAsTheKeysThatDifferFromTheShippedScene) {
+  EXPECT_EQ(PlantText(nlohmann::json()), "nominal");
+  const nlohmann::json defaults = {
+      {"friction", nullptr},        {"payload", nullptr},
+      {"mass_scale", 1.0},          {"servo_gain_scale", nlohmann::json::object()},
+      {"joint_damping_scale", 1.0}, {"armature_scale", 1.0},
+      {"push_box_mass", nullptr},   {"push_box_friction", nullptr}};
+  EXPECT_EQ(PlantText(defaults), "nominal");
+  nlohmann::json plant = defaults;
+  plant["friction"] = 0.5;
+  plant["payload"] = {{"body", "torso_link"}, {"mass", 5.0}, {"pos", {0.0, 0.0, 0.1}}};
+  plant["servo_gain_scale"] = {{"knees", 0.85}};
+  plant["joint_damping_scale"] = 2.0;
+  EXPECT_EQ(PlantText(plant),
+            "friction 0.5, joint_damping_scale 2.0, payload 5.0 kg on torso_link at (0.0, 0.0, "
+            "0.1), servo_gain_scale.knees 0.85");
+}
+
+TEST(EvalReport, RunsOnAnotherPlantAreListedWithTheirPlantAndOnlyThen) {
+  ReportInput input;
+  input.campaign_name = "plants";
+  input.runs = {{"walk-seed7", {{"task", "walk"}, {"seed", "7"}}, {}},
+                {"walk-plant.friction=0.5-seed7",
+                 {{"task", "walk"}, {"plant.friction", "0.5"}, {"seed", "7"}},
+                 {}}};
+  nlohmann::json nominal = Summary("walk", "shaped", 428.5, false, 1, 1, 1);
+  nominal["seed"] = 7;
+  nlohmann::json slippery = Summary("walk", "shaped", 27.1, true, 1, 1, 1);
+  slippery["seed"] = 7;
+  slippery["fall_time"] = 2.08;
+  slippery["plant"] = {{"friction", 0.5}, {"payload", nullptr}, {"mass_scale", 1.0}};
+  input.summaries = {nominal, nominal};
+  EXPECT_EQ(ReportMarkdown(input, {}).find("## Plant"), std::string::npos)
+      << "no plant section when every run is nominal";
+  input.summaries = {nominal, slippery};
+  const std::string md = ReportMarkdown(input, {});
+  EXPECT_NE(md.find("## Plant — what each run's sim ran"), std::string::npos) << md;
+  EXPECT_NE(md.find("| walk-seed7 | walk | ilqg/shaped | 7 | nominal | 428.5 | no |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| walk-plant.friction=0.5-seed7 | walk | ilqg/shaped plant.friction=0.5 | 7 "
+                    "| friction 0.5 | 27.1 | at 2.08 s |"),
+            std::string::npos)
+      << md;
+  EXPECT_LT(md.find("## Plant"), md.find("## Table 2")) << "deterministic: above Table 2";
+}
+
 }  // namespace
 }  // namespace hbmpc::launcher

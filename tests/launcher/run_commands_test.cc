@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,59 @@ TEST(ResolveCadence, RefusesAPlanDelayOutsideLockstepMpc) {
   s.planner = "ilqg";
   s.clock = "realtime";
   EXPECT_THROW(ResolveCadence(s, kTimestep), scenario::ScenarioError);
+}
+
+// The plant goes to the sim alone, as plant::Describe's JSON (every key; null and 1 are the
+// shipped scene's); the planner's command line is the nominal one, so it plans on the shipped
+// scene. Without a plant the sim gets no plant flag (LockstepIlqgWithTheDefaults).
+TEST(EpisodeCommands, ThePlantAndItsRangesGoToTheSimOnly) {
+  scenario::Scenario s = Walk();
+  const RunFiles f("/runs/a");
+  const Argv nominal_planner =
+      MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep)).services[0].argv;
+  const Argv nominal_sim =
+      MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep)).services[1].argv;
+  s.plant.friction = 0.5;
+  s.plant.payload = plant::Payload{"torso_link", 5.0, {0, 0, 0}};
+  s.plant_randomization.mass_scale = plant::Range{0.9, 1.1};
+  const EpisodeCommands e = MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
+  EXPECT_EQ(e.services[0].argv, nominal_planner);
+  Argv sim = nominal_sim;
+  sim.insert(
+      sim.end(),
+      {"--plant",
+       "{\"armature_scale\":1.0,\"friction\":0.5,\"joint_damping_scale\":1.0,\"mass_scale\":1.0,"
+       "\"payload\":{\"body\":\"torso_link\",\"mass\":5.0,\"pos\":[0.0,0.0,0.0]},"
+       "\"push_box_friction\":null,\"push_box_mass\":null,\"servo_gain_scale\":{}}",
+       "--plant-randomization",
+       "{\"armature_scale\":null,\"friction\":null,\"joint_damping_scale\":null,"
+       "\"mass_scale\":[0.9,1.1],\"payload\":null,\"push_box_friction\":null,"
+       "\"push_box_mass\":null,\"servo_gain_scale\":{}}"});
+  EXPECT_EQ(e.services[1].argv, sim);
+  for (const std::string& arg : e.task_manager.argv) {
+    EXPECT_EQ(arg.find("plant"), std::string::npos) << arg;
+  }
+}
+
+// scenario.yaml (what the logger stores as the run's metadata) ends with the drawn plant as a
+// comment, so that it still loads as the scenario; a nominal run's is ToYaml alone.
+TEST(ScenarioFileText, EndsWithThePlantTheSimDrawsForTheSeed) {
+  scenario::Scenario s = Walk();
+  EXPECT_EQ(ScenarioFileText(s), scenario::ToYaml(s));
+  s.seed = 7;
+  s.plant.friction = 0.5;
+  s.plant_randomization.mass_scale = plant::Range{0.9, 1.1};
+  const std::string text = ScenarioFileText(s);
+  ASSERT_EQ(text.rfind(scenario::ToYaml(s), 0), 0u) << text;
+  const std::string tag = "# plant_drawn: ";
+  const size_t at = text.find(tag);
+  ASSERT_NE(at, std::string::npos) << text;
+  const nlohmann::json drawn = nlohmann::json::parse(text.substr(at + tag.size()));
+  EXPECT_EQ(drawn, plant::Describe(plant::Draw(s.plant_randomization, 7, s.plant)));
+  EXPECT_EQ(drawn["friction"], 0.5);
+  EXPECT_GE(drawn["mass_scale"].get<double>(), 0.9);
+  EXPECT_LT(drawn["mass_scale"].get<double>(), 1.1);
+  EXPECT_NE(drawn["mass_scale"].get<double>(), 1.0);
 }
 
 TEST(EpisodeCommands, LockstepIlqgWithTheDefaults) {

@@ -150,6 +150,31 @@ std::vector<BadConfig> Table() {
         "no setting 'derivative_skip'",
         "allowed: absolute_noise, end_link_contacts, horizon, interpolation, noise_std, "
         "num_candidates"}},
+      // The sim's plant (scenario/scenario.h, plant/README.md): values in LoadScenario, what
+      // needs the scene (the payload's body) in RunScenario, both before anything starts.
+      {"plant_negative_friction",
+       "task: stand\nplant: {friction: -0.1}\n",
+       {},
+       {"@/plant_negative_friction.yaml: key 'plant.friction': got -0.1; allowed: [1e-05, inf)"}},
+      {"plant_unknown_payload_body",
+       "task: stand\nplant: {payload: {body: tail, mass: 5}}\n",
+       {},
+       {"@/plant_unknown_payload_body.yaml: key 'plant.payload.body': 'tail' is not a body of the "
+        "robot; allowed: pelvis, "}},
+      {"plant_mass_scale_zero",
+       "task: stand\nplant: {mass_scale: 0}\n",
+       {},
+       {"@/plant_mass_scale_zero.yaml: key 'plant.mass_scale': got 0; allowed: (0, inf)"}},
+      {"plant_range_reversed",
+       "task: stand\nplant_randomization: {friction: [0.9, 0.5]}\n",
+       {},
+       {"@/plant_range_reversed.yaml: key 'plant_randomization.friction': got [0.9, 0.5]; lo must "
+        "be <= hi"}},
+      {"plant_override_negative_mass",
+       "task: stand\n",
+       {"--set", "plant.payload={body: torso_link, mass: -5}"},
+       {"--set plant.payload={body: torso_link, mass: -5}: key 'plant.payload.mass': got -5; "
+        "allowed: [0, inf)"}},
   };
 }
 
@@ -187,29 +212,16 @@ TEST(BadConfig, EveryBadScenarioIsExitTwoWithAMessageNamingWhatIsWrongAndStartsN
   }
 }
 
-// The processes' own NAME=NUMBER flags: a value with anything after the number (task_manager used
-// to read "1.5x" as 1.5) is exit code 2 with a message naming the flag and what to write, before
-// any bus is opened.
-TEST(BadConfig, ANumberFlagWithTrailingCharactersIsExitTwoNamingTheFlag) {
-  const std::string root = FreshDir("bad_number_flags");
-  struct Case {
-    std::string binary;
-    std::vector<std::string> args;
-    std::string message;
-  };
-  const std::vector<Case> cases = {
-      {"task_manager",
-       {"--task", "walk", "--cost-param", "goal.speed=1.5x"},
-       "--cost-param goal.speed=1.5x: '1.5x' is not a finite number (write e.g. 0.5"},
-      {"task_manager",
-       {"--task", "walk", "--cost-param", "goal.speed"},
-       "--cost-param goal.speed: expected NAME=NUMBER"},
-      {"mpc_server",
-       {"--task", "stand", "--setting", "horizon=nan"},
-       "--setting horizon=nan: 'nan' is not a finite number"},
-  };
+// A process started by hand with a bad flag: exit code 2, and the message in its output.
+struct FlagCase {
+  std::string binary;
+  std::vector<std::string> args;
+  std::string message;
+};
+
+void ExpectExitTwoNaming(const std::string& root, const std::vector<FlagCase>& cases) {
   for (size_t i = 0; i < cases.size(); ++i) {
-    const Case& c = cases[i];
+    const FlagCase& c = cases[i];
     SCOPED_TRACE(c.binary + " " + c.args.back());
     std::vector<std::string> argv = {testing::BinPath(c.binary)};
     argv.insert(argv.end(), c.args.begin(), c.args.end());
@@ -220,6 +232,46 @@ TEST(BadConfig, ANumberFlagWithTrailingCharactersIsExitTwoNamingTheFlag) {
     EXPECT_NE(message.find(c.message), std::string::npos) << "missing '" << c.message << "' in:\n"
                                                           << message;
   }
+}
+
+// The processes' own NAME=NUMBER flags: a value with anything after the number (task_manager used
+// to read "1.5x" as 1.5) is exit code 2 with a message naming the flag and what to write, before
+// any bus is opened.
+TEST(BadConfig, ANumberFlagWithTrailingCharactersIsExitTwoNamingTheFlag) {
+  ExpectExitTwoNaming(
+      FreshDir("bad_number_flags"),
+      {{"task_manager",
+        {"--task", "walk", "--cost-param", "goal.speed=1.5x"},
+        "--cost-param goal.speed=1.5x: '1.5x' is not a finite number (write e.g. 0.5"},
+       {"task_manager",
+        {"--task", "walk", "--cost-param", "goal.speed"},
+        "--cost-param goal.speed: expected NAME=NUMBER"},
+       {"mpc_server",
+        {"--task", "stand", "--setting", "horizon=nan"},
+        "--setting horizon=nan: 'nan' is not a finite number"}});
+}
+
+// sim_server's --plant and --plant-randomization given by hand: checked, against the scene, before
+// the bus opens; a bad one is exit code 2 naming the key and the allowed range.
+TEST(BadConfig, ABadPlantFlagIsExitTwoNamingTheKey) {
+  ExpectExitTwoNaming(
+      FreshDir("bad_plant_flags"),
+      {{"sim_server",
+        {"--plant", "{\"friction\": -1}"},
+        "plant.friction: got -1; allowed: [1e-05, inf)"},
+       {"sim_server", {"--plant", "{\"friction\": 0.5"}, "--plant: not valid JSON"},
+       {"sim_server",
+        {"--plant", "{\"mass_scale\": 0}"},
+        "plant.mass_scale: got 0; allowed: (0, inf)"},
+       {"sim_server",
+        {"--plant", "{\"payload\": {\"body\": \"tail\", \"mass\": 5}}"},
+        "plant.payload.body: 'tail' is not a body of the robot; allowed: pelvis"},
+       {"sim_server",
+        {"--plant-randomization", "{\"payload\": {\"body\": \"tail\", \"mass\": [0, 1]}}"},
+        "plant_randomization.payload.body: 'tail' is not a body of the robot"},
+       {"sim_server",
+        {"--plant-randomization", "{\"friction\": [0.9, 0.5]}"},
+        "plant_randomization.friction: got [0.9, 0.5]; lo must be <= hi"}});
 }
 
 }  // namespace
