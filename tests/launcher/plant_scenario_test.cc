@@ -68,7 +68,8 @@ int64_t Counter(const heartbeat_t& h, const std::string& name) {
   return 0;
 }
 
-// Measured (2 busy cores): 15-30 s of wall time per 1 s run.
+// Measured: score 47.772859 on the plant, 48.054120 nominal; 12 s of wall time for the three
+// runs on 2 busy cores.
 TEST(PlantScenario, StandOnAHeavierSlipperierPlantPlansOnTheShippedSceneAndReportsThePlant) {
   const std::string nominal =
       "task: stand\nplanner: ilqg\ncost: shaped\nclock: lockstep\nepisode_seconds: 1\nseed: 0\n";
