@@ -240,6 +240,7 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   ASSERT_GE(plan.num_knots, 2);
   ASSERT_NE(plan.num_knots % 256, 0);
   plan.num_feedback_knots = 1;
+  plan.num_gain_knots = 1;
   plan.qpos_ref.resize(1);
   plan.qvel_ref.resize(1);
   plan.act_ref.resize(1);
@@ -438,8 +439,16 @@ TEST(HostileInput, LiveViewerCountsAndIgnoresStatusesNamingNoShippedScene) {
   }
   ASSERT_TRUE(drawing) << Slurp(log_path);
 
-  // In bursts no larger than the viewer's queue (4 per channel), a second apart, so that a viewer
-  // descheduled meanwhile drops none of them and the count must be exact.
+  // The first frames of a new scene keep a software-rendered viewer from the bus for a second or
+  // two (its queue holds 4 statuses, the oldest dropped first): let it settle on good statuses.
+  for (int i = 0; i < 6; ++i) {
+    status.utime = bus::WallMicros();
+    raw.publish("HBMPC_EPISODE_STATUS", &status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  // Then one at a time, 300 ms apart, so that only a viewer kept from the bus for over a second
+  // could drop one, and the count must be exact. (Right after its first frame, bursts of 4 a
+  // second apart lost a whole burst, and single statuses the first three, at load 3.)
   const std::vector<std::string> hostile = {"../../etc/passwd", "/tmp/x.xml", real_file, "nope"};
   constexpr int kRounds = 3;
   for (int round = 0; round < kRounds; ++round) {
@@ -448,8 +457,8 @@ TEST(HostileInput, LiveViewerCountsAndIgnoresStatusesNamingNoShippedScene) {
       bad.utime = bus::WallMicros();
       bad.task = task;
       raw.publish("HBMPC_EPISODE_STATUS", &bad);
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
     }
-    std::this_thread::sleep_for(std::chrono::seconds(1));
   }
   ASSERT_TRUE(viewer.Running()) << Slurp(log_path);
 
