@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 namespace hbmpc::bus {
 
@@ -35,6 +36,16 @@ NameValue ParseNameValueFlag(std::string_view flag, std::string_view arg) {
   out.name = std::string(arg.substr(0, eq));
   out.value = ParseFiniteNumber(arg.substr(eq + 1), context);
   return out;
+}
+
+std::map<std::string, double> ParseNameValueFlags(std::string_view flag,
+                                                  const std::vector<std::string>& args) {
+  std::map<std::string, double> values;
+  for (const std::string& arg : args) {
+    NameValue assignment = ParseNameValueFlag(flag, arg);
+    values[std::move(assignment.name)] = assignment.value;
+  }
+  return values;
 }
 
 }  // namespace hbmpc::bus

@@ -2,8 +2,10 @@
 // The processes' NAME=NUMBER flags (mpc_server --setting, task_manager --cost-param): one strict
 // reading for all of them, so that a typo is an error at start rather than a number read up to it.
 
+#include <map>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace hbmpc::bus {
 
@@ -22,5 +24,9 @@ struct NameValue {
 // std::invalid_argument naming the flag and the argument and saying what to write, for a missing
 // '=', an empty name or a value ParseFiniteNumber refuses.
 NameValue ParseNameValueFlag(std::string_view flag, std::string_view arg);
+
+// Every argument of a repeated flag, by name; a later one for the same name replaces an earlier.
+std::map<std::string, double> ParseNameValueFlags(std::string_view flag,
+                                                  const std::vector<std::string>& args);
 
 }  // namespace hbmpc::bus

@@ -80,23 +80,18 @@ int main(int argc, char** argv) {
     config.compensate_latency = !no_latency_compensation;
     config.split_iteration = split_iteration;
     config.fresh_state = fresh_state;
-    // NAME=NUMBER flags, each checked strictly (bus/name_value_flag.h); a repeated name keeps the
-    // last.
-    auto assignments = [](const std::vector<std::string>& args, std::string_view flag) {
-      std::map<std::string, double> values;
-      for (const std::string& arg : args) {
-        bus::NameValue assignment = bus::ParseNameValueFlag(flag, arg);
-        values[assignment.name] = assignment.value;
-      }
-      return values;
-    };
-    const std::map<std::string, double> settings = assignments(setting_args, "--setting");
+    const std::map<std::string, double> settings =
+        bus::ParseNameValueFlags("--setting", setting_args);
     model::ModelPtr model =
         model::LoadModel(model::ResolveScene(scene.empty() ? config.task : scene));
     if (!check_config.empty()) {
       const mpc_server::ConfigToCheck to_check{
-          config.task,           config.cost,  assignments(cost_param_args, "--cost-param"),
-          check_config == "all", planner_name, settings};
+          config.task,
+          config.cost,
+          bus::ParseNameValueFlags("--cost-param", cost_param_args),
+          check_config == "all",
+          planner_name,
+          settings};
       if (const auto refusal = mpc_server::CheckConfig(model.get(), to_check)) {
         std::printf("%s\n", refusal->Line().c_str());
         return 2;

@@ -87,10 +87,7 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--walk-schedule needs --protocol extended");
       }
     }
-    for (const std::string& arg : cost_params) {
-      bus::NameValue param = bus::ParseNameValueFlag("--cost-param", arg);
-      config.cost_parameters[param.name] = param.value;
-    }
+    config.cost_parameters = bus::ParseNameValueFlags("--cost-param", cost_params);
     config.wait_for.clear();
     for (size_t start = 0; start <= wait_for.size();) {
       const size_t comma = std::min(wait_for.find(',', start), wait_for.size());

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -54,6 +55,21 @@ TEST(NameValueFlag, RefusesAMissingEqualsSignOrName) {
   message = ErrorOf("=1.5");
   EXPECT_NE(message.find("--cost-param =1.5: the name before '=' is empty"), std::string::npos)
       << message;
+}
+
+TEST(NameValueFlag, ARepeatedFlagGivesEveryNameItsLastValue) {
+  const std::map<std::string, double> values =
+      ParseNameValueFlags("--setting", {"horizon=0.5", "seed=3", "horizon=-2e-3"});
+  EXPECT_EQ(values, (std::map<std::string, double>{{"horizon", -2e-3}, {"seed", 3}}));
+  EXPECT_TRUE(ParseNameValueFlags("--setting", {}).empty());
+  try {
+    ParseNameValueFlags("--cost-param", {"a=1", "b=2x"});
+    ADD_FAILURE() << "b=2x accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--cost-param b=2x: '2x' is not a finite number"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(FiniteNumber, NamesWhatItReads) {
