@@ -201,9 +201,10 @@ void AddPlantToSummary(const Scenario& s, const RunFiles& f) {
     spdlog::warn("hbmpc run: {} does not report the plant; summary.json has none", f.sim_summary);
     return;
   }
-  if (sim["plant"] != plant::Describe(scenario::DrawnPlant(s))) {
+  if (const nlohmann::json announced = plant::Describe(scenario::DrawnPlant(s));
+      sim["plant"] != announced) {
     spdlog::warn("hbmpc run: the sim reports the plant {}, not the {} scenario.yaml announced",
-                 sim["plant"].dump(), plant::Describe(scenario::DrawnPlant(s)).dump());
+                 sim["plant"].dump(), announced.dump());
   }
   AddToSummary(f.summary, "plant", sim["plant"]);
   AddToSummary(f.summary, "plant_randomization",
