@@ -89,6 +89,9 @@ ChildCommand PlannerCommand(const Scenario& s, const RunOptions& o, const RunFil
   for (const auto& [name, value] : s.planner_settings) {
     Append(&c.argv, {"--setting", name + "=" + FlagNumber(value)});
   }
+  if (!s.planner_model.IsDefault()) {
+    Append(&c.argv, {"--planner-model", plant::Describe(s.planner_model).dump()});
+  }
   return c;
 }
 
@@ -210,6 +213,9 @@ std::vector<std::string> CheckConfigCommand(const Scenario& s, const RunOptions&
     Append(&argv, {"--planner", s.planner});
     for (const auto& [name, value] : s.planner_settings) {
       Append(&argv, {"--setting", name + "=" + FlagNumber(value)});
+    }
+    if (!s.planner_model.IsDefault()) {
+      Append(&argv, {"--planner-model", plant::Describe(s.planner_model).dump()});
     }
   }
   return argv;

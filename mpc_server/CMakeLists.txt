@@ -17,5 +17,5 @@ target_link_libraries(hbmpc_mpc_server PUBLIC hbmpc_ilqg hbmpc_sampling hbmpc_ro
 hbmpc_strict(hbmpc_mpc_server)
 
 add_executable(mpc_server main.cc)
-target_link_libraries(mpc_server PRIVATE hbmpc_mpc_server CLI11::CLI11)
+target_link_libraries(mpc_server PRIVATE hbmpc_mpc_server hbmpc_plant CLI11::CLI11)
 hbmpc_strict(mpc_server)

@@ -20,6 +20,27 @@
 #include "mpc_server/planner_factory.h"
 #include "mpc_server/server.h"
 #include "mpc_server/thread_pool.h"
+#include "plant/plant.h"
+
+namespace {
+
+// --planner-model's JSON as a plant spec; a bad one names the flag and the key.
+hbmpc::plant::PlantSpec ParsePlannerModel(const std::string& text) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw hbmpc::plant::PlantError("--planner-model: not valid JSON (" + std::string(e.what()) +
+                                   "): " + text);
+  }
+  try {
+    return hbmpc::plant::PlantSpecFromJson(j);
+  } catch (const hbmpc::plant::PlantError& e) {
+    throw hbmpc::plant::PlantError("--planner-model: " + std::string(e.what()));
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace hbmpc;
@@ -70,6 +91,11 @@ int main(int argc, char** argv) {
   app.add_option("--cost-param", cost_param_args,
                  "with --check-config: cost parameter name=value to check (repeatable)")
       ->needs(check_option);
+  std::string planner_model_json;
+  app.add_option("--planner-model", planner_model_json,
+                 "changes to the planner's model only (plant/README.md's keys as JSON, e.g. "
+                 "'{\"friction\": 0.5}' to plan on a slippery floor); plans keep the scene's "
+                 "interface fingerprint, so they still apply to the sim");
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("mpc_server");
@@ -84,6 +110,12 @@ int main(int argc, char** argv) {
         bus::ParseNameValueFlags("--setting", setting_args);
     model::ModelPtr model =
         model::LoadModel(model::ResolveScene(scene.empty() ? config.task : scene));
+    if (!planner_model_json.empty()) {
+      const plant::PlantSpec planner_model = ParsePlannerModel(planner_model_json);
+      plant::ApplyPlant(planner_model, model.get());
+      spdlog::info("mpc_server: planning on a changed model {}",
+                   plant::Describe(planner_model).dump());
+    }
     if (!check_config.empty()) {
       const mpc_server::ConfigToCheck to_check{
           config.task,

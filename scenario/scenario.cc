@@ -214,12 +214,18 @@ void MergePlant(Scenario* s, const std::string& section, const nlohmann::json& p
       s->plant_randomization =
           patch.is_null() ? plant::PlantRandomization{} : plant::PlantRandomizationFromJson(merged);
     } else {
-      nlohmann::json merged = plant::Describe(s->plant);
+      plant::PlantSpec* spec = section == "planner_model" ? &s->planner_model : &s->plant;
+      nlohmann::json merged = plant::Describe(*spec);
       merged.merge_patch(patch);
-      s->plant = patch.is_null() ? plant::PlantSpec{} : plant::PlantSpecFromJson(merged);
+      *spec = patch.is_null() ? plant::PlantSpec{} : plant::PlantSpecFromJson(merged);
     }
   } catch (const plant::PlantError& e) {
-    FailPlant(prefix, section, e.what());
+    // The library names its keys "plant.KEY"; a planner_model: section's are its own.
+    std::string what = e.what();
+    if (section == "planner_model" && what.rfind("plant.", 0) == 0) {
+      what = "planner_model." + what.substr(6);
+    }
+    FailPlant(prefix, section, what);
   }
 }
 
@@ -236,7 +242,7 @@ Key PlantSection(const std::string& section) {
 }
 
 bool IsPlantSection(const std::string& name) {
-  return name == "plant" || name == "plant_randomization";
+  return name == "plant" || name == "plant_randomization" || name == "planner_model";
 }
 
 const std::map<std::string, Key>& Keys() {
@@ -273,6 +279,7 @@ const std::map<std::string, Key>& Keys() {
       {"timeout_seconds", Ranged(&Scenario::timeout_seconds, 0, 1e7, "[0, 1e7] s (0: none)")},
       {"plant", PlantSection("plant")},
       {"plant_randomization", PlantSection("plant_randomization")},
+      {"planner_model", PlantSection("planner_model")},
   };
   return keys;
 }
@@ -435,6 +442,8 @@ std::string ToYaml(const Scenario& s) {
   EmitJson(out, plant::Describe(s.plant));
   out << YAML::Key << "plant_randomization" << YAML::Value;
   EmitJson(out, plant::Describe(s.plant_randomization));
+  out << YAML::Key << "planner_model" << YAML::Value;
+  EmitJson(out, plant::Describe(s.planner_model));
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
@@ -451,6 +460,13 @@ void CheckPlantFitsScene(const Scenario& s, const mjModel* scene) {
     plant::ValidatePlantSpec(DrawnPlant(s), scene);
   } catch (const plant::PlantError& e) {
     FailPlant(s.source, "plant_randomization", OnTopOfPlant(e.what()));
+  }
+  try {
+    plant::ValidatePlantSpec(s.planner_model, scene);
+  } catch (const plant::PlantError& e) {
+    const std::string what = e.what();
+    FailPlant(s.source, "planner_model",
+              what.rfind("plant.", 0) == 0 ? "planner_model." + what.substr(6) : what);
   }
 }
 

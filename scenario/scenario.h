@@ -44,6 +44,10 @@
 //   plant_randomization: {friction: [0.5, 1.0], payload: {body: torso_link, mass: [0, 5]}}
 //                              # [lo, hi] per key, drawn uniformly on [lo, hi) once per episode
 //                              # from the seed, on top of plant
+//   planner_model: {friction: 0.5}
+//                              # the planner's model, never the sim's: the same keys as plant,
+//                              # applied to mpc_server's copy of the scene (plan on a
+//                              # conservative model); absent or null: the shipped scene
 //
 // `--set key=value` overrides any key; map entries as `planner_settings.horizon=0.5`, plant keys
 // as `plant.friction=0.5` or `plant_randomization.payload.mass=[0, 5]`. A plant: section (in a
@@ -94,6 +98,8 @@ struct Scenario {
   // The sim's plant and its per-episode ranges (plant/README.md); sim_server alone applies them.
   plant::PlantSpec plant;
   plant::PlantRandomization plant_randomization;
+  // The planner's model (the same keys): mpc_server alone applies it, the sim never.
+  plant::PlantSpec planner_model;
 };
 
 // Thrown for anything wrong in a scenario; what() names the file, the key and what is allowed.

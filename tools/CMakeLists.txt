@@ -7,7 +7,7 @@ endforeach()
 
 # In-process lockstep episode printing the Walk reward's factors per window (docs/research/walk.md).
 add_executable(walk_probe walk_probe.cc)
-target_link_libraries(walk_probe PRIVATE hbmpc_sim hbmpc_mpc_server hbmpc_costs CLI11::CLI11)
+target_link_libraries(walk_probe PRIVATE hbmpc_sim hbmpc_mpc_server hbmpc_costs hbmpc_plant CLI11::CLI11)
 hbmpc_strict(walk_probe)
 
 add_subdirectory(push_trace)

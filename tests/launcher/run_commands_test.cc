@@ -120,6 +120,29 @@ TEST(EpisodeCommands, ThePlantAndItsRangesGoToTheSimOnly) {
   }
 }
 
+// planner_model: goes to the planner (and to its configuration check) alone; the sim keeps the
+// shipped scene.
+TEST(EpisodeCommands, ThePlannerModelGoesToThePlannerOnly) {
+  scenario::Scenario s = Walk();
+  const RunFiles f("/runs/a");
+  const EpisodeCommands nominal =
+      MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
+  const Argv nominal_check = CheckConfigCommand(s, Options());
+  s.planner_model.friction = 0.5;
+  const EpisodeCommands e = MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
+  const std::string spec =
+      "{\"armature_scale\":1.0,\"friction\":0.5,\"joint_damping_scale\":1.0,\"mass_scale\":1.0,"
+      "\"payload\":null,\"push_box_friction\":null,\"push_box_mass\":null,"
+      "\"servo_gain_scale\":{}}";
+  Argv planner = nominal.services[0].argv;
+  planner.insert(planner.end(), {"--planner-model", spec});
+  EXPECT_EQ(e.services[0].argv, planner);
+  EXPECT_EQ(e.services[1].argv, nominal.services[1].argv);
+  Argv check = nominal_check;
+  check.insert(check.end(), {"--planner-model", spec});
+  EXPECT_EQ(CheckConfigCommand(s, Options()), check);
+}
+
 // scenario.yaml (what the logger stores as the run's metadata) ends with the drawn plant as a
 // comment, so that it still loads as the scenario; a nominal run's is ToYaml alone.
 TEST(ScenarioFileText, EndsWithThePlantTheSimDrawsForTheSeed) {

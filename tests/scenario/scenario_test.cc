@@ -295,6 +295,37 @@ TEST(Scenario, APlantThatDoesNotFitTheSceneIsRefusedNamingTheKey) {
   EXPECT_NE(box.find("key 'plant.push_box_mass'"), std::string::npos) << box;
 }
 
+// planner_model: takes the plant keys but is the planner's alone: it never touches the plant, it
+// merges through --set like plant:, it writes back, and its errors name its own key.
+TEST(Scenario, PlannerModelIsItsOwnSectionNeverThePlant) {
+  const Scenario s = LoadScenario(Write("task: walk\nplanner_model: {friction: 0.5}\n"),
+                                  {"planner_model.mass_scale=1.1"});
+  ASSERT_TRUE(s.planner_model.friction.has_value());
+  EXPECT_EQ(*s.planner_model.friction, 0.5);
+  EXPECT_EQ(s.planner_model.mass_scale, 1.1);
+  EXPECT_TRUE(s.plant.IsDefault());
+  EXPECT_TRUE(s.plant_randomization.IsEmpty());
+  EXPECT_TRUE(DrawnPlant(s).IsDefault());
+  const Scenario again = LoadScenario(Write(ToYaml(s)));
+  EXPECT_EQ(plant::Describe(again.planner_model), plant::Describe(s.planner_model));
+  EXPECT_TRUE(LoadScenario(Write(ToYaml(s)), {"planner_model=~"}).planner_model.IsDefault());
+  EXPECT_TRUE(LoadScenario(Write("task: walk\n")).planner_model.IsDefault());
+
+  const std::string negative = ErrorOf("task: walk\nplanner_model: {friction: -1}\n");
+  EXPECT_NE(negative.find("key 'planner_model.friction': got -1; allowed: [1e-05, inf)"),
+            std::string::npos)
+      << negative;
+  const model::ModelPtr walk = model::LoadModel(model::ResolveScene("walk"));
+  try {
+    CheckPlantFitsScene(LoadScenario(Write("task: walk\nplanner_model: {push_box_mass: 1}\n")),
+                        walk.get());
+    ADD_FAILURE() << "a push box mass on the Walk scene was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'planner_model.push_box_mass'"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Scenario, ShippedScenariosLoad) {
   for (const auto& entry : std::filesystem::directory_iterator(HBMPC_SCENARIOS_DIR)) {
     if (entry.path().extension() != ".yaml") continue;
