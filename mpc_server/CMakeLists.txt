@@ -1,5 +1,5 @@
 # What every planner shares: the worker pool (planner.h is header-only).
-add_library(hbmpc_planner_core thread_pool.cc)
+add_library(hbmpc_planner_core thread_pool.cc degradation.cc)
 target_include_directories(hbmpc_planner_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hbmpc_planner_core PUBLIC Threads::Threads)
 hbmpc_strict(hbmpc_planner_core)
@@ -17,5 +17,5 @@ target_link_libraries(hbmpc_mpc_server PUBLIC hbmpc_ilqg hbmpc_sampling hbmpc_ro
 hbmpc_strict(hbmpc_mpc_server)
 
 add_executable(mpc_server main.cc)
-target_link_libraries(mpc_server PRIVATE hbmpc_mpc_server CLI11::CLI11)
+target_link_libraries(mpc_server PRIVATE hbmpc_mpc_server hbmpc_realtime_resources CLI11::CLI11)
 hbmpc_strict(mpc_server)

@@ -20,6 +20,7 @@
 #include "mpc_server/planner_factory.h"
 #include "mpc_server/server.h"
 #include "mpc_server/thread_pool.h"
+#include "realtime_resources/flags.h"
 
 int main(int argc, char** argv) {
   using namespace hbmpc;
@@ -59,6 +60,11 @@ int main(int argc, char** argv) {
                  "the planner compensates by as many unless --no-latency-compensation")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--plan-budget-ms", config.plan_budget_ms,
+                 "realtime: a plan's time budget; slower plans make the planner do less "
+                 "(mpc_server/degradation.h). 0: off")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   std::string check_config;
   auto* check_option =
       app.add_option("--check-config", check_config,
@@ -70,6 +76,8 @@ int main(int argc, char** argv) {
   app.add_option("--cost-param", cost_param_args,
                  "with --check-config: cost parameter name=value to check (repeatable)")
       ->needs(check_option);
+  realtime_resources::Flags realtime_flags;
+  realtime_resources::AddFlags(&app, &realtime_flags);
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("mpc_server");
@@ -77,6 +85,10 @@ int main(int argc, char** argv) {
 
   try {
     config.mode = mpc_server::ParseMode(mode);
+    if (config.plan_budget_ms > 0 && config.mode != mpc_server::Mode::kRealtime) {
+      throw std::invalid_argument(
+          "--plan-budget-ms degrades realtime plans: it needs --mode realtime");
+    }
     config.compensate_latency = !no_latency_compensation;
     config.split_iteration = split_iteration;
     config.fresh_state = fresh_state;
@@ -98,10 +110,14 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    const realtime_resources::Request resources = realtime_resources::ParseFlags(realtime_flags);
+    // Before the pool starts its threads, which inherit the scheduling and affinity.
+    const realtime_resources::Granted granted = realtime_resources::ApplyAndWarn(resources);
     std::unique_ptr<mpc_server::Planner> planner =
         mpc_server::MakePlanner(planner_name, model.get(), settings);
     if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     mpc_server::ThreadPool pool(threads);
+    realtime_resources::LogReport("mpc_server", resources, granted, /*threads=*/true);
     bus::Bus bus(lcm_url);
     bus::InstallStopSignals();
     const mjModel* m = model.get();

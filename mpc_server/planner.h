@@ -74,6 +74,12 @@ class Planner {
 
   // Forgets the warm start (a new episode).
   virtual void Reset() = 0;
+
+  // The fraction, in (0, 1], of a full iteration's optional work the next iterations do, for a
+  // realtime planner that must answer sooner (degradation.h): sampling rolls out fewer
+  // candidates, iLQG's line search tries fewer step sizes. 1 (the default, and all lockstep
+  // ever uses) is the planner as configured, bit for bit.
+  virtual void SetEffort(double /*effort*/) {}
 };
 
 }  // namespace hbmpc::mpc_server

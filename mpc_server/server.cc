@@ -44,6 +44,13 @@ MpcServer::MpcServer(MpcServerConfig config, bus::Channels channels, bus::Bus* b
           .measure_delay = config_.mode == Mode::kRealtime && config_.compensate_latency,
       }) {
   if (config_.plan_delay_steps < 0) throw std::invalid_argument("plan_delay_steps must be >= 0");
+  if (config_.plan_budget_ms > 0) {
+    if (config_.mode != Mode::kRealtime) {
+      throw std::invalid_argument(
+          "--plan-budget-ms degrades realtime plans: it needs --mode realtime");
+    }
+    degradation_.emplace(DegradationSettings{.budget_ms = config_.plan_budget_ms});
+  }
   if (config_.compensate_latency) {
     if (config_.mode == Mode::kRealtime) {
       compensator_.emplace(model);
@@ -206,6 +213,7 @@ void MpcServer::LoadPlanned(bool mid_iteration) {
   } else {
     planner_->SetState(planner_state_);
     iteration_sum_ = IterationStats{};
+    if (degradation_) degradation_->PlanStarted(NowS());
   }
 }
 
@@ -272,6 +280,17 @@ void MpcServer::Publish(int iterations) {
   status.num_goals = static_cast<int32_t>(status.goal_names.size());
   bus_->Publish(channels_.planner_status, &status);
   bus_->counters().Increment("plans_published");
+  if (degradation_) {
+    if (degradation_->level() > 0) bus_->counters().Increment("plans_degraded");
+    if (degradation_->PlanPublished(NowS())) {
+      planner_->SetEffort(degradation_->effort());
+      bus_->counters().Increment("degradation_changes");
+      log_.Warn("degradation", fmt::format("a plan took {:.1f} ms against a budget of {:.1f}: "
+                                           "planning at effort {:.2f} from the next",
+                                           degradation_->last_plan_ms(), config_.plan_budget_ms,
+                                           degradation_->effort()));
+    }
+  }
 }
 
 void MpcServer::ObserveDelay(double planned_time, double newest_time) {
@@ -293,6 +312,17 @@ int MpcServer::Run() {
   if (iterations_run_ > 0) {
     spdlog::info("{} iterations, {:.2f} knots with finite-difference derivatives per iteration",
                  iterations_run_, static_cast<double>(derivative_knots_run_) / iterations_run_);
+  }
+  if (degradation_) {
+    std::string levels;
+    const auto& plans = degradation_->plans_per_level();
+    for (size_t i = 0; i < plans.size(); ++i) {
+      levels += fmt::format("{}{} at effort {:.2f}", i ? ", " : "", plans[i],
+                            degradation_->settings().levels[i]);
+    }
+    spdlog::info("degradation (budget {:.1f} ms): plans {}; {} steps down, {} up",
+                 config_.plan_budget_ms, levels, degradation_->steps_down(),
+                 degradation_->steps_up());
   }
   return 0;
 }

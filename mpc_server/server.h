@@ -32,6 +32,7 @@
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
+#include "mpc_server/degradation.h"
 #include "mpc_server/latency_compensator.h"
 #include "mpc_server/plan_schedule.h"
 #include "mpc_server/planner.h"
@@ -63,6 +64,9 @@ struct MpcServerConfig {
   // --plan-delay-steps); with compensate_latency the planner then plans from the state rolled
   // forward by exactly that, as a realtime planner does by the delay it measures.
   int plan_delay_steps = 0;
+  // Realtime: a plan's time budget (ms); plans slower than it make the planner do less
+  // (degradation.h). 0: off, and in lockstep (refused there).
+  double plan_budget_ms = 0;
 };
 
 // Builds the cost for (task, cost variant) on the planner's model; throws std::invalid_argument
@@ -134,6 +138,7 @@ class MpcServer : private PlanSchedule::Host {
   int64_t iterations_run_ = 0, derivative_knots_run_ = 0;  // for the exit log
   std::optional<LatencyCompensator>
       compensator_;  // with compensate_latency, realtime or delayed lockstep
+  std::optional<DegradationPolicy> degradation_;  // with plan_budget_ms, realtime
 };
 
 }  // namespace hbmpc::mpc_server

@@ -37,13 +37,20 @@ bool ParseInt(const std::string& text, int* out) {
 
 std::string ErrnoName(int e) {
   switch (e) {
-    case EPERM: return "EPERM";
-    case EACCES: return "EACCES";
-    case ENOMEM: return "ENOMEM";
-    case EAGAIN: return "EAGAIN";
-    case EINVAL: return "EINVAL";
-    case ESRCH: return "ESRCH";
-    default: return "errno " + std::to_string(e);
+    case EPERM:
+      return "EPERM";
+    case EACCES:
+      return "EACCES";
+    case ENOMEM:
+      return "ENOMEM";
+    case EAGAIN:
+      return "EAGAIN";
+    case EINVAL:
+      return "EINVAL";
+    case ESRCH:
+      return "ESRCH";
+    default:
+      return "errno " + std::to_string(e);
   }
 }
 
@@ -55,8 +62,8 @@ int Result(int rc) { return rc == 0 ? 0 : errno; }
 
 Priority ParsePriority(const std::string& text, const std::string& what) {
   const auto fail = [&]() -> Priority {
-    throw std::invalid_argument(what + ": '" + text + "' is not a priority (allowed: " +
-                                PriorityForms() + ")");
+    throw std::invalid_argument(what + ": '" + text +
+                                "' is not a priority (allowed: " + PriorityForms() + ")");
   };
   if (text == "none") return {};
   const size_t colon = text.find(':');
@@ -71,9 +78,12 @@ Priority ParsePriority(const std::string& text, const std::string& what) {
 
 std::string ToString(const Priority& p) {
   switch (p.kind) {
-    case Priority::Kind::kNone: return "none";
-    case Priority::Kind::kNice: return "nice:" + std::to_string(p.value);
-    case Priority::Kind::kFifo: return "fifo:" + std::to_string(p.value);
+    case Priority::Kind::kNone:
+      return "none";
+    case Priority::Kind::kNice:
+      return "nice:" + std::to_string(p.value);
+    case Priority::Kind::kFifo:
+      return "fifo:" + std::to_string(p.value);
   }
   return "none";
 }
@@ -89,9 +99,9 @@ std::vector<int> ParseCpuList(const std::string& text, const std::string& what) 
   for (std::string item; std::getline(in, item, ',');) {
     const size_t dash = item.find('-');
     int lo = 0, hi = 0;
-    const bool ok = dash == std::string::npos
-                        ? ParseInt(item, &lo) && (hi = lo, true)
-                        : ParseInt(item.substr(0, dash), &lo) && ParseInt(item.substr(dash + 1), &hi);
+    const bool ok = dash == std::string::npos ? ParseInt(item, &lo) && (hi = lo, true)
+                                              : ParseInt(item.substr(0, dash), &lo) &&
+                                                    ParseInt(item.substr(dash + 1), &hi);
     if (!ok || item[0] == '-' || item[0] == '+' ||
         (dash != std::string::npos && (item[dash + 1] == '-' || item[dash + 1] == '+'))) {
       fail("item '" + item + "' is neither N nor N-M");
@@ -154,12 +164,23 @@ const SystemCalls& Linux() {
       sched_param param{};
       if (sched_getparam(tid, &param) != 0) return errno;
       switch (p) {
-        case SCHED_OTHER: *policy = "other"; break;
-        case SCHED_FIFO: *policy = "fifo"; break;
-        case SCHED_RR: *policy = "rr"; break;
-        case SCHED_BATCH: *policy = "batch"; break;
-        case SCHED_IDLE: *policy = "idle"; break;
-        default: *policy = "policy " + std::to_string(p);
+        case SCHED_OTHER:
+          *policy = "other";
+          break;
+        case SCHED_FIFO:
+          *policy = "fifo";
+          break;
+        case SCHED_RR:
+          *policy = "rr";
+          break;
+        case SCHED_BATCH:
+          *policy = "batch";
+          break;
+        case SCHED_IDLE:
+          *policy = "idle";
+          break;
+        default:
+          *policy = "policy " + std::to_string(p);
       }
       *priority = param.sched_priority;
       return 0;
@@ -218,7 +239,8 @@ std::vector<int> AllowedCpus() {
 
 Granted Read(const SystemCalls& sys) {
   Granted g;
-  if (const int e = sys.get_policy(0, &g.policy, &g.fifo_priority)) g.policy = "unknown " + Errno(e);
+  if (const int e = sys.get_policy(0, &g.policy, &g.fifo_priority))
+    g.policy = "unknown " + Errno(e);
   sys.get_nice(0, &g.nice);
   sys.get_affinity(0, &g.cpus);
   g.memory_locked = sys.memory_locked();
@@ -231,11 +253,11 @@ Granted Apply(const Request& request, const SystemCalls& sys) {
   const std::string asked = "--priority " + ToString(p);
   if (p.kind == Priority::Kind::kFifo) {
     if (const int e = sys.set_fifo(0, p.value)) {
-      std::string warning = asked + ": SCHED_FIFO refused, " + Errno(e) +
-                            (e == EPERM ? ": needs root, CAP_SYS_NICE or `ulimit -r " +
-                                              std::to_string(p.value) + "`"
-                                        : "") +
-                            "; fell back to nice " + std::to_string(kFallbackNice);
+      std::string warning =
+          asked + ": SCHED_FIFO refused, " + Errno(e) +
+          (e == EPERM ? ": needs root, CAP_SYS_NICE or `ulimit -r " + std::to_string(p.value) + "`"
+                      : "") +
+          "; fell back to nice " + std::to_string(kFallbackNice);
       if (const int e2 = sys.set_nice(0, kFallbackNice)) {
         warning += ", refused too (" + Errno(e2) + "): the inherited scheduling stays";
       }

@@ -50,7 +50,9 @@ struct Request {
   Priority priority;
   std::vector<int> cpus;  // empty: as inherited
   bool lock_memory = false;
-  bool IsDefault() const { return priority.kind == Priority::Kind::kNone && cpus.empty() && !lock_memory; }
+  bool IsDefault() const {
+    return priority.kind == Priority::Kind::kNone && cpus.empty() && !lock_memory;
+  }
 };
 
 // What the thread (or process) has, read back from the OS.
@@ -73,8 +75,8 @@ struct SystemCalls {
   std::function<int(int tid, std::string* policy, int* fifo_priority)> get_policy;
   std::function<int(int tid, int* nice)> get_nice;
   std::function<int(int tid, std::vector<int>* cpus)> get_affinity;
-  std::function<bool()> memory_locked;     // VmLck > 0 in /proc/self/status
-  std::function<std::vector<int>()> tids;  // /proc/self/task
+  std::function<bool()> memory_locked;         // VmLck > 0 in /proc/self/status
+  std::function<std::vector<int>()> tids;      // /proc/self/task
   std::function<std::string()> memlock_limit;  // RLIMIT_MEMLOCK, for the warning's fix
 };
 const SystemCalls& Linux();

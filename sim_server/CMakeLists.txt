@@ -6,5 +6,5 @@ target_link_libraries(hbmpc_sim PUBLIC hbmpc_model hbmpc_plan hbmpc_plant hbmpc_
 hbmpc_strict(hbmpc_sim)
 
 add_executable(sim_server main.cc)
-target_link_libraries(sim_server PRIVATE hbmpc_sim CLI11::CLI11)
+target_link_libraries(sim_server PRIVATE hbmpc_sim hbmpc_realtime_resources CLI11::CLI11)
 hbmpc_strict(sim_server)

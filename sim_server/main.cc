@@ -15,6 +15,7 @@
 #include "model/model.h"
 #include "model/mujoco_log.h"
 #include "plant/plant.h"
+#include "realtime_resources/flags.h"
 #include "sim_server/server.h"
 #include "sim_server/simulation.h"
 #include "sim_server/summary_json.h"
@@ -82,6 +83,8 @@ int main(int argc, char** argv) {
   app.add_option("--plant-randomization", plant_randomization_json,
                  "[lo, hi] ranges of plant keys, drawn at each reset from its seed on top of "
                  "--plant, e.g. '{\"friction\": [0.5, 1.0]}'");
+  realtime_resources::Flags realtime_flags;
+  realtime_resources::AddFlags(&app, &realtime_flags);
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("sim_server");
@@ -89,6 +92,9 @@ int main(int argc, char** argv) {
 
   try {
     config.clock = sim_server::ParseClock(clock);
+    const realtime_resources::Request resources = realtime_resources::ParseFlags(realtime_flags);
+    const realtime_resources::Granted granted = realtime_resources::ApplyAndWarn(resources);
+    realtime_resources::LogReport("sim_server", resources, granted, /*threads=*/true);
     if (autostart) {
       reset.seed = static_cast<uint64_t>(seed);
       config.autostart = reset;

@@ -14,5 +14,5 @@ target_link_libraries(hbmpc_task_manager PUBLIC hbmpc_task_manager_core hbmpc_bu
 hbmpc_strict(hbmpc_task_manager)
 
 add_executable(task_manager main.cc)
-target_link_libraries(task_manager PRIVATE hbmpc_task_manager CLI11::CLI11)
+target_link_libraries(task_manager PRIVATE hbmpc_task_manager hbmpc_realtime_resources CLI11::CLI11)
 hbmpc_strict(task_manager)

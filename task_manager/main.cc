@@ -15,6 +15,7 @@
 #include "bus/stop_signal.h"
 #include "model/model.h"
 #include "model/mujoco_log.h"
+#include "realtime_resources/flags.h"
 #include "task_manager/protocol.h"
 #include "task_manager/server.h"
 #include "task_manager/summary_json.h"
@@ -63,6 +64,8 @@ int main(int argc, char** argv) {
                  "save the episode's progress here after every protocol step; started again with "
                  "the same flags, the task manager resumes the episode from it");
   app.add_option("--git-commit", git_commit, "recorded in the summary");
+  realtime_resources::Flags realtime_flags;
+  realtime_resources::AddFlags(&app, &realtime_flags);
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("task_manager");
@@ -78,6 +81,9 @@ int main(int argc, char** argv) {
   spdlog::info("command line: {}", command_line);
 
   try {
+    const realtime_resources::Request resources = realtime_resources::ParseFlags(realtime_flags);
+    const realtime_resources::Granted granted = realtime_resources::ApplyAndWarn(resources);
+    realtime_resources::LogReport("task_manager", resources, granted, /*threads=*/true);
     config.episode.task = rewards::ParseTaskKind(task);
     config.episode.reward_variant = rewards::ParseRewardVariant(reward_variant);
     config.episode.seed = static_cast<uint64_t>(seed);

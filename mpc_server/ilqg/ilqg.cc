@@ -72,6 +72,7 @@ Ilqg::Ilqg(const mjModel* model, IlqgSettings settings) : settings_(settings) {
     const double max = settings_.max_step_size, min = settings_.min_step_size;
     step_sizes_.push_back(n == 1 ? max : max * std::pow(min / max, double(i) / (n - 1)));
   }
+  active_step_sizes_ = step_sizes_;
   // One more than the step sizes: the baseline (step 0) a fresh state is compared against.
   candidates_.resize(n + 1);
   for (plan::Plan& candidate : candidates_) ReservePlan(model_.get(), steps_, &candidate);
@@ -123,6 +124,16 @@ void Ilqg::SetFreshState(const mpc_server::PlannerState& state) {
   CheckState(state);
   state_ = state;
   fresh_state_ = true;
+}
+
+void Ilqg::SetEffort(double effort) {
+  const int n = static_cast<int>(step_sizes_.size());
+  const int k = std::clamp(static_cast<int>(std::ceil(effort * n - 1e-9)), 1, n);
+  active_step_sizes_.clear();  // its capacity is n: nothing allocates
+  for (int j = 0; j < k; ++j) {
+    active_step_sizes_.push_back(
+        step_sizes_[k == 1 ? 0 : static_cast<int>(std::lround(double(j) * (n - 1) / (k - 1)))]);
+  }
 }
 
 void Ilqg::Reset() {
@@ -421,13 +432,13 @@ void Ilqg::FinishIteration(mpc_server::ThreadPool* pool) {
   } else {
     int best = -1;
     if (solved) {
-      const int n = static_cast<int>(step_sizes_.size());
+      const int n = static_cast<int>(active_step_sizes_.size());
       // From a fresh state the nominal's return (from the prepared state) is no baseline: the
       // step-0 candidate — the nominal controls with the new feedback — rolled out from the
       // fresh state is, in the same parallel batch.
       const int count = fresh_state_ ? n + 1 : n;
       pool->ParallelFor(count, [&](int i, int thread) {
-        BuildCandidate(i < n ? step_sizes_[i] : 0.0, &candidates_[i]);
+        BuildCandidate(i < n ? active_step_sizes_[i] : 0.0, &candidates_[i]);
         candidate_returns_[i] = threads_[thread]->worker.Rollout(state_, candidates_[i], *cost_,
                                                                  candidate_trajectories_[i].get());
       });
@@ -451,7 +462,7 @@ void Ilqg::FinishIteration(mpc_server::ThreadPool* pool) {
       }
     }
     if (best >= 0) {
-      const double alpha = step_sizes_[best];
+      const double alpha = active_step_sizes_[best];
       const double expected =
           -(alpha * backward_.expected_linear() + alpha * alpha * backward_.expected_quadratic());
       const double actual = nominal_return - candidate_returns_[best];

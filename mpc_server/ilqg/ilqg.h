@@ -64,6 +64,10 @@ class Ilqg : public mpc_server::Planner {
   void GetPlan(plan::Plan* out) const override;
   const mpc_server::IterationStats& stats() const override { return stats_; }
   void Reset() override;
+  // The line search's step sizes: ⌈effort × num_step_sizes⌉ of them, spread over the whole range
+  // (the largest and the smallest kept), all of them at 1.
+  void SetEffort(double effort) override;
+  const std::vector<double>& active_step_sizes() const { return active_step_sizes_; }
 
   const IlqgSettings& settings() const { return settings_; }
   const mjModel* planning_model() const { return model_.get(); }
@@ -119,6 +123,7 @@ class Ilqg : public mpc_server::Planner {
   double regularization_ = 1.0;
 
   std::vector<double> step_sizes_;
+  std::vector<double> active_step_sizes_;  // what the line search tries (SetEffort)
   std::vector<plan::Plan> candidates_;
   std::vector<std::unique_ptr<rollout::Trajectory>> candidate_trajectories_;
   std::vector<double> candidate_returns_;

@@ -52,7 +52,8 @@ SamplingPlanner::SamplingPlanner(const mjModel* model, const SamplingSettings& s
       steps_(PlanningSteps(settings.horizon, settings.planning_timestep)),
       noise_scales_(model->nu),
       resampler_(model_.get()),
-      candidates_(settings.num_candidates) {
+      candidates_(settings.num_candidates),
+      active_candidates_(settings.num_candidates) {
   NoiseScales(model_.get(), settings_.noise_std, settings_.absolute_noise, noise_scales_.data());
   const int nu = model_->nu;
   for (plan::Plan& candidate : candidates_) {
@@ -147,6 +148,12 @@ void SamplingPlanner::RolloutCandidate(int i, int thread) {
   workers_[thread]->Rollout(state_, candidate, *cost_, &trajectories_[i]);
 }
 
+void SamplingPlanner::SetEffort(double effort) {
+  const int n = settings_.num_candidates;
+  active_candidates_ =
+      std::clamp(static_cast<int>(std::ceil(effort * n - 1e-9)), std::min(2, n), n);
+}
+
 void SamplingPlanner::Iterate(mpc_server::ThreadPool* pool) {
   if (!cost_) throw std::logic_error("SamplingPlanner::Iterate: no cost set");
   if (!has_state_) throw std::logic_error("SamplingPlanner::Iterate: no state set");
@@ -160,7 +167,7 @@ void SamplingPlanner::Iterate(mpc_server::ThreadPool* pool) {
   WriteNominal();
 
   const Clock::time_point rollouts_start = Clock::now();
-  const int n = settings_.num_candidates;
+  const int n = active_candidates_;
   const auto task = [this](int i, int thread) { RolloutCandidate(i, thread); };
   if (pool) {
     pool->ParallelFor(n, task);

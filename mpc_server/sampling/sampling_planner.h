@@ -60,6 +60,10 @@ class SamplingPlanner final : public mpc_server::Planner {
   void GetPlan(plan::Plan* out) const override;
   const mpc_server::IterationStats& stats() const override { return stats_; }
   void Reset() override;
+  // Rolls out ⌈effort × num_candidates⌉ candidates (at least 2 when there are, the nominal and
+  // one perturbed), the first ones: the same noise as at full effort, fewer draws.
+  void SetEffort(double effort) override;
+  int active_candidates() const { return active_candidates_; }
 
   // For tests and diagnostics: the last iteration's candidates (candidate 0 is the nominal).
   const SamplingSettings& settings() const { return settings_; }
@@ -91,6 +95,7 @@ class SamplingPlanner final : public mpc_server::Planner {
   plan::Plan best_;                                               // the plan held
   bool has_plan_ = false;
   int winner_ = 0;
+  int active_candidates_ = 0;            // set from settings_ in the constructor
   uint64_t iterations_since_reset_ = 0;  // the noise streams' iteration index
   mpc_server::IterationStats stats_;
 };

@@ -20,3 +20,5 @@ add_subdirectory(sampling)
 
 hbmpc_unit_test(plan_schedule_test SOURCES plan_schedule_test.cc LIBS hbmpc_mpc_server)
 hbmpc_unit_test(check_config_test SOURCES check_config_test.cc LIBS hbmpc_mpc_server hbmpc_model)
+
+hbmpc_unit_test(degradation_test SOURCES degradation_test.cc LIBS hbmpc_planner_core)

@@ -51,8 +51,8 @@ TEST(ParseCpuList, ReadsListsAndRanges) {
 }
 
 TEST(ParseCpuList, RefusesMalformedListsNamingTheFlag) {
-  for (const char* bad : {"", "a", "1-0", "0,", ",0", "-1", "0-", "2000", "0-2000", "1--2", "0;1",
-                          " 0"}) {
+  for (const char* bad :
+       {"", "a", "1-0", "0,", ",0", "-1", "0-", "2000", "0-2000", "1--2", "0;1", " 0"}) {
     const std::string error = ErrorOf([&] { ParseCpuList(bad, "--cpus"); });
     EXPECT_EQ(error.rfind("--cpus: '" + std::string(bad) + "' is not a CPU list", 0), 0u)
         << "'" << bad << "': " << error;

@@ -164,6 +164,65 @@ TEST(IlqgTest, LineSearchTriesOnlyTheConfiguredStepSizes) {
   EXPECT_GT(improved, 5);
 }
 
+// Degradation (mpc_server/degradation.h): fewer step sizes, spread over the whole range, and at
+// effort 1 the planner as configured, bit for bit.
+TEST(IlqgTest, EffortKeepsStepSizesSpreadOverTheRangeAndFullEffortIsThePlannerAsConfigured) {
+  const auto model = testing::SlidingMassModel(1.0);
+  testing::SlidingMassCost cost(kGoalX, kGoalY);
+  IlqgSettings settings = TestSettings();
+  settings.num_step_sizes = 10;
+  Ilqg planner(model.get(), settings);
+  const std::vector<double> all = planner.active_step_sizes();
+  ASSERT_EQ(all.size(), 10u);
+  planner.SetEffort(0.5);
+  EXPECT_EQ(planner.active_step_sizes(),
+            (std::vector<double>{all[0], all[2], all[5], all[7], all[9]}));
+  planner.SetEffort(0.75);  // 8 of 10: j × 9 / 7 rounded
+  EXPECT_EQ(planner.active_step_sizes(),
+            (std::vector<double>{all[0], all[1], all[3], all[4], all[5], all[6], all[8], all[9]}));
+  planner.SetEffort(0.01);
+  EXPECT_EQ(planner.active_step_sizes(), std::vector<double>{all[0]});
+  planner.SetEffort(1.0);
+  EXPECT_EQ(planner.active_step_sizes(), all);
+
+  Ilqg untouched(model.get(), settings);
+  mpc_server::ThreadPool pool(2);
+  for (Ilqg* p : {&planner, &untouched}) {
+    p->SetCost(&cost);
+    p->SetState(RestAt(0, 0, 0.25));
+    for (int i = 0; i < 5; ++i) p->Iterate(&pool);
+  }
+  plan::Plan a, b;
+  planner.GetPlan(&a);
+  untouched.GetPlan(&b);
+  EXPECT_EQ(a.actions, b.actions);
+  EXPECT_EQ(planner.stats().total_return, untouched.stats().total_return);
+}
+
+TEST(IlqgTest, ADegradedLineSearchAcceptsOnlyItsStepSizes) {
+  const auto model = testing::SlidingMassModel(1.0);
+  testing::SlidingMassCost cost(kGoalX, kGoalY);
+  IlqgSettings settings = TestSettings();
+  settings.num_step_sizes = 3;
+  settings.max_step_size = 0.5;
+  settings.min_step_size = 0.05;  // 0.5, 0.158, 0.05
+  Ilqg planner(model.get(), settings);
+  planner.SetEffort(0.5);  // 2 of 3: 0.5 and 0.05
+  EXPECT_EQ(planner.active_step_sizes().size(), 2u);
+  planner.SetCost(&cost);
+  planner.SetState(RestAt(0, 0, 0.25));
+  mpc_server::ThreadPool pool(2);
+  int improved = 0;
+  for (int i = 0; i < 10; ++i) {
+    planner.Iterate(&pool);
+    const double alpha = planner.stats().step_size;
+    if (planner.stats().improved) ++improved;
+    EXPECT_TRUE(alpha == 0 || std::abs(alpha - 0.5) < 1e-12 || std::abs(alpha - 0.05) < 1e-12)
+        << "iteration " << i << " accepted step " << alpha;
+  }
+  EXPECT_GT(improved, 5);
+}
+
 TEST(IlqgTest, PlanningModelUsesThePlanningTimestep) {
   const auto model = testing::SlidingMassModel(1.0);
   Ilqg planner(model.get(), TestSettings());

@@ -243,6 +243,39 @@ TEST_F(SamplingPlannerTest, SameSeedSamePlanWhateverTheThreadCount) {
   }
 }
 
+// Degradation (mpc_server/degradation.h): the first candidates, with the noise they have at full
+// effort; the nominal and one perturbed at least.
+TEST_F(SamplingPlannerTest, EffortRollsOutOnlyTheFirstCandidatesWithTheirOwnNoise) {
+  SamplingSettings settings;
+  settings.num_candidates = 8;
+  auto full = MakePlanner(settings);
+  auto degraded = MakePlanner(settings);
+  EXPECT_EQ(degraded->active_candidates(), 8);
+  degraded->SetEffort(0.5);
+  EXPECT_EQ(degraded->active_candidates(), 4);
+  for (SamplingPlanner* p : {full.get(), degraded.get()}) {
+    p->SetState(StartState());
+    p->Iterate(nullptr);
+  }
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(degraded->candidate(i).actions, full->candidate(i).actions) << i;
+    EXPECT_EQ(degraded->candidate_trajectory(i).total_return(),
+              full->candidate_trajectory(i).total_return())
+        << i;
+  }
+  EXPECT_LT(degraded->winner(), 4);
+  degraded->SetEffort(0.75);
+  EXPECT_EQ(degraded->active_candidates(), 6);
+  degraded->SetEffort(0.01);
+  EXPECT_EQ(degraded->active_candidates(), 2);
+  degraded->SetEffort(1.0);
+  EXPECT_EQ(degraded->active_candidates(), 8);
+  settings.num_candidates = 1;
+  auto single = MakePlanner(settings);
+  single->SetEffort(0.5);
+  EXPECT_EQ(single->active_candidates(), 1);
+}
+
 TEST_F(SamplingPlannerTest, DifferentSeedsGiveDifferentCandidates) {
   const auto first_candidates = [&](uint64_t seed) {
     SamplingSettings settings;
