@@ -21,6 +21,7 @@
 #include "launcher/run_commands.h"
 #include "model/model.h"
 #include "plant/plant.h"
+#include "realtime_resources/realtime_resources.h"
 
 namespace hbmpc::launcher {
 
@@ -211,6 +212,22 @@ void AddPlantToSummary(const Scenario& s, const RunFiles& f) {
                sim.value("plant_randomization", nlohmann::json()));
 }
 
+// What each realtime process asked for and got, from the report it logged at start-up.
+void AddResourcesToSummary(const RunFiles& f, const EpisodeCommands& commands) {
+  nlohmann::json reports = nlohmann::json::object();
+  std::vector<const ChildCommand*> processes;
+  for (const ChildCommand& c : commands.services) processes.push_back(&c);
+  processes.push_back(&commands.task_manager);
+  for (const ChildCommand* c : processes) {
+    std::ifstream in(c->log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const nlohmann::json report = realtime_resources::FindReport(text);
+    if (report.is_null()) spdlog::warn("hbmpc run: {} has no realtime resources report", c->log);
+    reports[c->name] = report;
+  }
+  AddToSummary(f.summary, "realtime_resources", reports);
+}
+
 }  // namespace
 
 int RunScenario(const Scenario& s, const RunOptions& o) {
@@ -256,6 +273,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   }
   AddToSummary(files.summary, "recording_complete", recording_problem.empty());
   if (!s.plant.IsDefault() || !s.plant_randomization.IsEmpty()) AddPlantToSummary(s, files);
+  if (!s.realtime_resources.IsDefault()) AddResourcesToSummary(files, commands);
   return 0;
 }
 

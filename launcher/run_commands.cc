@@ -24,6 +24,16 @@ void Append(std::vector<std::string>* argv, std::initializer_list<std::string> a
   argv->insert(argv->end(), args);
 }
 
+// A realtime process's --priority, --cpus and --lock-memory: none by default, so that a run that
+// asks for nothing starts its processes as it always did.
+void AppendResources(std::vector<std::string>* argv, const realtime_resources::Request& r) {
+  if (r.priority.kind != realtime_resources::Priority::Kind::kNone) {
+    Append(argv, {"--priority", realtime_resources::ToString(r.priority)});
+  }
+  if (!r.cpus.empty()) Append(argv, {"--cpus", realtime_resources::FormatCpuList(r.cpus)});
+  if (r.lock_memory) argv->push_back("--lock-memory");
+}
+
 }  // namespace
 
 RunFiles::RunFiles(const std::string& dir)
@@ -89,6 +99,8 @@ ChildCommand PlannerCommand(const Scenario& s, const RunOptions& o, const RunFil
   for (const auto& [name, value] : s.planner_settings) {
     Append(&c.argv, {"--setting", name + "=" + FlagNumber(value)});
   }
+  AppendResources(&c.argv, s.realtime_resources.planner);
+  if (s.plan_budget_ms > 0) Append(&c.argv, {"--plan-budget-ms", FlagNumber(s.plan_budget_ms)});
   return c;
 }
 
@@ -112,6 +124,7 @@ ChildCommand SimCommand(const Scenario& s, const RunOptions& o, const RunFiles& 
   if (!s.plant_randomization.IsEmpty()) {
     Append(&c.argv, {"--plant-randomization", plant::Describe(s.plant_randomization).dump()});
   }
+  AppendResources(&c.argv, s.realtime_resources.sim);
   return c;
 }
 
@@ -172,6 +185,7 @@ ChildCommand TaskManagerCommand(const Scenario& s, const RunOptions& o, const Ru
   if (!s.walk_schedule.empty()) {
     Append(&c.argv, {"--walk-schedule", task_manager::FormatWalkSchedule(s.walk_schedule)});
   }
+  AppendResources(&c.argv, s.realtime_resources.task_manager);
   return c;
 }
 

@@ -235,6 +235,64 @@ Key PlantSection(const std::string& section) {
                     const std::string& /*key*/) { MergePlant(s, section, ToJson(n), prefix); }};
 }
 
+// realtime_resources: {priority, cpus, lock_memory}, each a value for every process or a map of
+// process (sim, planner, task_manager) to value; a map changes the processes it names.
+Key RealtimeResourcesSection() {
+  const std::string allowed =
+      "a map of priority (none | nice:N | fifo:N), cpus (e.g. \"0,1\" or \"0-3\") and "
+      "lock_memory (true | false), each one value or a map of sim, planner, task_manager";
+  return {allowed, [allowed](Scenario* s, const YAML::Node& n, const std::string& prefix,
+                             const std::string& key) {
+            if (!n.IsMap()) Fail(Where(prefix, key), "expected " + allowed);
+            RealtimeResources& r = s->realtime_resources;
+            const std::vector<std::pair<std::string, realtime_resources::Request*>> processes = {
+                {"sim", &r.sim}, {"planner", &r.planner}, {"task_manager", &r.task_manager}};
+            for (const auto& entry : n) {
+              const std::string field = entry.first.as<std::string>();
+              if (field != "priority" && field != "cpus" && field != "lock_memory") {
+                Fail(Where(prefix, key + "." + field),
+                     "unknown key (allowed: priority, cpus, lock_memory)");
+              }
+              auto set = [&](realtime_resources::Request* request, const YAML::Node& v,
+                             const std::string& name) {
+                const std::string where = Where(prefix, name);
+                if (!v.IsScalar()) Fail(where, "expected one value (" + allowed + ")");
+                try {
+                  if (field == "priority") {
+                    request->priority =
+                        realtime_resources::ParsePriority(v.as<std::string>(), where);
+                  } else if (field == "cpus") {
+                    const std::string text = v.as<std::string>();
+                    request->cpus = text.empty() ? std::vector<int>{}
+                                                 : realtime_resources::ParseCpuList(text, where);
+                    realtime_resources::CheckCpusAllowed(request->cpus,
+                                                         realtime_resources::AllowedCpus(), where);
+                  } else if (!YAML::convert<bool>::decode(v, request->lock_memory)) {
+                    Fail(where, "'" + Text(v) + "' is not true or false");
+                  }
+                } catch (const std::invalid_argument& e) {
+                  throw ScenarioError(e.what());
+                }
+              };
+              const std::string name = key + "." + field;
+              if (!entry.second.IsMap()) {
+                for (const auto& [process, request] : processes) set(request, entry.second, name);
+                continue;
+              }
+              for (const auto& per : entry.second) {
+                const std::string process = per.first.as<std::string>();
+                const auto it = std::find_if(processes.begin(), processes.end(),
+                                             [&](const auto& p) { return p.first == process; });
+                if (it == processes.end()) {
+                  Fail(Where(prefix, name + "." + process),
+                       "unknown process (allowed: sim, planner, task_manager)");
+                }
+                set(it->second, per.second, name + "." + process);
+              }
+            }
+          }};
+}
+
 bool IsPlantSection(const std::string& name) {
   return name == "plant" || name == "plant_randomization";
 }
@@ -273,6 +331,9 @@ const std::map<std::string, Key>& Keys() {
       {"timeout_seconds", Ranged(&Scenario::timeout_seconds, 0, 1e7, "[0, 1e7] s (0: none)")},
       {"plant", PlantSection("plant")},
       {"plant_randomization", PlantSection("plant_randomization")},
+      {"realtime_resources", RealtimeResourcesSection()},
+      {"plan_budget_ms",
+       Ranged(&Scenario::plan_budget_ms, 0, 1e4, "[0, 10000] ms (0: off; realtime only)")},
   };
   return keys;
 }
@@ -366,6 +427,17 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       YAML::Node map;
       map[key.substr(dot + 1)] = value;
       Apply(&s, head, map, where);
+    } else if (dot != std::string::npos && head == "realtime_resources") {
+      // realtime_resources.FIELD[.PROCESS]=value
+      const std::string rest = key.substr(dot + 1);
+      const size_t dot2 = rest.find('.');
+      YAML::Node map;
+      if (dot2 == std::string::npos) {
+        map[rest] = value;
+      } else {
+        map[rest.substr(0, dot2)][rest.substr(dot2 + 1)] = value;
+      }
+      Apply(&s, head, map, where);
     } else {
       Apply(&s, key, value, where);
     }
@@ -380,6 +452,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
   if (s.task.empty()) throw ScenarioError(path + ": key 'task' is required (stand | walk | push)");
   if (s.scene.empty()) s.scene = s.task;
+  if (s.plan_budget_ms > 0 && (s.clock != "realtime" || s.planner == "scripted")) {
+    Fail(path + ": key 'plan_budget_ms'",
+         "degrades a realtime planner's iterations, so it needs clock realtime and planner ilqg "
+         "or sampling (got clock " +
+             s.clock + ", planner " + s.planner + "); set it to 0");
+  }
   if (!s.walk_schedule.empty()) {
     const std::string where = path + ": key 'walk_schedule'";
     if (s.task != "walk") Fail(where, "only task walk has walk goals (task is " + s.task + ")");
@@ -435,6 +513,22 @@ std::string ToYaml(const Scenario& s) {
   EmitJson(out, plant::Describe(s.plant));
   out << YAML::Key << "plant_randomization" << YAML::Value;
   EmitJson(out, plant::Describe(s.plant_randomization));
+  out << YAML::Key << "realtime_resources" << YAML::Value << YAML::BeginMap;
+  const RealtimeResources& r = s.realtime_resources;
+  const std::vector<std::pair<std::string, const realtime_resources::Request*>> processes = {
+      {"sim", &r.sim}, {"planner", &r.planner}, {"task_manager", &r.task_manager}};
+  for (const char* field : {"priority", "cpus", "lock_memory"}) {
+    out << YAML::Key << field << YAML::Value << YAML::Flow << YAML::BeginMap;
+    for (const auto& [process, q] : processes) {
+      out << YAML::Key << process << YAML::Value;
+      if (field == std::string("priority")) out << realtime_resources::ToString(q->priority);
+      if (field == std::string("cpus")) out << realtime_resources::FormatCpuList(q->cpus);
+      if (field == std::string("lock_memory")) out << q->lock_memory;
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  out << YAML::Key << "plan_budget_ms" << YAML::Value << s.plan_budget_ms;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

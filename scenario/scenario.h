@@ -44,6 +44,15 @@
 //   plant_randomization: {friction: [0.5, 1.0], payload: {body: torso_link, mass: [0, 5]}}
 //                              # [lo, hi] per key, drawn uniformly on [lo, hi) once per episode
 //                              # from the seed, on top of plant
+//   realtime_resources:        # what the realtime processes ask of the OS (realtime_resources/):
+//     priority: fifo:50        # none | nice:N | fifo:N, for sim, planner and task_manager alike,
+//                              # or per process: {sim: fifo:60, planner: fifo:50}
+//     cpus: {sim: "0", planner: "1"}  # CPU lists ("0,1", "0-3"), one for all or per process
+//     lock_memory: true        # mlockall, all or per process ({planner: true})
+//                              # absent: none asked (the default). Each process's start-up report
+//                              # of what it got goes into summary.json (realtime_resources).
+//   plan_budget_ms: 0          # realtime: a plan's time budget; slower iterations make the
+//                              # planner do less (mpc_server/degradation.h); 0: off
 //
 // `--set key=value` overrides any key; map entries as `planner_settings.horizon=0.5`, plant keys
 // as `plant.friction=0.5` or `plant_randomization.payload.mass=[0, 5]`. A plant: section (in a
@@ -58,9 +67,18 @@
 #include <vector>
 
 #include "plant/plant.h"
+#include "realtime_resources/realtime_resources.h"
 #include "task_manager/walk_schedule.h"
 
 namespace hbmpc::scenario {
+
+// The realtime processes' requests (realtime_resources.h), each process its own.
+struct RealtimeResources {
+  realtime_resources::Request sim, planner, task_manager;
+  bool IsDefault() const {
+    return sim.IsDefault() && planner.IsDefault() && task_manager.IsDefault();
+  }
+};
 
 struct Scenario {
   std::string source = "<defaults>";  // the file it came from, for messages
@@ -94,6 +112,8 @@ struct Scenario {
   // The sim's plant and its per-episode ranges (plant/README.md); sim_server alone applies them.
   plant::PlantSpec plant;
   plant::PlantRandomization plant_randomization;
+  RealtimeResources realtime_resources;
+  double plan_budget_ms = 0;
 };
 
 // Thrown for anything wrong in a scenario; what() names the file, the key and what is allowed.

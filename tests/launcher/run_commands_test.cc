@@ -120,6 +120,32 @@ TEST(EpisodeCommands, ThePlantAndItsRangesGoToTheSimOnly) {
   }
 }
 
+// Each realtime process gets its own --priority, --cpus and --lock-memory, after its other flags,
+// and only what it asks for; the planner its --plan-budget-ms.
+TEST(EpisodeCommands, EachProcessGetsItsOwnRealtimeResources) {
+  using realtime_resources::Priority;
+  scenario::Scenario s = Walk();
+  s.clock = "realtime";
+  const RunFiles f("/runs/a");
+  const EpisodeCommands nominal =
+      MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
+  s.realtime_resources.sim = {Priority{Priority::Kind::kFifo, 60}, {0}, false};
+  s.realtime_resources.planner = {Priority{Priority::Kind::kFifo, 50}, {}, true};
+  s.realtime_resources.task_manager = {Priority{Priority::Kind::kNice, -5}, {0, 1}, false};
+  s.plan_budget_ms = 30;
+  const EpisodeCommands e = MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
+  Argv planner = nominal.services[0].argv;
+  planner.insert(planner.end(),
+                 {"--priority", "fifo:50", "--lock-memory", "--plan-budget-ms", "30"});
+  EXPECT_EQ(e.services[0].argv, planner);
+  Argv sim = nominal.services[1].argv;
+  sim.insert(sim.end(), {"--priority", "fifo:60", "--cpus", "0"});
+  EXPECT_EQ(e.services[1].argv, sim);
+  Argv manager = nominal.task_manager.argv;
+  manager.insert(manager.end(), {"--priority", "nice:-5", "--cpus", "0-1"});
+  EXPECT_EQ(e.task_manager.argv, manager);
+}
+
 // scenario.yaml (what the logger stores as the run's metadata) ends with the drawn plant as a
 // comment, so that it still loads as the scenario; a nominal run's is ToYaml alone.
 TEST(ScenarioFileText, EndsWithThePlantTheSimDrawsForTheSeed) {

@@ -175,6 +175,36 @@ std::vector<BadConfig> Table() {
        {"--set", "plant.payload={body: torso_link, mass: -5}"},
        {"--set plant.payload={body: torso_link, mass: -5}: key 'plant.payload.mass': got -5; "
         "allowed: [0, inf)"}},
+      // What the realtime processes ask of the OS (realtime_resources/), and the planner's budget.
+      {"realtime_priority_out_of_range",
+       "task: stand\nclock: realtime\nrealtime_resources: {priority: fifo:100}\n",
+       {},
+       {"@/realtime_priority_out_of_range.yaml: key 'realtime_resources.priority': 'fifo:100' is "
+        "not a priority (allowed: none | nice:N with N in [-20, 19] | fifo:N with N in [1, 99])"}},
+      {"realtime_cpus_malformed",
+       "task: stand\nrealtime_resources: {cpus: {sim: 1-0}}\n",
+       {},
+       {"@/realtime_cpus_malformed.yaml: key 'realtime_resources.cpus.sim': '1-0' is not a CPU "
+        "list (range '1-0' runs backwards"}},
+      {"realtime_cpu_not_allowed",
+       "task: stand\nrealtime_resources: {cpus: \"999\"}\n",
+       {},
+       {"@/realtime_cpu_not_allowed.yaml: key 'realtime_resources.cpus': CPU 999 is not in this "
+        "process's allowed set"}},
+      {"realtime_unknown_process",
+       "task: stand\nrealtime_resources: {lock_memory: {viewer: true}}\n",
+       {},
+       {"@/realtime_unknown_process.yaml: key 'realtime_resources.lock_memory.viewer': unknown "
+        "process (allowed: sim, planner, task_manager)"}},
+      {"realtime_lock_memory_not_a_bool",
+       "task: stand\n",
+       {"--set", "realtime_resources.lock_memory.planner=maybe"},
+       {"--set realtime_resources.lock_memory.planner=maybe: key "
+        "'realtime_resources.lock_memory.planner': 'maybe' is not true or false"}},
+      {"plan_budget_in_lockstep",
+       "task: stand\nplan_budget_ms: 20\n",
+       {},
+       {"@/plan_budget_in_lockstep.yaml: key 'plan_budget_ms'", "clock lockstep"}},
   };
 }
 
@@ -272,6 +302,21 @@ TEST(BadConfig, ABadPlantFlagIsExitTwoNamingTheKey) {
        {"sim_server",
         {"--plant-randomization", "{\"friction\": [0.9, 0.5]}"},
         "plant_randomization.friction: got [0.9, 0.5]; lo must be <= hi"}});
+}
+
+// The realtime processes' --priority, --cpus and --plan-budget-ms given by hand: a bad value is
+// exit code 2 naming the flag (realtime_resources/); what the OS refuses is only a warning.
+TEST(BadConfig, ABadRealtimeResourceFlagIsExitTwoNamingTheFlag) {
+  ExpectExitTwoNaming(
+      FreshDir("bad_realtime_flags"),
+      {{"sim_server", {"--priority", "fifo:0"}, "--priority: 'fifo:0' is not a priority"},
+       {"mpc_server", {"--task", "stand", "--cpus", "0-x"}, "--cpus: '0-x' is not a CPU list"},
+       {"task_manager",
+        {"--task", "stand", "--cpus", "999"},
+        "--cpus: CPU 999 is not in this process's allowed set"},
+       {"mpc_server",
+        {"--task", "stand", "--plan-budget-ms", "20"},
+        "--plan-budget-ms degrades realtime plans: it needs --mode realtime"}});
 }
 
 }  // namespace

@@ -295,6 +295,71 @@ TEST(Scenario, APlantThatDoesNotFitTheSceneIsRefusedNamingTheKey) {
   EXPECT_NE(box.find("key 'plant.push_box_mass'"), std::string::npos) << box;
 }
 
+TEST(Scenario, RealtimeResourcesForAllOrPerProcessThroughSetAndWrittenBack) {
+  using realtime_resources::Priority;
+  const Scenario none = LoadScenario(Write("task: walk\n"));
+  EXPECT_TRUE(none.realtime_resources.IsDefault());
+  EXPECT_EQ(none.plan_budget_ms, 0);
+
+  const std::string path = Write(R"(
+task: walk
+clock: realtime
+realtime_resources:
+  priority: fifo:50
+  cpus: {sim: 0}
+  lock_memory: {planner: true}
+plan_budget_ms: 30
+)");
+  Scenario s = LoadScenario(
+      path, {"realtime_resources.priority.sim=fifo:60", "realtime_resources.cpus.planner=0-1"});
+  const RealtimeResources& r = s.realtime_resources;
+  EXPECT_EQ(r.sim.priority, (Priority{Priority::Kind::kFifo, 60}));
+  EXPECT_EQ(r.planner.priority, (Priority{Priority::Kind::kFifo, 50}));
+  EXPECT_EQ(r.task_manager.priority, (Priority{Priority::Kind::kFifo, 50}));
+  EXPECT_EQ(r.sim.cpus, std::vector<int>{0});
+  EXPECT_EQ(r.planner.cpus, (std::vector<int>{0, 1}));
+  EXPECT_TRUE(r.task_manager.cpus.empty());
+  EXPECT_FALSE(r.sim.lock_memory);
+  EXPECT_TRUE(r.planner.lock_memory);
+  EXPECT_EQ(s.plan_budget_ms, 30);
+
+  // ToYaml writes every process's request, and reads back to the same.
+  const Scenario again = LoadScenario(Write(ToYaml(s)));
+  EXPECT_EQ(again.realtime_resources.sim.priority, r.sim.priority);
+  EXPECT_EQ(again.realtime_resources.task_manager.priority, r.task_manager.priority);
+  EXPECT_EQ(again.realtime_resources.sim.cpus, r.sim.cpus);
+  EXPECT_EQ(again.realtime_resources.planner.cpus, r.planner.cpus);
+  EXPECT_TRUE(again.realtime_resources.task_manager.cpus.empty());
+  EXPECT_EQ(again.realtime_resources.planner.lock_memory, true);
+  EXPECT_EQ(again.realtime_resources.sim.lock_memory, false);
+  EXPECT_EQ(again.plan_budget_ms, 30);
+  EXPECT_EQ(ToYaml(again), ToYaml(s));
+}
+
+TEST(Scenario, BadRealtimeResourcesNameTheKey) {
+  EXPECT_NE(ErrorOf("task: walk\nrealtime_resources: {priority: rr:5}\n")
+                .find("key 'realtime_resources.priority': 'rr:5' is not a priority"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("task: walk\nrealtime_resources: {cpu: 0}\n")
+                .find("key 'realtime_resources.cpu': unknown key (allowed: priority, cpus, "
+                      "lock_memory)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("task: walk\nrealtime_resources: fifo:50\n")
+                .find("key 'realtime_resources': expected a map of priority"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("task: walk\n", {"realtime_resources.cpus.sim=0-x"})
+                .find("--set realtime_resources.cpus.sim=0-x: key 'realtime_resources.cpus.sim': "
+                      "'0-x' is not a CPU list"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("task: walk\nclock: realtime\nplan_budget_ms: -1\n")
+                .find("key 'plan_budget_ms': -1 is outside [0, 10000] ms"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("task: walk\nplanner: scripted\nclock: realtime\nplan_budget_ms: 5\n")
+                .find("needs clock realtime and planner ilqg or sampling (got clock realtime, "
+                      "planner scripted)"),
+            std::string::npos);
+}
+
 TEST(Scenario, ShippedScenariosLoad) {
   for (const auto& entry : std::filesystem::directory_iterator(HBMPC_SCENARIOS_DIR)) {
     if (entry.path().extension() != ".yaml") continue;
