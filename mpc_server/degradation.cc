@@ -1,5 +1,6 @@
 #include "mpc_server/degradation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -27,7 +28,7 @@ void DegradationPolicy::PlanStarted(double now_s) {
   started_ = true;
 }
 
-bool DegradationPolicy::PlanPublished(double now_s) {
+bool DegradationPolicy::PlanPublished(double now_s, double scalable_ms) {
   if (!started_) return false;
   started_ = false;
   last_plan_ms_ = 1e3 * (now_s - started_s_);
@@ -45,7 +46,9 @@ bool DegradationPolicy::PlanPublished(double now_s) {
   }
   over_ = 0;
   if (level_ == 0) return false;
-  const double scaled = last_plan_ms_ * settings_.levels[level_ - 1] / settings_.levels[level_];
+  const double scalable = scalable_ms < 0 ? last_plan_ms_ : std::min(scalable_ms, last_plan_ms_);
+  const double scaled =
+      last_plan_ms_ + scalable * (settings_.levels[level_ - 1] / settings_.levels[level_] - 1);
   if (scaled >= settings_.headroom * settings_.budget_ms) {
     room_ = 0;
     return false;

@@ -8,9 +8,10 @@
 // fewer step sizes; what every iteration needs — the nominal rollout, iLQG's derivatives and
 // backward pass — stays):
 //   - `patience` plans in a row over budget_ms: one level down (less effort), to the last level;
-//   - `recover_patience` plans in a row with room for the level above — the plan's time scaled
-//     up by that level's effort over this one's (as if all the work scaled with effort, an upper
-//     bound) under headroom × budget_ms: one level up.
+//   - `recover_patience` plans in a row with room for the level above — the plan's time with its
+//     part that scales with effort (the host's measure: the rollouts; by default the whole plan,
+//     an upper bound) scaled up by that level's effort over this one's, under headroom ×
+//     budget_ms: one level up.
 // A plan over budget breaks a run of plans with room and the other way round, so the effort
 // moves only on a sustained change, and stepping up never lands straight back over budget when
 // the scaling holds. Realtime only, opt-in (mpc_server --plan-budget-ms, the scenario's
@@ -38,7 +39,8 @@ class DegradationPolicy {
 
   void PlanStarted(double now_s);
   // The plan made since PlanStarted went out; true when the effort changed (for the next plan).
-  bool PlanPublished(double now_s);
+  // scalable_ms: the part of its time that scales with the effort (< 0: all of it).
+  bool PlanPublished(double now_s, double scalable_ms = -1);
 
   double effort() const { return settings_.levels[level_]; }
   int level() const { return level_; }

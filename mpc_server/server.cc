@@ -282,7 +282,9 @@ void MpcServer::Publish(int iterations) {
   bus_->counters().Increment("plans_published");
   if (degradation_) {
     if (degradation_->level() > 0) bus_->counters().Increment("plans_degraded");
-    if (degradation_->PlanPublished(NowS())) {
+    // What the effort scales: the rollouts (sampling's candidates, iLQG's line search, and, an
+    // overestimate, iLQG's nominal rollout).
+    if (degradation_->PlanPublished(NowS(), sum.rollouts_ms)) {
       planner_->SetEffort(degradation_->effort());
       bus_->counters().Increment("degradation_changes");
       log_.Warn("degradation", fmt::format("a plan took {:.1f} ms against a budget of {:.1f}: "

@@ -11,10 +11,10 @@ namespace {
 struct FakeClock {
   double now_s = 100.0;
   // Returns whether the effort changed.
-  bool Plan(DegradationPolicy* policy, double ms) {
+  bool Plan(DegradationPolicy* policy, double ms, double scalable_ms = -1) {
     policy->PlanStarted(now_s);
     now_s += ms * 1e-3;
-    const bool changed = policy->PlanPublished(now_s);
+    const bool changed = policy->PlanPublished(now_s, scalable_ms);
     now_s += 0.001;  // the wait for the next state is no part of a plan's time
     return changed;
   }
@@ -84,6 +84,24 @@ TEST(DegradationPolicy, StepsUpOnlyWithRoomForTheLevelAbove) {
   EXPECT_EQ(policy.steps_up(), 2);
   // At full effort there is nothing above: plans with room change nothing.
   for (int i = 0; i < 10; ++i) EXPECT_FALSE(clock.Plan(&policy, 1));
+}
+
+// iLQG's derivatives do not shrink with the effort: only the part that does is scaled up.
+TEST(DegradationPolicy, OnlyThePartThatScalesWithTheEffortIsScaledUp) {
+  DegradationPolicy policy(Budget10());
+  FakeClock clock;
+  for (int i = 0; i < 3; ++i) clock.Plan(&policy, 20);
+  ASSERT_EQ(policy.effort(), 0.75);
+  // 8 ms, all of it scaling: 10.67 ms at effort 1, no room.
+  for (int i = 0; i < 10; ++i) EXPECT_FALSE(clock.Plan(&policy, 8));
+  // 8 ms of which 1.5 scale: 8 + 1.5 / 3 = 8.5 ms at effort 1, room.
+  for (int i = 0; i < 3; ++i) EXPECT_FALSE(clock.Plan(&policy, 8, 1.5));
+  EXPECT_TRUE(clock.Plan(&policy, 8, 1.5));
+  EXPECT_EQ(policy.effort(), 1.0);
+  // A scalable part longer than the plan is the whole plan.
+  for (int i = 0; i < 3; ++i) clock.Plan(&policy, 20);
+  for (int i = 0; i < 10; ++i) EXPECT_FALSE(clock.Plan(&policy, 8, 50));
+  EXPECT_EQ(policy.effort(), 0.75);
 }
 
 TEST(DegradationPolicy, APlanOverBudgetBreaksARunWithRoom) {
