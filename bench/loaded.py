@@ -194,9 +194,10 @@ def main():
     parser.add_argument("--sim-priority", default="fifo:60")
     parser.add_argument("--planner-priority", default="fifo:50")
     parser.add_argument("--task-manager-priority", default="fifo:40")
-    parser.add_argument("--budget", default="stand=12,walk=30,push=12",
-                        help="plan_budget_ms per task for resources_budget (ms; realtime Stand "
-                             "and Push iterate in about 9 ms, Walk in about 25)")
+    parser.add_argument("--budget", default="stand=12,walk=35,push=12",
+                        help="plan_budget_ms per task for resources_budget (ms; on a quiet "
+                             "machine realtime Stand and Push iterate in about 9 ms, Walk in "
+                             "about 25)")
     parser.add_argument("--variant", action="append", default=[],
                         help="NAME=key=value[;key=value]: one more loaded configuration")
     parser.add_argument("--set", action="append", default=[],
