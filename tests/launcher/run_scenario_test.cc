@@ -118,5 +118,36 @@ TEST(HbmpcRun, APlanDelayOutsideLockstepIsAConfigurationError) {
   EXPECT_TRUE(NothingLeftBehind(dir));
 }
 
+// realtime_resources: each process applies its own and reports what it got, which hbmpc run reads
+// back into summary.json. Nice values at the top of the range, which any process may take.
+TEST(HbmpcRun, WhatEachProcessGotOfItsRealtimeResourcesGoesIntoTheSummary) {
+  const std::string dir = TempDir("resources");
+  std::ofstream(dir + "/stand.yaml")
+      << "task: stand\nepisode_seconds: 0.1\ntimeout_seconds: 120\n"
+         "realtime_resources: {priority: {sim: nice:17, planner: nice:18, task_manager: "
+         "nice:19}}\n";
+  ASSERT_EQ(Hbmpc({dir + "/stand.yaml", "--out", dir + "/out", "--quiet"}, dir), 0)
+      << Slurp(dir + "/hbmpc.log");
+  std::ifstream in(dir + "/out/summary.json");
+  const nlohmann::json r = nlohmann::json::parse(in)["realtime_resources"];
+  const std::vector<std::pair<std::string, int>> processes = {
+      {"sim_server", 17}, {"mpc_server", 18}, {"task_manager", 19}};
+  for (const auto& [process, nice] : processes) {
+    SCOPED_TRACE(process);
+    ASSERT_TRUE(r.contains(process)) << r.dump();
+    const nlohmann::json& p = r[process];
+    EXPECT_EQ(p["requested"]["priority"], "nice:" + std::to_string(nice));
+    EXPECT_EQ(p["requested"]["lock_memory"], false);
+    EXPECT_EQ(p["granted"]["policy"], "other");
+    EXPECT_EQ(p["granted"]["nice"], nice);
+    EXPECT_EQ(p["warnings"], nlohmann::json::array());
+    EXPECT_EQ(p["threads_alike"], p["threads"]);  // mpc_server's pool threads inherited it
+  }
+  EXPECT_NE(Slurp(dir + "/out/scenario.yaml")
+                .find("priority: {sim: nice:17, planner: nice:18, task_manager: nice:19}"),
+            std::string::npos);
+  EXPECT_TRUE(NothingLeftBehind(dir));
+}
+
 }  // namespace
 }  // namespace hbmpc
