@@ -233,6 +233,7 @@ void AddResourcesToSummary(const RunFiles& f, const EpisodeCommands& commands) {
 int RunScenario(const Scenario& s, const RunOptions& o) {
   const model::ModelPtr model = LoadScene(s);
   scenario::CheckPlantFitsScene(s, model.get());
+  scenario::CheckCpusFitThisMachine(s);
   CheckFitsTheTask(s, model.get(), o);
   const Cadence cadence = ResolveCadence(s, model->opt.timestep);
   const RunFiles files(o.out_dir);

@@ -265,8 +265,6 @@ Key RealtimeResourcesSection() {
                     const std::string text = v.as<std::string>();
                     request->cpus = text.empty() ? std::vector<int>{}
                                                  : realtime_resources::ParseCpuList(text, where);
-                    realtime_resources::CheckCpusAllowed(request->cpus,
-                                                         realtime_resources::AllowedCpus(), where);
                   } else if (!YAML::convert<bool>::decode(v, request->lock_memory)) {
                     Fail(where, "'" + Text(v) + "' is not true or false");
                   }
@@ -545,6 +543,21 @@ void CheckPlantFitsScene(const Scenario& s, const mjModel* scene) {
     plant::ValidatePlantSpec(DrawnPlant(s), scene);
   } catch (const plant::PlantError& e) {
     FailPlant(s.source, "plant_randomization", OnTopOfPlant(e.what()));
+  }
+}
+
+void CheckCpusFitThisMachine(const Scenario& s) {
+  const RealtimeResources& r = s.realtime_resources;
+  const std::vector<int> allowed = realtime_resources::AllowedCpus();
+  const std::vector<std::pair<std::string, const realtime_resources::Request*>> processes = {
+      {"sim", &r.sim}, {"planner", &r.planner}, {"task_manager", &r.task_manager}};
+  for (const auto& [process, request] : processes) {
+    try {
+      realtime_resources::CheckCpusAllowed(request->cpus, allowed,
+                                           Where(s.source, "realtime_resources.cpus." + process));
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(e.what());
+    }
   }
 }
 

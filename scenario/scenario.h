@@ -132,6 +132,11 @@ std::string ToYaml(const Scenario& scenario);
 // servo group without servos, a push_box key on a scene without the box.
 void CheckPlantFitsScene(const Scenario& scenario, const mjModel* scene);
 
+// Throws ScenarioError naming the key ("key 'realtime_resources.cpus.sim'") when a process's CPU
+// list names a CPU this process may not use (sched_getaffinity): a check of the machine that runs
+// the scenario, not of the file, so that a log recorded elsewhere still loads.
+void CheckCpusFitThisMachine(const Scenario& scenario);
+
 // The plant sim_server applies in the run's episode: plant_randomization drawn from the seed the
 // task manager resets with (the scenario's) on top of plant — plant::Draw, so the same values.
 plant::PlantSpec DrawnPlant(const Scenario& scenario);

@@ -189,8 +189,8 @@ std::vector<BadConfig> Table() {
       {"realtime_cpu_not_allowed",
        "task: stand\nrealtime_resources: {cpus: \"999\"}\n",
        {},
-       {"@/realtime_cpu_not_allowed.yaml: key 'realtime_resources.cpus': CPU 999 is not in this "
-        "process's allowed set"}},
+       {"@/realtime_cpu_not_allowed.yaml: key 'realtime_resources.cpus.sim': CPU 999 is not in "
+        "this process's allowed set"}},
       {"realtime_unknown_process",
        "task: stand\nrealtime_resources: {lock_memory: {viewer: true}}\n",
        {},

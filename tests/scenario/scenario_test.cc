@@ -336,6 +336,23 @@ plan_budget_ms: 30
   EXPECT_EQ(ToYaml(again), ToYaml(s));
 }
 
+TEST(Scenario, ACpuThisMachineLacksIsRefusedAtRunTimeNotOnLoad) {
+  const Scenario s =
+      LoadScenario(Write("task: walk\nrealtime_resources: {cpus: {planner: 1023}}\n"));
+  EXPECT_EQ(s.realtime_resources.planner.cpus, std::vector<int>{1023});
+  try {
+    CheckCpusFitThisMachine(s);
+    ADD_FAILURE() << "CPU 1023 taken";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "key 'realtime_resources.cpus.planner': CPU 1023 is not in this process's "
+                  "allowed set"),
+              std::string::npos)
+        << e.what();
+  }
+  CheckCpusFitThisMachine(LoadScenario(Write("task: walk\nrealtime_resources: {cpus: 0}\n")));
+}
+
 TEST(Scenario, BadRealtimeResourcesNameTheKey) {
   EXPECT_NE(ErrorOf("task: walk\nrealtime_resources: {priority: rr:5}\n")
                 .find("key 'realtime_resources.priority': 'rr:5' is not a priority"),
