@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Realtime MPC beside other work on the same cores (issue 19, part 5): each seed of the realtime
 scenarios (scenarios/TASK_realtime.yaml) run under a documented competing load, once per
-configuration — without the realtime flags, with them (scheduling priority, memory locking), and
-with them plus the planner's graceful degradation (plan_budget_ms) — side by side, and optionally
+configuration — without the realtime flags, with the planner's graceful degradation alone
+(plan_budget_ms), with the flags (scheduling priority, memory locking), and with both — side by side, and optionally
 once on the quiet machine for reference.
 
     bench/loaded.py [--tasks walk,push] [--seeds 505] [--push-seeds 0,1,2,3,4,5]
@@ -21,11 +21,13 @@ controller; the busy loops stand for the compiler.
 
 Configurations (each a list of scenario overrides on top of --set):
   no_flags          the scenario as shipped;
+  budget            plan_budget_ms alone (the task's --budget): the planner does less per
+                    iteration when its plans take longer than that (mpc_server/degradation.h) —
+                    what a lab without SCHED_FIFO has;
   resources         realtime_resources: the sim, planner and task manager at the given
                     priorities (SCHED_FIFO by default, the sim above the planner so that the
                     planner's busy threads never delay a physics step) and lock_memory: true;
-  resources_budget  the same plus plan_budget_ms (the task's --budget): the planner does less per
-                    iteration when its plans take longer than that (mpc_server/degradation.h).
+  resources_budget  both.
 --variant adds more. Where SCHED_FIFO is refused the processes fall back to nice and say so; the
 granted resources of every process (summary.json's realtime_resources) are in the output.
 
@@ -220,9 +222,10 @@ def main():
                  f"realtime_resources.priority.planner={args.planner_priority}",
                  f"realtime_resources.priority.task_manager={args.task_manager_priority}",
                  "realtime_resources.lock_memory=true"]
-    configs = [("no_flags", lambda task: []), ("resources", lambda task: resources),
-               ("resources_budget",
-                lambda task: resources + [f"plan_budget_ms={budgets.get(task, '0')}"])]
+    budget = lambda task: [f"plan_budget_ms={budgets.get(task, '0')}"]
+    configs = [("no_flags", lambda task: []), ("budget", budget),
+               ("resources", lambda task: resources),
+               ("resources_budget", lambda task: resources + budget(task))]
     for v in args.variant:
         name, _, sets = v.partition("=")
         if not name or not sets:
