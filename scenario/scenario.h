@@ -48,6 +48,15 @@
 //                              # the planner's model, never the sim's: the same keys as plant,
 //                              # applied to mpc_server's copy of the scene (plan on a
 //                              # conservative model); absent or null: the shipped scene
+//   realtime_resources:        # what the realtime processes ask of the OS (realtime_resources/):
+//     priority: fifo:50        # none | nice:N | fifo:N, for sim, planner and task_manager alike,
+//                              # or per process: {sim: fifo:60, planner: fifo:50}
+//     cpus: {sim: "0", planner: "1"}  # CPU lists ("0,1", "0-3"), one for all or per process
+//     lock_memory: true        # mlockall, all or per process ({planner: true})
+//                              # absent: none asked (the default). Each process's start-up report
+//                              # of what it got goes into summary.json (realtime_resources).
+//   plan_budget_ms: 0          # realtime: a plan's time budget; slower iterations make the
+//                              # planner do less (mpc_server/degradation.h); 0: off
 //
 // `--set key=value` overrides any key; map entries as `planner_settings.horizon=0.5`, plant keys
 // as `plant.friction=0.5` or `plant_randomization.payload.mass=[0, 5]`. A plant: section (in a
@@ -62,9 +71,18 @@
 #include <vector>
 
 #include "plant/plant.h"
+#include "realtime_resources/realtime_resources.h"
 #include "task_manager/walk_schedule.h"
 
 namespace hbmpc::scenario {
+
+// The realtime processes' requests (realtime_resources.h), each process its own.
+struct RealtimeResources {
+  realtime_resources::Request sim, planner, task_manager;
+  bool IsDefault() const {
+    return sim.IsDefault() && planner.IsDefault() && task_manager.IsDefault();
+  }
+};
 
 struct Scenario {
   std::string source = "<defaults>";  // the file it came from, for messages
@@ -100,6 +118,8 @@ struct Scenario {
   plant::PlantRandomization plant_randomization;
   // The planner's model (the same keys): mpc_server alone applies it, the sim never.
   plant::PlantSpec planner_model;
+  RealtimeResources realtime_resources;
+  double plan_budget_ms = 0;
 };
 
 // Thrown for anything wrong in a scenario; what() names the file, the key and what is allowed.
@@ -117,6 +137,11 @@ std::string ToYaml(const Scenario& scenario);
 // plant or its ranges do not fit the scene's model: a payload on a body the robot does not have, a
 // servo group without servos, a push_box key on a scene without the box.
 void CheckPlantFitsScene(const Scenario& scenario, const mjModel* scene);
+
+// Throws ScenarioError naming the key ("key 'realtime_resources.cpus.sim'") when a process's CPU
+// list names a CPU this process may not use (sched_getaffinity): a check of the machine that runs
+// the scenario, not of the file, so that a log recorded elsewhere still loads.
+void CheckCpusFitThisMachine(const Scenario& scenario);
 
 // The plant sim_server applies in the run's episode: plant_randomization drawn from the seed the
 // task manager resets with (the scenario's) on top of plant — plant::Draw, so the same values.
