@@ -179,7 +179,7 @@ ReportInput ReadRuns(const Campaign& campaign, const std::vector<CampaignRun>& r
         ReadResultSummary((fs::path(out_dir) / "runs" / run.id / "summary.json").string());
     // A planner that publishes no status (the scripted stand-in) leaves the summary's name empty.
     if (!summary.is_null() && summary.value("planner", "").empty()) {
-      summary["planner"] = scenario::LoadScenario(campaign.base, run.overrides).planner;
+      summary["planner"] = scenario::LoadScenario(run.base, run.overrides).planner;
     }
     input.summaries.push_back(std::move(summary));
   }

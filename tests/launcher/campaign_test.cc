@@ -148,5 +148,196 @@ TEST(Campaign, TheRunCommandIsSelfContained) {
   EXPECT_EQ(ShellLine({"/a/b", "x=1", "two words", "it's"}), "/a/b x=1 'two words' 'it'\\''s'");
 }
 
+// One perturbation at a time: the unperturbed runs once, each sweep's values crossed with the axes.
+constexpr char kSweeps[] =
+    "name: r\nbase: base.yaml\naxes: {task: [stand, push], seed: [0, 1]}\n"
+    "set: {episode_seconds: 2}\n"
+    "sweeps:\n"
+    "  friction: {key: plant.friction, values: [0.5, 0.3], nominal: 1.0}\n"
+    "  payload:\n"
+    "    key: plant.payload.mass\n"
+    "    values: [10]\n"
+    "    nominal: 0\n"
+    "    set: {plant.payload.body: torso_link, plant.payload.pos: [0, 0, 0.1]}\n"
+    "  gains: {key: plant.servo_gain_scale.all, values: [0.7], axes: {task: [stand]}}\n";
+
+TEST(Campaign, SweepsVaryOnePerturbationAtATimeBesideTheUnperturbedRuns) {
+  const Campaign c = LoadCampaign(WriteCampaign("sweeps", kSweeps));
+  const std::vector<CampaignRun> runs = ExpandRuns(c);
+  // 4 unperturbed (2 tasks × 2 seeds), friction 2 × 4, payload 1 × 4, gains 1 × 2 (Stand only).
+  std::vector<std::string> ids;
+  for (const auto& r : runs) ids.push_back(r.id);
+  const std::vector<std::string> expected = {"stand-seed0",
+                                             "stand-seed1",
+                                             "push-seed0",
+                                             "push-seed1",
+                                             "stand-friction0.5-seed0",
+                                             "stand-friction0.5-seed1",
+                                             "stand-friction0.3-seed0",
+                                             "stand-friction0.3-seed1",
+                                             "push-friction0.5-seed0",
+                                             "push-friction0.5-seed1",
+                                             "push-friction0.3-seed0",
+                                             "push-friction0.3-seed1",
+                                             "stand-payload10-seed0",
+                                             "stand-payload10-seed1",
+                                             "push-payload10-seed0",
+                                             "push-payload10-seed1",
+                                             "stand-gains0.7-seed0",
+                                             "stand-gains0.7-seed1"};
+  EXPECT_EQ(ids, expected);
+
+  // An unperturbed run stands at the nominal of each sweep with one; gains has none.
+  const std::vector<SweepPoint>& nominal = runs[2].points;
+  ASSERT_EQ(nominal.size(), 2u);
+  EXPECT_EQ(nominal[0].sweep, "friction");
+  EXPECT_EQ(nominal[0].key, "plant.friction");
+  EXPECT_EQ(nominal[0].value, "1.0");
+  EXPECT_EQ(nominal[1].sweep, "payload");
+  EXPECT_EQ(nominal[1].value, "0");
+  EXPECT_EQ(runs[2].overrides,
+            (std::vector<std::string>{"seed=0", "task=push", "episode_seconds=2"}));
+  const scenario::Scenario plain = scenario::LoadScenario(runs[2].base, runs[2].overrides);
+  EXPECT_FALSE(plain.plant.friction.has_value());
+  EXPECT_FALSE(plain.plant.payload.has_value());
+
+  // A sweep's run: its key and set right after the axes (one plant patch), then the campaign's set.
+  const CampaignRun& payload = runs[14];
+  ASSERT_EQ(payload.id, "push-payload10-seed0");
+  EXPECT_EQ(payload.overrides,
+            (std::vector<std::string>{"seed=0", "task=push", "plant.payload.mass=10",
+                                      "plant.payload.body=torso_link",
+                                      "plant.payload.pos=[0, 0, 0.1]", "episode_seconds=2"}));
+  ASSERT_EQ(payload.points.size(), 1u);
+  EXPECT_EQ(payload.points[0].sweep, "payload");
+  EXPECT_EQ(payload.points[0].value, "10");
+  const scenario::Scenario heavy = scenario::LoadScenario(payload.base, payload.overrides);
+  ASSERT_TRUE(heavy.plant.payload.has_value());
+  EXPECT_EQ(heavy.plant.payload->body, "torso_link");
+  EXPECT_EQ(heavy.plant.payload->mass, 10);
+  EXPECT_EQ(heavy.plant.payload->pos[2], 0.1);
+  EXPECT_EQ(heavy.episode_seconds, 2);
+  const scenario::Scenario slippery = scenario::LoadScenario(runs[10].base, runs[10].overrides);
+  EXPECT_EQ(runs[10].id, "push-friction0.3-seed0");
+  EXPECT_EQ(slippery.plant.friction, 0.3);
+  EXPECT_EQ(slippery.task, "push");
+  const scenario::Scenario weak = scenario::LoadScenario(runs[16].base, runs[16].overrides);
+  ASSERT_EQ(weak.plant.servo_gain_scale.count("all"), 1u);
+  EXPECT_EQ(weak.plant.servo_gain_scale.at("all"), 0.7);
+
+  // Shards of the union are disjoint and cover it, as for any campaign.
+  std::multiset<std::string> seen;
+  for (int i = 1; i <= 4; ++i) {
+    for (const auto& r : ShardRuns(runs, i, 4)) seen.insert(r.id);
+  }
+  EXPECT_EQ(seen.size(), runs.size());
+  EXPECT_EQ(std::set<std::string>(seen.begin(), seen.end()).size(), runs.size());
+}
+
+TEST(Campaign, APlainAxisOverAPerturbationKeyIsAPointToo) {
+  const Campaign c = LoadCampaign(WriteCampaign(
+      "plain_axis", "name: p\nbase: base.yaml\naxes: {plant.friction: [0.5, 1], seed: [3]}\n"));
+  const auto runs = ExpandRuns(c);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].id, "plant.friction0.5-seed3");
+  ASSERT_EQ(runs[0].points.size(), 1u);
+  EXPECT_EQ(runs[0].points[0].sweep, "plant.friction");
+  EXPECT_EQ(runs[0].points[0].value, "0.5");
+  EXPECT_TRUE(IsPerturbationKey("random_pushes.impulse"));
+  EXPECT_TRUE(IsPerturbationKey("plan_delay_steps"));
+  EXPECT_FALSE(IsPerturbationKey("seed"));
+  EXPECT_FALSE(IsPerturbationKey("planner_settings.horizon"));
+}
+
+TEST(Campaign, ABaseAxisGivesEachRunItsOwnScenarioFile) {
+  const std::string path =
+      WriteCampaign("base_axis",
+                    "name: b\naxes: {base: [base.yaml, push.yaml], seed: [0]}\n"
+                    "sweeps: {friction: {key: plant.friction, values: [0.5], nominal: 1,"
+                    " axes: {base: [push.yaml]}}}\nper_task: {push: {iterations: 3}}\n");
+  const fs::path dir = fs::path(path).parent_path();
+  std::ofstream(dir / "push.yaml") << "base: base.yaml\ntask: push\n";
+  const Campaign c = LoadCampaign(path);
+  EXPECT_TRUE(c.base.empty());
+  const auto runs = ExpandRuns(c);
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[0].id, "base-seed0");
+  EXPECT_EQ(runs[1].id, "push-seed0");
+  EXPECT_EQ(runs[2].id, "push-friction0.5-seed0");
+  EXPECT_EQ(runs[2].base, (dir / "push.yaml").lexically_normal().string());
+  EXPECT_TRUE(fs::path(runs[2].base).is_absolute());
+  // The friction sweep covers only push.yaml's runs, so only that unperturbed run stands for it.
+  EXPECT_TRUE(runs[0].points.empty());
+  ASSERT_EQ(runs[1].points.size(), 1u);
+  EXPECT_EQ(runs[1].overrides, (std::vector<std::string>{"seed=0", "iterations=3"}));  // per_task
+  const auto argv = RunCommand(c, runs[2], "/bin/hbmpc", "/out");
+  EXPECT_EQ(argv[2], runs[2].base);
+  EXPECT_EQ(argv[argv.size() - 2], "/out/runs/push-friction0.5-seed0");
+}
+
+TEST(Campaign, SweepErrorsNameTheKeyAndWhatIsAllowed) {
+  const std::string head = "name: x\nbase: base.yaml\naxes: {seed: [0]}\n";
+  auto error = [&](const std::string& sweeps) { return ErrorOf(head + sweeps); };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"sweeps: {f: {key: plant.friction, values: [0.5], colour: 1}}",
+       "key 'sweeps.f.colour': unknown key; allowed: key, values, nominal, set, axes"},
+      {"sweeps: {f: {values: [0.5]}}", "key 'sweeps.f.key': missing"},
+      {"sweeps: {f: {key: plant.friction}}", "key 'sweeps.f.values': missing"},
+      {"sweeps: {f: {key: plant.friction, values: []}}",
+       "key 'sweeps.f.values': expected a non-empty list"},
+      {"sweeps: {f: {key: plant.friction, values: [0.5, 0.5]}}", "'0.5' is listed twice"},
+      {"sweeps: {f: {key: plant.friction, values: [0.5, 1], nominal: 1}}",
+       "key 'sweeps.f.nominal': '1' is also in values"},
+      {"sweeps: {Friction: {key: plant.friction, values: [0.5]}}",
+       "key 'sweeps.Friction': a sweep's name is part of run ids: use a-z, 0-9 and _"},
+      {"sweeps: {f: {key: seed, values: [1]}}",
+       "key 'sweeps.f.key': 'seed' is also an axis; a sweep varies its key alone"},
+      {"sweeps: {f: {key: plant.friction, values: [0.5], axes: {task: [walk]}}}",
+       "key 'sweeps.f.axes.task': a sweep's axes replace the campaign's axes of the same key; "
+       "allowed: seed"},
+      {"sweeps: [plant.friction]", "key 'sweeps': expected a map of name: {key, values"},
+      // A value the scenario rejects names the run.
+      {"sweeps: {f: {key: plant.friction, values: [-1]}}", "run f_1-seed0: "},
+      // What only the scene can tell: a payload on a body the robot does not have.
+      {"sweeps: {p: {key: plant.payload.mass, values: [5], set: {plant.payload.body: box}}}",
+       "run p5-seed0: "},
+      // Real time has its own latency; the lockstep delay is refused before anything runs.
+      {"sweeps: {d: {key: plan_delay_steps, values: [2]}}\nset: {planner: ilqg, clock: realtime}",
+       "run d2-seed0: "},
+  };
+  for (const auto& [text, wanted] : cases) {
+    const std::string e = error(text);
+    EXPECT_NE(e.find(wanted), std::string::npos) << text << "\n" << e;
+  }
+  EXPECT_NE(error("sweeps: {d: {key: plan_delay_steps, values: [2]}}\nset: {planner: ilqg, "
+                  "clock: realtime}")
+                .find("plan_delay_steps"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: x\nsweeps: {f: {key: plant.friction, values: [0.5], nominal: 1}}\n"
+                    "base: base.yaml\n")
+                .find("key 'sweeps.f.nominal': needs axes"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: x\nbase: base.yaml\naxes: {base: [base.yaml], seed: [0]}\n")
+                .find("key 'base': given both here and as an axis"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: x\naxes: {base: [nowhere.yaml]}\n")
+                .find("key 'axes.base': no scenario file at"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: x\nbase: base.yaml\n").find("key 'axes': missing"), std::string::npos);
+}
+
+TEST(Campaign, ListValuesInSetAreWrittenAsFlowYaml) {
+  const Campaign c =
+      LoadCampaign(WriteCampaign("flow",
+                                 "name: f\nbase: base.yaml\naxes: {seed: [0]}\n"
+                                 "set: {plant_randomization.friction: [0.5, 0.9]}\n"));
+  const auto runs = ExpandRuns(c);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].overrides.back(), "plant_randomization.friction=[0.5, 0.9]");
+  const scenario::Scenario s = scenario::LoadScenario(runs[0].base, runs[0].overrides);
+  ASSERT_TRUE(s.plant_randomization.friction.has_value());
+  EXPECT_EQ(s.plant_randomization.friction->hi, 0.9);
+}
+
 }  // namespace
 }  // namespace hbmpc::launcher
