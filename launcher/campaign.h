@@ -60,9 +60,9 @@ struct SweepPoint {
 
 struct CampaignRun {
   std::string id;                                  // stable; also the folder DIR/runs/<id>
-  std::string base;                                // absolute path of the run's base scenario
   std::map<std::string, std::string> axis_values;  // axis (or sweep) key -> value, as written
   std::vector<std::string> overrides;  // key=value, in the order `hbmpc run` applies them
+  std::string base;                    // absolute path of the run's base scenario
   std::vector<SweepPoint> points;
 };
 

@@ -1,12 +1,15 @@
 #include "launcher/eval_report.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "launcher/eval.h"
@@ -27,11 +30,36 @@ std::string Fixed(double value, int digits = 1) {
 std::string MethodOf(const CampaignRun& run, const nlohmann::json& summary) {
   std::string method = summary.value("planner", "?") + "/" + summary.value("cost", "?");
   for (const auto& [key, value] : run.axis_values) {
-    if (key != "task" && key != "seed" && key != "planner" && key != "cost") {
+    if (key == "base") {
+      method += " base=" + fs::path(value).stem().string();
+    } else if (key != "task" && key != "seed" && key != "planner" && key != "cost") {
       method += " " + key + "=" + value;
     }
   }
   return method;
+}
+
+// A Robustness line: what a perturbation's magnitudes are compared within.
+std::string LineOf(const CampaignRun& run, const nlohmann::json& summary) {
+  const auto base = run.axis_values.find("base");
+  std::string line = base != run.axis_values.end()
+                         ? fs::path(base->second).stem().string()
+                         : summary.value("task", "?") +
+                               (summary.value("clock", "") == "realtime" ? " realtime" : "");
+  std::set<std::string> varied;  // the keys a point of this run varies
+  for (const SweepPoint& p : run.points) varied.insert(p.key);
+  for (const auto& [key, value] : run.axis_values) {
+    if (key != "task" && key != "seed" && key != "base" && !varied.count(key)) {
+      line += " " + key + "=" + value;
+    }
+  }
+  return line;
+}
+
+double Number(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  return end != text.c_str() && *end == '\0' ? v : std::numeric_limits<double>::quiet_NaN();
 }
 
 struct Group {
@@ -186,6 +214,81 @@ ReportInput ReadRuns(const Campaign& campaign, const std::vector<CampaignRun>& r
   return input;
 }
 
+std::vector<RobustnessTable> Robustness(const ReportInput& input) {
+  std::vector<RobustnessTable> tables;
+  // Points first gathered per table, line and magnitude, in campaign order.
+  std::vector<std::vector<std::vector<std::vector<const nlohmann::json*>>>> runs_at;
+  for (size_t i = 0; i < input.runs.size(); ++i) {
+    const nlohmann::json& s = input.summaries[i];
+    if (s.is_null()) continue;
+    for (const SweepPoint& point : input.runs[i].points) {
+      auto t = std::find_if(tables.begin(), tables.end(), [&](const RobustnessTable& table) {
+        return table.perturbation == point.sweep;
+      });
+      if (t == tables.end()) {
+        std::string file = "robustness_" + point.sweep + ".png";
+        for (char& c : file) c = std::isalnum(static_cast<unsigned char>(c)) || c == '.' ? c : '_';
+        t = tables.insert(tables.end(), {point.sweep, point.key, file, {}});
+        runs_at.emplace_back();
+      }
+      auto& table_runs = runs_at[static_cast<size_t>(t - tables.begin())];
+      const std::string name = LineOf(input.runs[i], s);
+      auto l = std::find_if(t->lines.begin(), t->lines.end(),
+                            [&](const RobustnessLine& line) { return line.line == name; });
+      if (l == t->lines.end()) {
+        l = t->lines.insert(t->lines.end(),
+                            {name, s.value("task", "?"), s.value("clock", "?"), {}});
+        table_runs.emplace_back();
+      }
+      auto& line_runs = table_runs[static_cast<size_t>(l - t->lines.begin())];
+      auto p = std::find_if(l->points.begin(), l->points.end(),
+                            [&](const RobustnessPoint& q) { return q.value == point.value; });
+      if (p == l->points.end()) {
+        RobustnessPoint fresh;
+        fresh.value = point.value;
+        fresh.magnitude = Number(point.value);
+        p = l->points.insert(l->points.end(), fresh);
+        line_runs.emplace_back();
+      }
+      line_runs[static_cast<size_t>(p - l->points.begin())].push_back(&s);
+    }
+  }
+  bool any_differ = false;
+  for (size_t t = 0; t < tables.size(); ++t) {
+    for (size_t l = 0; l < tables[t].lines.size(); ++l) {
+      RobustnessLine& line = tables[t].lines[l];
+      for (size_t p = 0; p < line.points.size(); ++p) {
+        RobustnessPoint& point = line.points[p];
+        std::vector<double> scores;
+        for (const nlohmann::json* s : runs_at[t][l][p]) {
+          ++point.runs;
+          point.falls += s->value("fell", false);
+          point.successes += s->value("success", false);
+          scores.push_back(s->value("score", 0.0));
+          const nlohmann::json d = s->value("disturbances", nlohmann::json());
+          if (!d.is_object()) continue;
+          point.has_disturbances = true;
+          point.disturbances += d.value("applied", 0);
+          point.falls_within_3s += d.value("falls_within_3s", 0);
+          point.largest_impulse = std::max(point.largest_impulse, d.value("largest_impulse", 0.0));
+          point.largest_impulse_survived =
+              std::max(point.largest_impulse_survived, d.value("largest_impulse_survived", 0.0));
+        }
+        point.score = SpreadOf(scores);
+      }
+      any_differ |= line.points.size() >= 2;
+      const bool numeric = std::none_of(line.points.begin(), line.points.end(),
+                                        [](const auto& q) { return std::isnan(q.magnitude); });
+      if (numeric) {
+        std::stable_sort(line.points.begin(), line.points.end(),
+                         [](const auto& a, const auto& b) { return a.magnitude < b.magnitude; });
+      }
+    }
+  }
+  if (!any_differ) tables.clear();
+  return tables;
+}
+
 std::string ReportMarkdown(const ReportInput& input, const std::vector<std::string>& figures) {
   const std::vector<Group> groups = Groups(input);
   std::string missing;
@@ -275,6 +378,41 @@ std::string ReportMarkdown(const ReportInput& input, const std::vector<std::stri
     md += MarkdownTable({"run", "task", "method", "seed", "plant", "episode score", "fall"}, rows);
   }
 
+  const std::vector<RobustnessTable> robustness = Robustness(input);
+  if (!robustness.empty()) {
+    md +=
+        "\n## Robustness — falls, successes and score against each perturbation\n\nPer "
+        "perturbation (a campaign sweep, or an axis over a plant, disturbance or latency key), "
+        "per line (task and clock, or the base scenario; the planner always plans on the shipped "
+        "scene) and magnitude: the runs, how many fell, how many reached the goal (Push), the "
+        "median episode score with its range, and the disturbances the sims applied "
+        "(summary.json's `disturbances`: how many, falls within 3 s after one, the largest "
+        "impulse survived; – where the runs had none). An unperturbed run stands at each sweep's "
+        "nominal magnitude.\n";
+    for (const RobustnessTable& table : robustness) {
+      md += "\n### " + table.perturbation + " (`" + table.key + "`)\n\n";
+      rows.clear();
+      for (const RobustnessLine& line : table.lines) {
+        for (const RobustnessPoint& p : line.points) {
+          const bool push = line.task == "push";
+          rows.push_back({line.line, p.value, std::to_string(p.runs), std::to_string(p.falls),
+                          Fixed(static_cast<double>(p.falls) / std::max(1, p.runs), 2),
+                          push ? std::to_string(p.successes) + "/" + std::to_string(p.runs) : "–",
+                          Fixed(p.score.median), Fixed(p.score.min) + "–" + Fixed(p.score.max),
+                          p.has_disturbances ? std::to_string(p.disturbances) : "–",
+                          p.has_disturbances ? std::to_string(p.falls_within_3s) : "–",
+                          p.has_disturbances ? Fixed(p.largest_impulse_survived) : "–"});
+        }
+      }
+      md += MarkdownTable(
+          {"line", "magnitude", "runs", "falls", "fall rate", "successes", "median score",
+           "min–max", "disturbances", "falls ≤ 3 s after one", "largest survived N·s"},
+          rows);
+      md += "\n";
+      md += figure(table.figure, table.perturbation + ": fall rate and median score");
+    }
+  }
+
   md +=
       "\n## Table 2 — planner time per episode\n\nWall clock, so it varies with the machine and "
       "its load: planner iterations × median ms per iteration. For scale, at the paper's fixed "
@@ -318,6 +456,38 @@ nlohmann::json ReportData(const ReportInput& input) {
     }
     data["groups"].push_back(group);
   }
+  data["robustness"] = nlohmann::json::array();
+  for (const RobustnessTable& table : Robustness(input)) {
+    nlohmann::json t = {{"perturbation", table.perturbation},
+                        {"key", table.key},
+                        {"figure", table.figure},
+                        {"lines", nlohmann::json::array()}};
+    for (const RobustnessLine& line : table.lines) {
+      nlohmann::json l = {{"line", line.line},
+                          {"task", line.task},
+                          {"clock", line.clock},
+                          {"points", nlohmann::json::array()}};
+      for (const RobustnessPoint& p : line.points) {
+        l["points"].push_back(
+            {{"value", p.value},
+             {"magnitude",
+              std::isnan(p.magnitude) ? nlohmann::json() : nlohmann::json(p.magnitude)},
+             {"runs", p.runs},
+             {"falls", p.falls},
+             {"fall_rate", static_cast<double>(p.falls) / std::max(1, p.runs)},
+             {"successes", p.successes},
+             {"median_score", p.score.median},
+             {"min_score", p.score.min},
+             {"max_score", p.score.max},
+             {"disturbances", p.has_disturbances ? nlohmann::json(p.disturbances) : nullptr},
+             {"falls_within_3s", p.has_disturbances ? nlohmann::json(p.falls_within_3s) : nullptr},
+             {"largest_impulse_survived",
+              p.has_disturbances ? nlohmann::json(p.largest_impulse_survived) : nullptr}});
+      }
+      t["lines"].push_back(l);
+    }
+    data["robustness"].push_back(t);
+  }
   return data;
 }
 
@@ -325,16 +495,19 @@ std::string WriteReport(const ReportInput& input, const std::string& out_dir,
                         const std::string& plot_script) {
   const fs::path dir(out_dir);
   fs::create_directories(dir);
-  std::ofstream(dir / "report_data.json") << ReportData(input).dump(1) << "\n";
+  const nlohmann::json data = ReportData(input);
+  std::ofstream(dir / "report_data.json") << data.dump(1) << "\n";
   std::vector<std::string> figures;
+  std::vector<std::string> made = {"fig1_scores.png", "fig3_walk_reward.png"};
+  for (const auto& table : data["robustness"]) made.push_back(table["figure"]);
   // Debian's matplotlib lives with the system interpreter, not with any python3 earlier on PATH.
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string command = python + " '" + plot_script + "' '" +
                               (dir / "report_data.json").string() + "' '" + dir.string() + "' > '" +
                               (dir / "plots.log").string() + "' 2>&1";
-  for (const char* f : {"fig1_scores.png", "fig3_walk_reward.png"}) fs::remove(dir / f);
+  for (const std::string& f : made) fs::remove(dir / f);
   if (fs::exists(plot_script) && std::system(command.c_str()) == 0) {
-    for (const char* f : {"fig1_scores.png", "fig3_walk_reward.png"}) {
+    for (const std::string& f : made) {
       if (fs::exists(dir / f)) figures.push_back(f);
     }
   }

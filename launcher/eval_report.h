@@ -57,6 +57,34 @@ struct ReportInput {
 ReportInput ReadRuns(const Campaign& campaign, const std::vector<CampaignRun>& runs,
                      const std::string& out_dir);
 
+// The Robustness section: per perturbation (a sweep, or an axis over a perturbation key; see
+// SweepPoint), per line (the task, " realtime" for a realtime clock, or the base file's stem with
+// a base axis; plus any other axis but the seed), per magnitude, the done runs' outcomes.
+struct RobustnessPoint {
+  std::string value;  // the magnitude as written
+  double magnitude;   // NaN when not a number
+  int runs = 0, falls = 0, successes = 0;
+  Spread score;  // the episodes' scores (summary.json "score")
+  // Sums and maxima of summary.json's "disturbances" over the runs that have one; has_disturbances
+  // false when none has (runs without disturbances, or a sim that does not report them).
+  bool has_disturbances = false;
+  int disturbances = 0, falls_within_3s = 0;
+  double largest_impulse = 0, largest_impulse_survived = 0;
+};
+struct RobustnessLine {
+  std::string line, task, clock;
+  std::vector<RobustnessPoint> points;  // ascending magnitude (as listed if any is not a number)
+};
+struct RobustnessTable {
+  std::string perturbation, key;
+  std::string figure;  // robustness_<perturbation>.png
+  std::vector<RobustnessLine> lines;
+};
+
+// Every perturbation of the done runs, in campaign order; empty when no perturbation has runs at
+// two magnitudes or more (nothing to compare).
+std::vector<RobustnessTable> Robustness(const ReportInput& input);
+
 std::string ReportMarkdown(const ReportInput& input, const std::vector<std::string>& figures);
 nlohmann::json ReportData(const ReportInput& input);
 

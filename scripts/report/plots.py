@@ -6,7 +6,10 @@
 fig1_scores.png: HumanoidBench score (over its 1000-step episode) per task and method, median bar with the min-max range and every seed as a
 dot, HumanoidBench's success bar and the best published RL score as reference lines.
 fig3_walk_reward.png: per-step reward over time on Walk, median line and interquartile band over
-seeds, one line per method (shaped vs hb). Needs Debian's python3-matplotlib.
+seeds, one line per method (shaped vs hb).
+robustness_<perturbation>.png: per perturbation (the report's Robustness section), fall rate and
+median score against its magnitude, one line per task (dashed: realtime). Needs Debian's
+python3-matplotlib.
 """
 import json
 import math
@@ -79,16 +82,42 @@ def walk_reward_figure(groups, path):
     return True
 
 
+def robustness_figure(table, path):
+    lines = [l for l in table["lines"]
+             if l["points"] and all(p["magnitude"] is not None for p in l["points"])]
+    if not lines:
+        return False  # magnitudes that are not numbers have no axis to lie on
+    fig, (falls, scores) = plt.subplots(1, 2, figsize=(10, 4))
+    for i, line in enumerate(lines):
+        x = [p["magnitude"] for p in line["points"]]
+        style = dict(color="C%d" % i, marker="o", label=line["line"],
+                     linestyle="--" if line["clock"] == "realtime" else "-")
+        falls.plot(x, [p["fall_rate"] for p in line["points"]], **style)
+        scores.plot(x, [p["median_score"] for p in line["points"]], **style)
+    falls.set_ylabel("fall rate")
+    falls.set_ylim(-0.05, 1.05)
+    scores.set_ylabel("median episode score")
+    for ax in (falls, scores):
+        ax.set_xlabel("%s (%s)" % (table["perturbation"], table["key"]))
+        ax.legend(fontsize=8)
+    fig.suptitle("Robustness: %s" % table["perturbation"])
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return True
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit("usage: plots.py REPORT_DATA.json OUT_DIR")
     with open(sys.argv[1]) as f:
         data = json.load(f)
     groups = data["groups"]
-    if not groups:
-        return
-    scores_figure(groups, sys.argv[2] + "/fig1_scores.png")
-    walk_reward_figure(groups, sys.argv[2] + "/fig3_walk_reward.png")
+    if groups:
+        scores_figure(groups, sys.argv[2] + "/fig1_scores.png")
+        walk_reward_figure(groups, sys.argv[2] + "/fig3_walk_reward.png")
+    for table in data.get("robustness", []):
+        robustness_figure(table, sys.argv[2] + "/" + table["figure"])
 
 
 if __name__ == "__main__":

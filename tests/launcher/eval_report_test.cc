@@ -164,5 +164,167 @@ TEST(EvalReport, RunsOnAnotherPlantAreListedWithTheirPlantAndOnlyThen) {
   EXPECT_LT(md.find("## Plant"), md.find("## Table 2")) << "deterministic: above Table 2";
 }
 
+// A robustness campaign's runs by hand: a friction sweep on lockstep and realtime Walk beside the
+// unperturbed runs (nominal 1.0), and a push sweep (nominal 0) on Push with disturbances.
+ReportInput RobustnessInput() {
+  ReportInput input;
+  input.campaign_name = "robust";
+  const SweepPoint friction_nominal{"friction", "plant.friction", "1.0"};
+  const SweepPoint push_nominal{"push", "random_pushes.impulse", "0"};
+  auto run = [&](const std::string& id, const std::string& base, const std::string& seed,
+                 std::vector<SweepPoint> points, nlohmann::json summary) {
+    input.runs.push_back({id,
+                          {{"base", "../scenarios/" + base + ".yaml"}, {"seed", seed}},
+                          {},
+                          "",
+                          std::move(points)});
+    input.summaries.push_back(std::move(summary));
+  };
+  auto summary = [](const std::string& task, const std::string& clock, double score, bool fell,
+                    bool success) {
+    nlohmann::json s = Summary(task, "shaped", score, fell, 1, 1, 1);
+    s["clock"] = clock;
+    s["success"] = success;
+    return s;
+  };
+  run("walk-seed0", "walk", "0", {friction_nominal, push_nominal},
+      summary("walk", "lockstep", 880, false, false));
+  run("walk-seed1", "walk", "1", {friction_nominal, push_nominal},
+      summary("walk", "lockstep", 870, false, false));
+  run("push-seed0", "push", "0", {friction_nominal, push_nominal},
+      summary("push", "lockstep", 950, false, true));
+  run("walk_realtime-seed0", "walk_realtime", "0", {friction_nominal},
+      summary("walk", "realtime", 850, false, false));
+  run("walk-friction0.5-seed0", "walk", "0", {{"friction", "plant.friction", "0.5"}},
+      summary("walk", "lockstep", 300, true, false));
+  run("walk-friction0.5-seed1", "walk", "1", {{"friction", "plant.friction", "0.5"}},
+      summary("walk", "lockstep", 860, false, false));
+  run("walk_realtime-friction0.5-seed0", "walk_realtime", "0",
+      {{"friction", "plant.friction", "0.5"}}, summary("walk", "realtime", 200, true, false));
+  nlohmann::json pushed = summary("push", "lockstep", 900, false, true);
+  pushed["disturbances"] = {{"applied", 2},         {"pushes", 2},
+                            {"kicks", 0},           {"largest_impulse", 20},
+                            {"falls_within_3s", 0}, {"largest_impulse_survived", 20}};
+  run("push-push20-seed0", "push", "0", {{"push", "random_pushes.impulse", "20"}}, pushed);
+  pushed = summary("push", "lockstep", 400, true, false);
+  pushed["disturbances"] = {{"applied", 3},         {"pushes", 3},
+                            {"kicks", 0},           {"largest_impulse", 20},
+                            {"falls_within_3s", 1}, {"largest_impulse_survived", 20}};
+  run("push-push20-seed1", "push", "1", {{"push", "random_pushes.impulse", "20"}}, pushed);
+  // Not done: not counted anywhere.
+  run("push-push20-seed2", "push", "2", {{"push", "random_pushes.impulse", "20"}}, nullptr);
+  return input;
+}
+
+TEST(EvalReport, RobustnessCountsEachMagnitudePerLineInAscendingOrder) {
+  const std::vector<RobustnessTable> tables = Robustness(RobustnessInput());
+  ASSERT_EQ(tables.size(), 2u);
+  const RobustnessTable& friction = tables[0];
+  EXPECT_EQ(friction.perturbation, "friction");
+  EXPECT_EQ(friction.key, "plant.friction");
+  EXPECT_EQ(friction.figure, "robustness_friction.png");
+  // Lines in campaign order: Walk (lockstep; push-seed0 is Push's), Push, realtime Walk.
+  ASSERT_EQ(friction.lines.size(), 3u);
+  EXPECT_EQ(friction.lines[0].line, "walk");
+  EXPECT_EQ(friction.lines[1].line, "push");
+  EXPECT_EQ(friction.lines[2].line, "walk_realtime");
+  EXPECT_EQ(friction.lines[2].clock, "realtime");
+  const RobustnessLine& walk = friction.lines[0];
+  ASSERT_EQ(walk.points.size(), 2u);
+  EXPECT_EQ(walk.points[0].value, "0.5");  // ascending, though the nominal came first
+  EXPECT_EQ(walk.points[0].runs, 2);
+  EXPECT_EQ(walk.points[0].falls, 1);
+  EXPECT_DOUBLE_EQ(walk.points[0].score.median, 580);  // (300 + 860) / 2
+  EXPECT_FALSE(walk.points[0].has_disturbances);
+  EXPECT_EQ(walk.points[1].value, "1.0");
+  EXPECT_DOUBLE_EQ(walk.points[1].magnitude, 1.0);
+  EXPECT_DOUBLE_EQ(walk.points[1].score.median, 875);
+  EXPECT_EQ(walk.points[1].falls, 0);
+
+  const RobustnessTable& push = tables[1];
+  ASSERT_EQ(push.lines.size(), 2u);
+  EXPECT_EQ(push.lines[0].line, "walk");
+  ASSERT_EQ(push.lines[1].line, "push");
+  const RobustnessLine& pushed = push.lines[1];
+  ASSERT_EQ(pushed.points.size(), 2u);
+  EXPECT_EQ(pushed.points[0].successes, 1);
+  EXPECT_FALSE(pushed.points[0].has_disturbances);
+  const RobustnessPoint& twenty = pushed.points[1];
+  EXPECT_EQ(twenty.runs, 2);  // the run not done is left out
+  EXPECT_EQ(twenty.falls, 1);
+  EXPECT_EQ(twenty.successes, 1);
+  EXPECT_TRUE(twenty.has_disturbances);
+  EXPECT_EQ(twenty.disturbances, 5);
+  EXPECT_EQ(twenty.falls_within_3s, 1);
+  EXPECT_DOUBLE_EQ(twenty.largest_impulse_survived, 20);
+}
+
+TEST(EvalReport, RobustnessSectionHasARowPerLineAndMagnitudeAndItsData) {
+  const ReportInput input = RobustnessInput();
+  const std::string md = ReportMarkdown(input, {"robustness_friction.png"});
+  const size_t section = md.find("## Robustness — falls, successes and score against each");
+  ASSERT_NE(section, std::string::npos) << md;
+  EXPECT_LT(section, md.find("## Table 2")) << "deterministic: above Table 2";
+  EXPECT_NE(md.find("### friction (`plant.friction`)"), std::string::npos) << md;
+  for (const char* row : {
+           "| walk | 0.5 | 2 | 1 | 0.50 | – | 580.0 | 300.0–860.0 | – | – | – |",
+           "| walk | 1.0 | 2 | 0 | 0.00 | – | 875.0 | 870.0–880.0 | – | – | – |",
+           "| walk_realtime | 0.5 | 1 | 1 | 1.00 | – | 200.0 | 200.0–200.0 | – | – | – |",
+           "| push | 0 | 1 | 0 | 0.00 | 1/1 | 950.0 | 950.0–950.0 | – | – | – |",
+           "| push | 20 | 2 | 1 | 0.50 | 1/2 | 650.0 | 400.0–900.0 | 5 | 1 | 20.0 |",
+       }) {
+    EXPECT_NE(md.find(row), std::string::npos) << row << "\n" << md;
+  }
+  EXPECT_NE(md.find("![friction: fall rate and median score](robustness_friction.png)"),
+            std::string::npos);
+  EXPECT_NE(md.find("(robustness_push.png not made"), std::string::npos);
+
+  const nlohmann::json data = ReportData(input);
+  ASSERT_EQ(data["robustness"].size(), 2u);
+  const nlohmann::json& line = data["robustness"][1]["lines"][1];
+  EXPECT_EQ(line["line"], "push");
+  EXPECT_EQ(line["points"][0]["magnitude"], 0.0);
+  EXPECT_TRUE(line["points"][0]["disturbances"].is_null());
+  EXPECT_EQ(line["points"][1]["fall_rate"], 0.5);
+  EXPECT_EQ(line["points"][1]["median_score"], 650.0);
+  EXPECT_EQ(line["points"][1]["disturbances"], 5);
+  EXPECT_EQ(data["robustness"][0]["figure"], "robustness_friction.png");
+}
+
+TEST(EvalReport, NoRobustnessSectionWithoutTwoMagnitudesToCompare) {
+  ReportInput input = RobustnessInput();
+  // Only the unperturbed runs: every perturbation at its nominal alone.
+  input.runs.resize(4);
+  input.summaries.resize(4);
+  EXPECT_TRUE(Robustness(input).empty());
+  EXPECT_EQ(ReportMarkdown(input, {}).find("## Robustness"), std::string::npos);
+  EXPECT_TRUE(ReportData(input)["robustness"].empty());
+  // A campaign without perturbations has none either (TablesGroupRunsByTaskAndMethod's runs).
+  ReportInput plain;
+  plain.runs = {{"stand-seed0", {{"task", "stand"}, {"seed", "0"}}, {}}};
+  plain.summaries = {Summary("stand", "shaped", 1, false, 1, 1, 1)};
+  EXPECT_TRUE(Robustness(plain).empty());
+}
+
+TEST(EvalReport, AnAxisOverAPlainScenarioIsLabelledByTaskAndClock) {
+  ReportInput input;
+  for (const char* friction : {"0.5", "1"}) {
+    input.runs.push_back({std::string("plant.friction") + friction,
+                          {{"plant.friction", friction}, {"cost", "hb"}},
+                          {},
+                          "",
+                          {{"plant.friction", "plant.friction", friction}}});
+    nlohmann::json s = Summary("stand", "hb", 10, false, 1, 1, 1);
+    s["clock"] = "realtime";
+    input.summaries.push_back(s);
+  }
+  const auto tables = Robustness(input);
+  ASSERT_EQ(tables.size(), 1u);
+  EXPECT_EQ(tables[0].figure, "robustness_plant.friction.png");
+  ASSERT_EQ(tables[0].lines.size(), 1u);
+  EXPECT_EQ(tables[0].lines[0].line, "stand realtime cost=hb");
+  EXPECT_EQ(tables[0].lines[0].points.size(), 2u);
+}
+
 }  // namespace
 }  // namespace hbmpc::launcher
