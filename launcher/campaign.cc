@@ -310,13 +310,14 @@ std::vector<CampaignRun> Product(const Campaign& campaign, const Axes& axes, con
       run.overrides.push_back(key + "=" + value);
       if (IsPerturbationKey(key)) run.points.push_back({key, key, value});
     }
-    // The sweep's set right after its key, so that plant.* keys make one patch.
+    run.overrides.insert(run.overrides.end(), campaign.set.begin(), campaign.set.end());
+    // The sweep's key after the campaign's set (the more specific wins) and its own set right
+    // after it, so that a section's keys (plant.payload.*, random_pushes.*) make one patch.
     if (sweep) {
       run.overrides.push_back(sweep->key + "=" + run.axis_values.at(sweep->key));
       run.overrides.insert(run.overrides.end(), sweep->set.begin(), sweep->set.end());
       run.points.push_back({sweep->name, sweep->key, run.axis_values.at(sweep->key)});
     }
-    run.overrides.insert(run.overrides.end(), campaign.set.begin(), campaign.set.end());
     const auto task_axis = run.axis_values.find("task");
     if (!base_task.count(run.base)) base_task[run.base] = scenario::LoadScenario(run.base).task;
     const std::string task =

@@ -21,7 +21,7 @@
 //       key: plant.friction           # required; one scenario key, not one of the axes
 //       values: [0.8, 0.5, 0.3]       # required; its magnitudes
 //       nominal: 1.0                  # optional; the magnitude the unperturbed runs have
-//       set: {plant.payload.body: torso_link}   # optional; right after key=value
+//       set: {plant.payload.body: torso_link}   # optional; after `set` and key=value
 //       axes: {base: [../scenarios/walk.yaml]}  # optional; replaces axes of the same key
 //
 // The runs are the union of the axes' cross product without any sweep (the unperturbed runs;

@@ -388,9 +388,9 @@ std::string ReportMarkdown(const ReportInput& input, const std::vector<std::stri
         "median episode score with its range, and the disturbances the sims applied "
         "(summary.json's `disturbances`: how many, falls within 3 s after one, the largest "
         "impulse survived; – where the runs had none). An unperturbed run stands at each sweep's "
-        "nominal magnitude.\n";
+        "nominal magnitude.\n\n";
     for (const RobustnessTable& table : robustness) {
-      md += "\n### " + table.perturbation + " (`" + table.key + "`)\n\n";
+      md += "### " + table.perturbation + " (`" + table.key + "`)\n\n";
       rows.clear();
       for (const RobustnessLine& line : table.lines) {
         for (const RobustnessPoint& p : line.points) {

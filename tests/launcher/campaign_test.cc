@@ -201,13 +201,13 @@ TEST(Campaign, SweepsVaryOnePerturbationAtATimeBesideTheUnperturbedRuns) {
   EXPECT_FALSE(plain.plant.friction.has_value());
   EXPECT_FALSE(plain.plant.payload.has_value());
 
-  // A sweep's run: its key and set right after the axes (one plant patch), then the campaign's set.
+  // A sweep's run: the campaign's set, then its key and its set (one plant patch).
   const CampaignRun& payload = runs[14];
   ASSERT_EQ(payload.id, "push-payload10-seed0");
-  EXPECT_EQ(payload.overrides,
-            (std::vector<std::string>{"seed=0", "task=push", "plant.payload.mass=10",
-                                      "plant.payload.body=torso_link",
-                                      "plant.payload.pos=[0, 0, 0.1]", "episode_seconds=2"}));
+  EXPECT_EQ(
+      payload.overrides,
+      (std::vector<std::string>{"seed=0", "task=push", "episode_seconds=2", "plant.payload.mass=10",
+                                "plant.payload.body=torso_link", "plant.payload.pos=[0, 0, 0.1]"}));
   ASSERT_EQ(payload.points.size(), 1u);
   EXPECT_EQ(payload.points[0].sweep, "payload");
   EXPECT_EQ(payload.points[0].value, "10");

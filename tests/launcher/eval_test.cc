@@ -197,5 +197,69 @@ TEST(HbmpcSmokeCampaign, RunsEveryTaskAndCostIntoOneReport) {
   }
 }
 
+nlohmann::json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+// campaigns/robustness_smoke.yaml, a tiny campaigns/robustness.yaml: sweeps through `hbmpc eval`,
+// each perturbation reaching the sim, and the report's Robustness section with its rows.
+TEST(HbmpcRobustnessSmoke, EachPerturbationReachesTheSimAndTheReportComparesIt) {
+  const fs::path out = Root() / "robustness_smoke";
+  fs::create_directories(Root());
+  const std::string line = testing::BinPath("hbmpc") +
+                           " eval " HBMPC_SOURCE_DIR "/campaigns/robustness_smoke.yaml --out " +
+                           out.string() + " --quiet";
+  ASSERT_EQ(Shell(line, Root() / "robustness_smoke.log"), 0)
+      << Slurp(Root() / "robustness_smoke.log");
+  const fs::path runs = out / "runs";
+  // The plant the sim ran, as it reported it.
+  EXPECT_TRUE(ReadJson(runs / "stand-seed0/summary.json")["plant"].is_null());
+  const nlohmann::json slippery = ReadJson(runs / "stand-friction0.5-seed0/summary.json")["plant"];
+  EXPECT_EQ(slippery["friction"], 0.5) << slippery;
+  EXPECT_TRUE(slippery["payload"].is_null()) << slippery;
+  const nlohmann::json heavy = ReadJson(runs / "stand-payload10-seed0/summary.json")["plant"];
+  EXPECT_EQ(heavy["payload"]["mass"], 10.0) << heavy;
+  EXPECT_EQ(heavy["payload"]["body"], "torso_link") << heavy;
+  EXPECT_TRUE(heavy["friction"].is_null()) << heavy;
+  // The plan delay: the sim held the first plan back 8 steps, and every plan 16 ms longer.
+  const nlohmann::json nominal = ReadJson(runs / "stand-seed0/sim_summary.json");
+  const nlohmann::json delayed = ReadJson(runs / "stand-plan_delay8-seed0/sim_summary.json");
+  EXPECT_EQ(nominal["fallback_steps"], 0);
+  EXPECT_EQ(delayed["fallback_steps"], 8);
+  EXPECT_NEAR(delayed["plan_age_ms_max"].get<double>() - nominal["plan_age_ms_max"].get<double>(),
+              16.0, 1e-6);
+
+  const std::string report = Slurp(out / "report.md");
+  EXPECT_NE(report.find("4 of 4 runs done."), std::string::npos) << report;
+  const size_t section = report.find("## Robustness");
+  ASSERT_NE(section, std::string::npos) << report;
+  size_t at = section;
+  // Each table in file order, its magnitudes ascending, one Stand run each, none fallen.
+  for (const auto& [heading, rows] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"### friction (`plant.friction`)",
+            {"| stand | 0.5 | 1 | 0 | 0.00 | – |", "| stand | 1.0 | 1 | 0 | 0.00 | – |"}},
+           {"### payload (`plant.payload.mass`)",
+            {"| stand | 0 | 1 | 0 | 0.00 | – |", "| stand | 10 | 1 | 0 | 0.00 | – |"}},
+           {"### plan_delay (`plan_delay_steps`)",
+            {"| stand | 0 | 1 | 0 | 0.00 | – |", "| stand | 8 | 1 | 0 | 0.00 | – |"}}}) {
+    at = report.find(heading, at);
+    ASSERT_NE(at, std::string::npos) << heading << "\n" << report;
+    for (const std::string& row : rows) {
+      at = report.find(row, at);
+      ASSERT_NE(at, std::string::npos) << heading << ": " << row << "\n" << report;
+    }
+  }
+  EXPECT_LT(at, report.find("## Table 2"));
+  const nlohmann::json data = ReadJson(out / "report_data.json");
+  ASSERT_EQ(data["robustness"].size(), 3u);
+  EXPECT_EQ(data["robustness"][0]["lines"][0]["points"][0]["magnitude"], 0.5);
+  // The nominal run's score is the 1.0 row's, the same run standing at every sweep's nominal.
+  EXPECT_EQ(data["robustness"][0]["lines"][0]["points"][1]["median_score"],
+            ReadJson(runs / "stand-seed0/summary.json")["score"]);
+  EXPECT_EQ(data["robustness"][1]["lines"][0]["points"][0]["median_score"],
+            ReadJson(runs / "stand-seed0/summary.json")["score"]);
+}
+
 }  // namespace
 }  // namespace hbmpc

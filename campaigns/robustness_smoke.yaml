@@ -1,0 +1,15 @@
+# A tiny campaigns/robustness.yaml for the test suite (eval_test): the shipped lockstep Stand
+# (iLQG) for 1 s, seed 0, unperturbed and with the floor's friction at 0.5, 10 kg on the torso
+# and plans held back 8 physics steps: 4 runs of a few seconds each, and a Robustness section.
+#
+#   build/bin/hbmpc eval campaigns/robustness_smoke.yaml --out out/robustness_smoke
+name: robustness_smoke
+axes:
+  base: [../scenarios/stand.yaml]
+  seed: [0]
+set:
+  episode_seconds: 1
+sweeps:
+  friction: {key: plant.friction, values: [0.5], nominal: 1.0}
+  payload: {key: plant.payload.mass, values: [10], nominal: 0, set: {plant.payload.body: torso_link}}
+  plan_delay: {key: plan_delay_steps, values: [8], nominal: 0}
