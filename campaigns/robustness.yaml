@@ -5,9 +5,9 @@
 # report's Robustness section gives falls, successes and median score against each magnitude, one
 # line per task and clock, with one plot per perturbation (robustness_<name>.png).
 #
-# 306 runs: 18 unperturbed (6 scenarios x 3 seeds; they stand at every sweep's nominal, so run
-# once), friction 5 x 18, payload 4 x 18, servo gains 4 x 18, random pushes 4 x 18 and the plan
-# delay 4 x 9 (lockstep only: a realtime run has the latency the machine gives it).
+# 360 runs: 18 unperturbed (6 scenarios x 3 seeds; they stand at every sweep's nominal, so they
+# run once), friction 5 x 18, payload 4 x 18, servo gains 4 x 18, random pushes 4 x 18 and the
+# plan delay 4 x 9 (lockstep only: a realtime run has the latency the machine gives it).
 # Runtime on 2 idle cores, --jobs 1 (the default there; a realtime run needs the cores to itself),
 # scaled from a lockstep Walk 20 s run taking ~30 s wall: per seed and magnitude about 18 s for
 # lockstep Stand and Walk, 15-60 s for lockstep Push (5 sampling iterations per plan, ~0.1x real

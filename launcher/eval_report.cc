@@ -253,7 +253,7 @@ std::vector<RobustnessTable> Robustness(const ReportInput& input) {
       line_runs[static_cast<size_t>(p - l->points.begin())].push_back(&s);
     }
   }
-  bool any_differ = false;
+  std::vector<bool> differs(tables.size(), false);
   for (size_t t = 0; t < tables.size(); ++t) {
     for (size_t l = 0; l < tables[t].lines.size(); ++l) {
       RobustnessLine& line = tables[t].lines[l];
@@ -276,7 +276,7 @@ std::vector<RobustnessTable> Robustness(const ReportInput& input) {
         }
         point.score = SpreadOf(scores);
       }
-      any_differ |= line.points.size() >= 2;
+      differs[t] = differs[t] || line.points.size() >= 2;
       const bool numeric = std::none_of(line.points.begin(), line.points.end(),
                                         [](const auto& q) { return std::isnan(q.magnitude); });
       if (numeric) {
@@ -285,8 +285,12 @@ std::vector<RobustnessTable> Robustness(const ReportInput& input) {
       }
     }
   }
-  if (!any_differ) tables.clear();
-  return tables;
+  // A perturbation seen at one magnitude only (a campaign part done) compares nothing yet.
+  std::vector<RobustnessTable> compared;
+  for (size_t t = 0; t < tables.size(); ++t) {
+    if (differs[t]) compared.push_back(std::move(tables[t]));
+  }
+  return compared;
 }
 
 std::string ReportMarkdown(const ReportInput& input, const std::vector<std::string>& figures) {

@@ -81,8 +81,8 @@ struct RobustnessTable {
   std::vector<RobustnessLine> lines;
 };
 
-// Every perturbation of the done runs, in campaign order; empty when no perturbation has runs at
-// two magnitudes or more (nothing to compare).
+// Every perturbation of the done runs that some line has at two magnitudes or more, in campaign
+// order (one magnitude compares nothing).
 std::vector<RobustnessTable> Robustness(const ReportInput& input);
 
 std::string ReportMarkdown(const ReportInput& input, const std::vector<std::string>& figures);

@@ -97,6 +97,7 @@ def robustness_figure(table, path):
     falls.set_ylabel("fall rate")
     falls.set_ylim(-0.05, 1.05)
     scores.set_ylabel("median episode score")
+    scores.set_ylim(bottom=0)
     for ax in (falls, scores):
         ax.set_xlabel("%s (%s)" % (table["perturbation"], table["key"]))
         ax.legend(fontsize=8)

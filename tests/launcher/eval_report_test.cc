@@ -304,6 +304,14 @@ TEST(EvalReport, NoRobustnessSectionWithoutTwoMagnitudesToCompare) {
   plain.runs = {{"stand-seed0", {{"task", "stand"}, {"seed", "0"}}, {}}};
   plain.summaries = {Summary("stand", "shaped", 1, false, 1, 1, 1)};
   EXPECT_TRUE(Robustness(plain).empty());
+  // Friction at two magnitudes, the pushes' unperturbed runs alone: only friction is compared.
+  input = RobustnessInput();
+  input.runs.resize(7);
+  input.summaries.resize(7);
+  const auto tables = Robustness(input);
+  ASSERT_EQ(tables.size(), 1u);
+  EXPECT_EQ(tables[0].perturbation, "friction");
+  EXPECT_EQ(ReportMarkdown(input, {}).find("### push"), std::string::npos);
 }
 
 TEST(EvalReport, AnAxisOverAPlainScenarioIsLabelledByTaskAndClock) {
