@@ -46,6 +46,8 @@ H1SensorAddresses ResolveH1Sensors(const mjModel* m, bool need_box) {
   a.right_foot_xaxis = Resolve(m, "right_foot_xaxis", mjSENS_FRAMEXAXIS, &problems);
   a.left_foot_linvel = Resolve(m, "left_foot_linvel", mjSENS_FRAMELINVEL, &problems);
   a.right_foot_linvel = Resolve(m, "right_foot_linvel", mjSENS_FRAMELINVEL, &problems);
+  a.left_foot_force = Resolve(m, "left_foot_force", mjSENS_FORCE, &problems);
+  a.right_foot_force = Resolve(m, "right_foot_force", mjSENS_FORCE, &problems);
   if (need_box) a.box_pos = Resolve(m, "box_pos", mjSENS_FRAMEPOS, &problems);
   if (!problems.empty()) {
     throw std::runtime_error(
@@ -75,6 +77,8 @@ H1Readings ReadH1Sensors(const H1SensorAddresses& a, const double* s) {
       .right_foot_xaxis = s + a.right_foot_xaxis,
       .left_foot_linvel = s + a.left_foot_linvel,
       .right_foot_linvel = s + a.right_foot_linvel,
+      .left_foot_force = s + a.left_foot_force,
+      .right_foot_force = s + a.right_foot_force,
       .box_pos = a.box_pos == kAbsent ? nullptr : s + a.box_pos,
   };
 }

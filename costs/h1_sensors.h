@@ -29,6 +29,8 @@ struct H1SensorAddresses {
   int right_foot_xaxis = kAbsent;
   int left_foot_linvel = kAbsent;
   int right_foot_linvel = kAbsent;
+  int left_foot_force = kAbsent;
+  int right_foot_force = kAbsent;
   int box_pos = kAbsent;
 };
 
@@ -57,6 +59,10 @@ struct H1Readings {
   const double* right_foot_xaxis;
   const double* left_foot_linvel;
   const double* right_foot_linvel;
+  // Force between the ankle link (the foot) and the knee, in the foot site's frame: the foot's
+  // contact force up to the ankle link's weight and inertia (0.55 kg).
+  const double* left_foot_force;
+  const double* right_foot_force;
   const double* box_pos;  // nullptr outside the push scene
 };
 

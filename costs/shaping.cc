@@ -71,6 +71,37 @@ void MoveFeetResidual(const H1Readings& s, const double com_velocity_xy[2], doub
   }
 }
 
+namespace {
+
+double FootFrictionExcess(const double* force, const double* x_axis, const double* z_axis,
+                          double ratio, double deadband) {
+  // World z in the site frame is the third row of the site's rotation: the z components of its
+  // x, y (= z × x) and z axes.
+  const double y_axis_z = z_axis[0] * x_axis[1] - z_axis[1] * x_axis[0];
+  const double up[3] = {x_axis[2], y_axis_z, z_axis[2]};
+  const double vertical = force[0] * up[0] + force[1] * up[1] + force[2] * up[2];
+  double horizontal2 = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double h = force[i] - vertical * up[i];
+    horizontal2 += h * h;
+  }
+  constexpr double kSmoothing = 1.0;  // N
+  const double horizontal = std::sqrt(horizontal2 + kSmoothing * kSmoothing) - kSmoothing;
+  return std::max(0.0, horizontal - ratio * std::abs(vertical) - deadband);
+}
+
+}  // namespace
+
+void FrictionResidual(const H1Readings& s, double ratio, double deadband, double weight,
+                      double out[2]) {
+  out[0] =
+      FootFrictionExcess(s.left_foot_force, s.left_foot_xaxis, s.left_foot_zaxis, ratio, deadband) /
+      weight;
+  out[1] = FootFrictionExcess(s.right_foot_force, s.right_foot_xaxis, s.right_foot_zaxis, ratio,
+                              deadband) /
+           weight;
+}
+
 void HeadingXy(const H1Readings& s, double out[2]) {
   double sum[2];
   for (int i = 0; i < 2; ++i) {

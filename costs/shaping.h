@@ -25,6 +25,14 @@ void ComVelocityXy(const H1Readings& s, double out[2]);
 void MoveFeetResidual(const H1Readings& s, const double com_velocity_xy[2], double standing,
                       double out[2]);
 
+// Friction (2), per foot (left, right): how far the foot's force leaves the cone a floor of
+// coefficient `ratio` allows, max(0, |F_h| − ratio·|F_v| − deadband) / weight, where F is the
+// foot force sensor's reading, F_v its part along world z and F_h the rest (|F_h| smoothed by
+// 1 N near 0), `deadband` (N) absorbs the foot's own weight and inertia, and `weight` (N) makes
+// the residual a share of the robot's weight.
+void FrictionResidual(const H1Readings& s, double ratio, double deadband, double weight,
+                      double out[2]);
+
 // Normalised xy of the summed x axes of torso, pelvis and both feet (the heading). Falls back to
 // (1, 0) if the sum has no horizontal part (all four axes vertical), which leaves the face-forward
 // residual bounded instead of NaN.

@@ -14,6 +14,12 @@ namespace {
 // The pelvis/feet term is active only once the pelvis sinks more than this below the mean foot
 // height (the table's constant).
 constexpr double kPelvisFeetOffset = 0.2;
+// The friction term: the share of a foot's normal force it may use sideways (a floor this slippery
+// still holds), the force a foot's own weight and swing may show without contact (N), and the
+// robot's weight (N) that scales the residual.
+constexpr double kDefaultFrictionRatio = 0.4;
+constexpr double kFrictionDeadband = 15.0;
+constexpr double kRobotWeight = 51.65 * 9.81;
 
 }  // namespace
 
@@ -23,6 +29,7 @@ WalkCost::WalkCost(const mjModel* m, CostVariant variant)
   speed_ = DeclareGoal("goal.speed", rewards::kWalkSpeed);
   direction_ = DeclareGoal("goal.direction", 0.0);
   speed_offset_ = DeclareGoal("goal.speed_offset", 0.0);
+  friction_ratio_ = DeclareGoal("goal.friction_ratio", kDefaultFrictionRatio);
   DeclareTerms({
       {"hb", 1, {NormType::kSmoothAbs, 0.01}, 0.0},
       {"height", 1, {NormType::kSmoothAbs2, 0.1, 4.0}, 5.0},
@@ -34,6 +41,7 @@ WalkCost::WalkCost(const mjModel* m, CostVariant variant)
       {"walk", 1, {NormType::kSmoothAbs2, 0.5, 3.0}, 1.0},
       {"move_feet", 2, {NormType::kSmoothAbs2, 0.2, 4.0}, 0.625},
       {"control", kH1Joints, {NormType::kCosh, 0.3}, 0.1},
+      {"friction", 2, {NormType::kQuadratic}, 0.0},
   });
 }
 
@@ -41,6 +49,11 @@ void WalkCost::ValidateGoal(const std::string& name, double value) const {
   if (name == "goal.speed_offset" && std::abs(value) > 1.0) {
     throw std::invalid_argument("cost parameter 'goal.speed_offset' must lie in [-1, 1] m/s (got " +
                                 std::to_string(value) + ")");
+  }
+  if (name == "goal.friction_ratio" && !(value > 0.0)) {
+    throw std::invalid_argument("cost parameter 'goal.friction_ratio' must be > 0 (got " +
+                                std::to_string(value) +
+                                "): the floor's friction coefficient to plan within");
   }
   if (name == "goal.speed" && value <= 0.0) {
     throw std::invalid_argument("cost parameter 'goal.speed' must be > 0 (got " +
@@ -97,6 +110,8 @@ void WalkCost::Residual(const mjModel* /*m*/, const ResidualInputs& in, double* 
   MoveFeetResidual(s, com_velocity, standing, r);
   r += 2;
   r = AppendControl(in, r);
+  FrictionResidual(s, goal(friction_ratio_), kFrictionDeadband, kRobotWeight, r);
+  r += 2;
   assert(r - residual == residual_dim());
   (void)r;
 }

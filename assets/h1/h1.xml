@@ -310,5 +310,7 @@
     <framexaxis name="right_foot_xaxis" objtype="site" objname="right_foot"/>
     <framelinvel name="left_foot_linvel" objtype="site" objname="left_foot"/>
     <framelinvel name="right_foot_linvel" objtype="site" objname="right_foot"/>
+    <force name="left_foot_force" site="left_foot"/>
+    <force name="right_foot_force" site="right_foot"/>
   </sensor>
 </mujoco>

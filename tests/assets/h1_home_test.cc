@@ -23,7 +23,7 @@ struct SensorSpec {
 };
 
 // The contract, in order. Orientation and pelvis-position sensors read the body frame (xbody).
-constexpr std::array<SensorSpec, 38> kRobotSensors{{
+constexpr std::array<SensorSpec, 40> kRobotSensors{{
     {"head_pos", mjSENS_FRAMEPOS, mjOBJ_SITE, "head", 3},
     {"torso_zaxis", mjSENS_FRAMEZAXIS, mjOBJ_XBODY, "torso_link", 3},
     {"pelvis_subtreelinvel", mjSENS_SUBTREELINVEL, mjOBJ_BODY, "pelvis", 3},
@@ -62,6 +62,8 @@ constexpr std::array<SensorSpec, 38> kRobotSensors{{
     {"right_foot_xaxis", mjSENS_FRAMEXAXIS, mjOBJ_SITE, "right_foot", 3},
     {"left_foot_linvel", mjSENS_FRAMELINVEL, mjOBJ_SITE, "left_foot", 3},
     {"right_foot_linvel", mjSENS_FRAMELINVEL, mjOBJ_SITE, "right_foot", 3},
+    {"left_foot_force", mjSENS_FORCE, mjOBJ_SITE, "left_foot", 3},
+    {"right_foot_force", mjSENS_FORCE, mjOBJ_SITE, "right_foot", 3},
 }};
 
 // The sensor's object, as the id space its objtype names (xbody and body share body ids).
@@ -140,7 +142,7 @@ TEST_P(SceneAtHome, OnlyFootSolesTouchTheFloorFourCornersEach) {
 
 TEST_P(SceneAtHome, SensorsAreTheContractInOrder) {
   const mjModel* m = model_.get();
-  const int expected_count = GetParam() == "push" ? 39 : 38;
+  const int expected_count = GetParam() == "push" ? 41 : 40;
   ASSERT_EQ(m->nsensor, expected_count);
   int adr = 0;
   for (std::size_t i = 0; i < kRobotSensors.size(); ++i) {
@@ -155,8 +157,8 @@ TEST_P(SceneAtHome, SensorsAreTheContractInOrder) {
     EXPECT_EQ(m->sensor_adr[id], adr);
     adr += spec.dim;
   }
-  EXPECT_EQ(adr, 76);
-  EXPECT_EQ(m->nsensordata, GetParam() == "push" ? 79 : 76);
+  EXPECT_EQ(adr, 82);
+  EXPECT_EQ(m->nsensordata, GetParam() == "push" ? 85 : 82);
 }
 
 TEST_P(SceneAtHome, FrameSensorsReadTheBodyFrameNotTheInertialFrame) {

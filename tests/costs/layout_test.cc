@@ -46,6 +46,8 @@ const std::vector<ExpectedTerm> kWalk = {
     {"walk", 1, NormType::kSmoothAbs2, 0.5, 3, 1},
     {"move_feet", 2, NormType::kSmoothAbs2, 0.2, 4, 0.625},
     {"control", 19, NormType::kCosh, 0.3, 0, 0.1},
+    // This project's, beyond the table: off (weight 0) unless a scenario sets weight.friction.
+    {"friction", 2, NormType::kQuadratic, 0, 0, 0},
 };
 const std::vector<ExpectedTerm> kPush = {
     {"hb", 1, NormType::kSmoothAbs, 0.01, 0, 0},
@@ -137,7 +139,7 @@ TEST_P(LayoutTest, VariantsShareTheResidualAndWeighItDifferently) {
 std::string TaskName(const ::testing::TestParamInfo<Case>& param) { return param.param.task; }
 
 INSTANTIATE_TEST_SUITE_P(Tasks, LayoutTest,
-                         ::testing::Values(Case{"stand", &kStand, 73}, Case{"walk", &kWalk, 56},
+                         ::testing::Values(Case{"stand", &kStand, 73}, Case{"walk", &kWalk, 58},
                                            Case{"push", &kPush, 89}),
                          TaskName);
 

@@ -184,6 +184,43 @@ TEST_P(EveryTask, HbIsMaxRewardMinusTheHumanoidBenchReward) {
 INSTANTIATE_TEST_SUITE_P(Tasks, EveryTask, ::testing::Values("stand", "walk", "push"));
 INSTANTIATE_TEST_SUITE_P(Tasks, Balance, ::testing::Values("stand", "walk", "push"));
 
+// Friction: per foot, max(0, |F_h| − ratio·|F_v| − 15 N) / (51.65 kg · g), with F the foot force
+// sensor in the foot site's frame and "vertical" world z. A flat foot (site frame = world) pushing
+// 300 N down and 200 N sideways uses 0.67 of its normal force: at ratio 0.4 that is 200 − 120 − 15
+// = 65 N too much (|F_h| smoothed: sqrt(200² + 1) − 1); a foot tilted 90° about x (its y axis is
+// world z) reads the same force on other axes; a lightly used foot costs nothing.
+TEST(WalkResidual, FrictionIsTheFootForceOutsideTheCone) {
+  H1Scene scene("walk");
+  const auto cost = MakeTaskCost(scene.m.get(), "walk", "shaped");
+  const int friction = TermOffset(*cost, "friction");
+  ResidualInputs in = scene.SyntheticInputs();
+  const double weight = 51.65 * 9.81;
+  auto set = [&](const char* name, double x, double y, double z) {
+    double* s = scene.SensorInCopy(name);
+    s[0] = x, s[1] = y, s[2] = z;
+  };
+  set("left_foot_xaxis", 1, 0, 0);
+  set("left_foot_zaxis", 0, 0, 1);
+  set("left_foot_force", 0, 200, -300);
+  // Right foot: x axis along world x, z axis along world −y, so its y axis (z × x) is world z.
+  set("right_foot_xaxis", 1, 0, 0);
+  set("right_foot_zaxis", 0, -1, 0);
+  set("right_foot_force", 200, 300, 0);
+  std::vector<double> r = ResidualAt(*cost, scene.m.get(), in);
+  const double excess = std::sqrt(200.0 * 200.0 + 1.0) - 1.0 - 0.4 * 300.0 - 15.0;
+  EXPECT_NEAR(r[friction], excess / weight, 1e-12);
+  EXPECT_NEAR(r[friction + 1], excess / weight, 1e-12);
+
+  set("left_foot_force", 0, 100, -300);  // 100 − 120 − 15 < 0: inside the cone
+  cost->SetParameter("goal.friction_ratio", 0.2);
+  r = ResidualAt(*cost, scene.m.get(), in);
+  EXPECT_NEAR(r[friction], (std::sqrt(100.0 * 100.0 + 1.0) - 1.0 - 60.0 - 15.0) / weight, 1e-12);
+  cost->SetParameter("goal.friction_ratio", 0.4);
+  r = ResidualAt(*cost, scene.m.get(), in);
+  EXPECT_EQ(r[friction], 0.0);
+  EXPECT_THROW(cost->SetParameter("goal.friction_ratio", 0.0), std::invalid_argument);
+}
+
 TEST(StandResidual, HeadHeightAboveTheFeetAtHome) {
   H1Scene scene("stand");
   const auto cost = MakeTaskCost(scene.m.get(), "stand", "shaped");

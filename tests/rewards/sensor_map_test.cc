@@ -13,7 +13,7 @@ namespace {
 
 // The addresses follow from assets/README.md's sensor table: head_pos, torso_zaxis and
 // pelvis_subtreelinvel (3 each) fill 0–8, the 19 force sensors 9–27, left_hand_pos 28–30; the
-// robot's sensors fill 76 values and push appends box_pos at 76.
+// robot's sensors fill 82 values and push appends box_pos at 82.
 TEST(SensorMapTest, StandSceneAddressesMatchTheSensorTable) {
   const model::ModelPtr m = model::LoadModel(model::ResolveScene("stand"));
   const SensorMap map = ResolveSensors(m.get(), TaskKind::kStand);
@@ -24,16 +24,16 @@ TEST(SensorMapTest, StandSceneAddressesMatchTheSensorTable) {
   for (int i = 0; i < 19; ++i) EXPECT_EQ(map.actuator_force[i], 9 + i) << "actuator " << i;
   EXPECT_EQ(map.left_hand_pos, 28);
   EXPECT_EQ(map.box_pos, kNotInModel);
-  EXPECT_EQ(map.nsensordata, 76);
+  EXPECT_EQ(map.nsensordata, 82);
   EXPECT_EQ(map.nu, 19);
 }
 
 TEST(SensorMapTest, PushSceneResolvesTheBox) {
   const model::ModelPtr m = model::LoadModel(model::ResolveScene("push"));
   const SensorMap map = ResolveSensors(m.get(), TaskKind::kPush);
-  EXPECT_EQ(map.box_pos, 76);
+  EXPECT_EQ(map.box_pos, 82);
   EXPECT_EQ(map.left_hand_pos, 28);
-  EXPECT_EQ(map.nsensordata, 79);
+  EXPECT_EQ(map.nsensordata, 85);
   EXPECT_EQ(map.box_qpos, 26);  // the box's free joint follows the robot's 26 qpos
   EXPECT_EQ(map.nq, 33);
 }
