@@ -18,6 +18,7 @@ struct Channels {
   std::string planner_status = "HBMPC_PLANNER_STATUS";
   std::string heartbeat = "HBMPC_HEARTBEAT";
   std::string run_metadata = "HBMPC_RUN_METADATA";
+  std::string disturbance = "HBMPC_DISTURBANCE";  // sim_server: one disturbance_t as each starts
 };
 
 // Adds --lcm-url and one --<name>-channel flag per channel.

@@ -216,6 +216,7 @@ void AddPlantToSummary(const Scenario& s, const RunFiles& f) {
 int RunScenario(const Scenario& s, const RunOptions& o) {
   const model::ModelPtr model = LoadScene(s);
   scenario::CheckPlantFitsScene(s, model.get());
+  scenario::CheckDisturbancesFitScene(s, model.get());
   CheckFitsTheTask(s, model.get(), o);
   const Cadence cadence = ResolveCadence(s, model->opt.timestep);
   const RunFiles files(o.out_dir);

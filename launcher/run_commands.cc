@@ -4,6 +4,7 @@
 #include <optional>
 #include <sstream>
 
+#include "disturbances/spec_json.h"
 #include "plant/plant.h"
 #include "rewards/task_kind.h"
 #include "task_manager/protocol.h"
@@ -111,6 +112,9 @@ ChildCommand SimCommand(const Scenario& s, const RunOptions& o, const RunFiles& 
   if (!s.plant.IsDefault()) Append(&c.argv, {"--plant", plant::Describe(s.plant).dump()});
   if (!s.plant_randomization.IsEmpty()) {
     Append(&c.argv, {"--plant-randomization", plant::Describe(s.plant_randomization).dump()});
+  }
+  if (!s.disturbances.IsEmpty()) {
+    Append(&c.argv, {"--disturbances", disturbances::Describe(s.disturbances).dump()});
   }
   return c;
 }

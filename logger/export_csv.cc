@@ -127,6 +127,22 @@ void Fill(Row* r, const hbmpc_msgs::run_metadata_t& m) {
   r->Set("config_yaml", m.config_yaml);
 }
 
+void Fill(Row* r, const hbmpc_msgs::disturbance_t& m) {
+  r->Set("utime", m.utime);
+  r->Set("seq", m.seq);
+  r->Set("episode_id", m.episode_id);
+  r->Set("physics_step", m.physics_step);
+  r->Set("kind", int64_t{m.kind});
+  r->Set("source", m.source);
+  r->Set("source_index", int64_t{m.source_index});
+  r->Set("body", m.body);
+  r->Set("start_time", m.start_time);
+  r->Set("duration", m.duration);
+  r->SetArray("force", m.force, 3);
+  r->SetArray("delta_v", m.delta_v, 3);
+  r->Set("impulse", m.impulse);
+}
+
 // Channel names become file names: keep them to a safe alphabet.
 std::string FileName(const std::string& channel) {
   std::string out;

@@ -36,6 +36,8 @@ std::string_view MessageTypeName(MessageType type) {
       return "heartbeat_t";
     case MessageType::kRunMetadata:
       return "run_metadata_t";
+    case MessageType::kDisturbance:
+      return "disturbance_t";
     case MessageType::kUnknown:
       break;
   }
@@ -51,6 +53,7 @@ MessageType IdentifyType(const bus::Channels& c, const std::string& channel, con
   if (channel == c.planner_status) return MessageType::kPlannerStatus;
   if (channel == c.heartbeat) return MessageType::kHeartbeat;
   if (channel == c.run_metadata) return MessageType::kRunMetadata;
+  if (channel == c.disturbance) return MessageType::kDisturbance;
   const int64_t hash = LeadingFingerprint(data, len);
   if (hash == 0) return MessageType::kUnknown;
   if (hash == hbmpc_msgs::robot_state_t::getHash()) return MessageType::kRobotState;
@@ -60,6 +63,7 @@ MessageType IdentifyType(const bus::Channels& c, const std::string& channel, con
   if (hash == hbmpc_msgs::planner_status_t::getHash()) return MessageType::kPlannerStatus;
   if (hash == hbmpc_msgs::heartbeat_t::getHash()) return MessageType::kHeartbeat;
   if (hash == hbmpc_msgs::run_metadata_t::getHash()) return MessageType::kRunMetadata;
+  if (hash == hbmpc_msgs::disturbance_t::getHash()) return MessageType::kDisturbance;
   return MessageType::kUnknown;
 }
 
@@ -79,6 +83,8 @@ AnyMessage DecodeAs(MessageType type, const void* data, int len, wire::WireCheck
       return Decode<hbmpc_msgs::heartbeat_t>(data, len, why);
     case MessageType::kRunMetadata:
       return Decode<hbmpc_msgs::run_metadata_t>(data, len, why);
+    case MessageType::kDisturbance:
+      return Decode<hbmpc_msgs::disturbance_t>(data, len, why);
     case MessageType::kUnknown:
       break;
   }

@@ -10,6 +10,7 @@
 #include <variant>
 
 #include "bus/channels.h"
+#include "hbmpc_msgs/disturbance_t.hpp"
 #include "hbmpc_msgs/episode_command_t.hpp"
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "hbmpc_msgs/heartbeat_t.hpp"
@@ -30,6 +31,7 @@ enum class MessageType {
   kPlannerStatus,
   kHeartbeat,
   kRunMetadata,
+  kDisturbance,
 };
 std::string_view MessageTypeName(MessageType type);
 
@@ -41,7 +43,8 @@ MessageType IdentifyType(const bus::Channels& channels, const std::string& chann
 using AnyMessage =
     std::variant<std::monostate, hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t,
                  hbmpc_msgs::episode_command_t, hbmpc_msgs::episode_status_t,
-                 hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t, hbmpc_msgs::run_metadata_t>;
+                 hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t, hbmpc_msgs::run_metadata_t,
+                 hbmpc_msgs::disturbance_t>;
 
 // Decodes through wire::DecodeChecked; monostate (and the reason in *why) when the data is not
 // a valid message of `type`.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <optional>
 
+#include "disturbances/message.h"
 #include "logger/logged_scenario.h"
 #include "model/fingerprint.h"
 #include "model/model.h"
@@ -103,6 +104,11 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
     } else if (const auto* p = std::get_if<hbmpc_msgs::planner_status_t>(&e.message)) {
       if (!started || episode.ended()) continue;
       report.AddPlannerStatus(*p);
+    } else if (const auto* d = std::get_if<hbmpc_msgs::disturbance_t>(&e.message)) {
+      // As the task manager's OnDisturbance.
+      if (d->episode_id != config.episode_id || !disturbances::CheckMessage(*d).empty()) continue;
+      if (!started || episode.ended()) continue;
+      report.AddDisturbance(*d);
     } else if (const auto* st = std::get_if<hbmpc_msgs::robot_state_t>(&e.message)) {
       if (st->episode_id != config.episode_id) continue;
       if (!state::CheckState(*st, model.get(), fingerprint).ok()) continue;

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "disturbances/spec_json.h"
+
 namespace hbmpc::scenario {
 namespace {
 
@@ -235,8 +237,61 @@ Key PlantSection(const std::string& section) {
                     const std::string& /*key*/) { MergePlant(s, section, ToJson(n), prefix); }};
 }
 
+bool IsDisturbanceSection(const std::string& name) {
+  return name == "pushes" || name == "random_pushes" || name == "velocity_kicks";
+}
+
+// A random_pushes: or velocity_kicks: section changes the keys it names (a JSON merge patch, as
+// plant:) and keeps the others; pushes: is a list and replaced whole; null drops the section.
+void MergeDisturbances(Scenario* s, const std::string& section, const nlohmann::json& patch,
+                       const std::string& prefix) {
+  nlohmann::json merged = disturbances::Describe(s->disturbances);
+  if (section == "pushes") {
+    if (!patch.is_null() && !patch.is_array()) {
+      Fail(Where(prefix, section),
+           "expected a list of {at, body, force, duration} (disturbances/README.md), e.g. "
+           "[{at: 6, body: pelvis, force: [0, 150, 0], duration: 0.1}]");
+    }
+    merged[section] = patch;
+  } else {
+    if (!patch.is_null() && !patch.is_object()) {
+      Fail(Where(prefix, section),
+           section == "random_pushes"
+               ? "expected a map {every: [lo, hi], impulse, duration, body, start} "
+                 "(disturbances/README.md)"
+               : "expected a map {every: [lo, hi], max_dv_xy, max_dv_z, body, start} "
+                 "(disturbances/README.md)");
+    }
+    merged[section].merge_patch(patch);
+  }
+  try {
+    s->disturbances = disturbances::DisturbanceSpecFromJson(merged);
+  } catch (const disturbances::DisturbanceError& e) {
+    FailPlant(prefix, section, e.what());
+  }
+}
+
+Key DisturbanceSection(const std::string& section) {
+  return {"disturbances (disturbances/README.md)",
+          [section](Scenario* s, const YAML::Node& n, const std::string& prefix,
+                    const std::string& /*key*/) {
+            MergeDisturbances(s, section, ToJson(n), prefix);
+          }};
+}
+
 bool IsPlantSection(const std::string& name) {
   return name == "plant" || name == "plant_randomization";
+}
+
+// The sections whose keys --set may name one at a time (plant.friction, random_pushes.impulse).
+bool IsMergedSection(const std::string& name) {
+  return IsPlantSection(name) || name == "random_pushes" || name == "velocity_kicks";
+}
+
+void MergeSection(Scenario* s, const std::string& section, const nlohmann::json& patch,
+                  const std::string& prefix) {
+  if (IsDisturbanceSection(section)) return MergeDisturbances(s, section, patch, prefix);
+  MergePlant(s, section, patch, prefix);
 }
 
 const std::map<std::string, Key>& Keys() {
@@ -273,6 +328,9 @@ const std::map<std::string, Key>& Keys() {
       {"timeout_seconds", Ranged(&Scenario::timeout_seconds, 0, 1e7, "[0, 1e7] s (0: none)")},
       {"plant", PlantSection("plant")},
       {"plant_randomization", PlantSection("plant_randomization")},
+      {"pushes", DisturbanceSection("pushes")},
+      {"random_pushes", DisturbanceSection("random_pushes")},
+      {"velocity_kicks", DisturbanceSection("velocity_kicks")},
   };
   return keys;
 }
@@ -325,12 +383,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   Scenario s;
   s.source = path;
   ApplyFile(&s, path, 0);
-  // Consecutive plant.* (or plant_randomization.*) overrides make one patch, so that a payload's
+  // Consecutive plant.* (or plant_randomization.*, random_pushes.*, ...) overrides make one patch, so that a payload's
   // keys may come one --set at a time (a body alone is not yet a payload).
   std::string plant_head, plant_where;
   nlohmann::json plant_patch;
   auto flush_plant = [&] {
-    if (!plant_head.empty()) MergePlant(&s, plant_head, plant_patch, plant_where);
+    if (!plant_head.empty()) MergeSection(&s, plant_head, plant_patch, plant_where);
     plant_head.clear();
   };
   for (const std::string& o : overrides) {
@@ -342,7 +400,11 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     const size_t dot = key.find('.');
     const std::string head = key.substr(0, dot);
     if (head != plant_head || dot == std::string::npos) flush_plant();
-    if (dot != std::string::npos && IsPlantSection(head)) {
+    if (dot != std::string::npos && head == "pushes") {
+      Fail(where, "pushes is a list: set it whole, e.g. --set 'pushes=[{at: 6, body: pelvis, "
+                  "force: [0, 150, 0], duration: 0.1}]'");
+    }
+    if (dot != std::string::npos && IsMergedSection(head)) {
       if (plant_head.empty()) {
         plant_head = head;
         plant_where = where;
@@ -435,6 +497,11 @@ std::string ToYaml(const Scenario& s) {
   EmitJson(out, plant::Describe(s.plant));
   out << YAML::Key << "plant_randomization" << YAML::Value;
   EmitJson(out, plant::Describe(s.plant_randomization));
+  const nlohmann::json disturbances = disturbances::Describe(s.disturbances);
+  for (const char* section : {"pushes", "random_pushes", "velocity_kicks"}) {
+    out << YAML::Key << section << YAML::Value;
+    EmitJson(out, disturbances[section]);
+  }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
@@ -451,6 +518,17 @@ void CheckPlantFitsScene(const Scenario& s, const mjModel* scene) {
     plant::ValidatePlantSpec(DrawnPlant(s), scene);
   } catch (const plant::PlantError& e) {
     FailPlant(s.source, "plant_randomization", OnTopOfPlant(e.what()));
+  }
+}
+
+void CheckDisturbancesFitScene(const Scenario& s, const mjModel* scene) {
+  if (s.disturbances.IsEmpty()) return;
+  try {
+    disturbances::Validate(s.disturbances, scene);
+  } catch (const disturbances::DisturbanceError& e) {
+    const std::string what = e.what();
+    const std::string section = what.substr(0, what.find_first_of(".[:"));
+    FailPlant(s.source, IsDisturbanceSection(section) ? section : "pushes", what);
   }
 }
 

@@ -44,11 +44,18 @@
 //   plant_randomization: {friction: [0.5, 1.0], payload: {body: torso_link, mass: [0, 5]}}
 //                              # [lo, hi] per key, drawn uniformly on [lo, hi) once per episode
 //                              # from the seed, on top of plant
+//   pushes: [{at: 6, body: pelvis, force: [0, 150, 0], duration: 0.1}]
+//   random_pushes: {every: [4, 8], impulse: 20, duration: 0.1, body: pelvis, start: 0}
+//   velocity_kicks: {every: [15, 15], max_dv_xy: 1, max_dv_z: 0, body: pelvis, start: 0}
+//                              # disturbances the sim applies (disturbances/README.md), seeded
+//                              # by the episode's seed; absent, [] or null: none
 //
 // `--set key=value` overrides any key; map entries as `planner_settings.horizon=0.5`, plant keys
 // as `plant.friction=0.5` or `plant_randomization.payload.mass=[0, 5]`. A plant: section (in a
 // file, its base or --set) changes the keys it names and keeps the others; a key set to null (~)
 // goes back to the shipped scene's value, and `plant: ~` drops them all.
+// random_pushes: and velocity_kicks: merge the same way (`--set random_pushes.impulse=20`); pushes:
+// is a list, replaced whole (`--set 'pushes=[{at: 1, force: [0, 150, 0]}]'`).
 
 #include <mujoco/mujoco.h>
 
@@ -57,6 +64,7 @@
 #include <string>
 #include <vector>
 
+#include "disturbances/schedule.h"
 #include "plant/plant.h"
 #include "task_manager/walk_schedule.h"
 
@@ -94,6 +102,8 @@ struct Scenario {
   // The sim's plant and its per-episode ranges (plant/README.md); sim_server alone applies them.
   plant::PlantSpec plant;
   plant::PlantRandomization plant_randomization;
+  // pushes:, random_pushes:, velocity_kicks: (disturbances/README.md); sim_server applies them.
+  disturbances::DisturbanceSpec disturbances;
 };
 
 // Thrown for anything wrong in a scenario; what() names the file, the key and what is allowed.
@@ -111,6 +121,10 @@ std::string ToYaml(const Scenario& scenario);
 // plant or its ranges do not fit the scene's model: a payload on a body the robot does not have, a
 // servo group without servos, a push_box key on a scene without the box.
 void CheckPlantFitsScene(const Scenario& scenario, const mjModel* scene);
+
+// Throws ScenarioError naming the file and the key (e.g. "key 'pushes[0].body'") when a
+// disturbance names a body the scene does not have, or kicks a body without a free joint.
+void CheckDisturbancesFitScene(const Scenario& scenario, const mjModel* scene);
 
 // The plant sim_server applies in the run's episode: plant_randomization drawn from the seed the
 // task manager resets with (the scenario's) on top of plant — plant::Draw, so the same values.

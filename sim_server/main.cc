@@ -12,6 +12,7 @@
 #include "bus/channels.h"
 #include "bus/logging.h"
 #include "bus/stop_signal.h"
+#include "disturbances/spec_json.h"
 #include "model/model.h"
 #include "model/mujoco_log.h"
 #include "plant/plant.h"
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
   sim_server::ResetRequest reset;
   int64_t seed = 0;
   std::string summary_path;
-  std::string plant_json, plant_randomization_json;
+  std::string plant_json, plant_randomization_json, disturbances_json;
   app.add_option("--scene", scene, "scene name (stand, walk, push) or path to an MJCF file")
       ->capture_default_str();
   app.add_option("--clock", clock, "lockstep | realtime | free")->capture_default_str();
@@ -82,6 +83,11 @@ int main(int argc, char** argv) {
   app.add_option("--plant-randomization", plant_randomization_json,
                  "[lo, hi] ranges of plant keys, drawn at each reset from its seed on top of "
                  "--plant, e.g. '{\"friction\": [0.5, 1.0]}'");
+  app.add_option("--disturbances", disturbances_json,
+                 "pushes and velocity kicks applied to the sim at each episode, seeded by the "
+                 "reset's seed: JSON of disturbances/README.md's keys, e.g. '{\"random_pushes\": "
+                 "{\"every\": [4, 8], \"impulse\": 20}}'; each one is announced on the "
+                 "disturbance channel as it starts");
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("sim_server");
@@ -108,6 +114,16 @@ int main(int argc, char** argv) {
                             ? plant::PlantRandomization{}
                             : plant::PlantRandomizationFromJson(
                                   parse("--plant-randomization", plant_randomization_json)));
+    if (!disturbances_json.empty()) {
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(disturbances_json);
+      } catch (const nlohmann::json::parse_error& e) {
+        throw disturbances::DisturbanceError(std::string("--disturbances: not valid JSON (") +
+                                             e.what() + "): " + disturbances_json);
+      }
+      simulation.SetDisturbances(disturbances::DisturbanceSpecFromJson(j));
+    }
     bus::Bus bus(lcm_url);
     bus::InstallStopSignals();
     sim_server::SimServer server(config, channels, &bus, &simulation);
@@ -116,6 +132,10 @@ int main(int argc, char** argv) {
       spdlog::info("plant (the sim's only; drawn at each reset): fixed {}, ranges {}",
                    plant::Describe(simulation.fixed_plant()).dump(),
                    plant::Describe(simulation.plant_randomization()).dump());
+    }
+    if (simulation.has_disturbances()) {
+      spdlog::info("disturbances (drawn at each reset from its seed): {}",
+                   disturbances::Describe(simulation.disturbance_spec()).dump());
     }
     const int code = server.Run();
     const std::string summary = sim_server::SummaryToJson(server.Summary()).dump();

@@ -9,6 +9,8 @@
 
 #include "bus/clock.h"
 #include "bus/stop_signal.h"
+#include "disturbances/message.h"
+#include "disturbances/spec_json.h"
 #include "hbmpc_msgs/heartbeat_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 
@@ -196,8 +198,25 @@ const hbmpc_msgs::robot_state_t& SimServer::PublishState(bool awaiting_plan) {
   return msg;
 }
 
+void SimServer::AnnounceDisturbances() {
+  for (const disturbances::Disturbance& d : sim_->started_disturbances()) {
+    hbmpc_msgs::disturbance_t msg = disturbances::ToMessage(d, 0, sim_->episode_id());
+    bus_->Publish(channels_.disturbance, &msg);  // sets seq
+    bus_->counters().Increment("disturbances_applied");
+    ++summary_.disturbances_applied_count;
+    if (summary_.disturbances_applied.size() < ServerSummary::kMaxListedDisturbances) {
+      summary_.disturbances_applied.push_back({sim_->episode_id(), d});
+    }
+    spdlog::info("disturbance: episode {}, step {} ({:.3f} s): {} {} #{} on {}, impulse {:.3f} N s",
+                 sim_->episode_id(), d.start_step, d.start_time,
+                 d.kind == disturbances::Kind::kPush ? "push" : "kick", d.source, d.source_index,
+                 d.body, d.impulse);
+  }
+}
+
 void SimServer::StepOnce() {
   if (!sim_->Step()) return;
+  AnnounceDisturbances();
   ++summary_.physics_steps;
   if (sim_->control_source() == ControlSource::kPlan) {
     ++summary_.plan_steps;
@@ -377,6 +396,8 @@ ServerSummary SimServer::Summary() const {
   s.plant_drawn = plant_drawn_;
   s.plant_episode_id = plant_episode_id_;
   s.plant_seed = plant_seed_;
+  s.has_disturbances = sim_->has_disturbances();
+  s.disturbance_spec = sim_->disturbance_spec();
   return s;
 }
 

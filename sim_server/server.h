@@ -15,6 +15,7 @@
 #include "bus/bus.h"
 #include "bus/channels.h"
 #include "bus/heartbeat.h"
+#include "disturbances/schedule.h"
 #include "hbmpc_msgs/episode_command_t.hpp"
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
@@ -75,6 +76,17 @@ struct ServerSummary {
   plant::PlantRandomization plant_randomization;
   int64_t plant_episode_id = -1;
   uint64_t plant_seed = 0;
+  // With --disturbances: the spec, and every disturbance applied (each as it started, with its
+  // episode), the first kMaxListedDisturbances of them listed. Absent from the JSON without it.
+  bool has_disturbances = false;
+  disturbances::DisturbanceSpec disturbance_spec;
+  struct AppliedDisturbance {
+    int64_t episode_id = 0;
+    disturbances::Disturbance disturbance;
+  };
+  std::vector<AppliedDisturbance> disturbances_applied;
+  int64_t disturbances_applied_count = 0;
+  static constexpr size_t kMaxListedDisturbances = 10000;
 };
 
 class SimServer {
@@ -94,6 +106,8 @@ class SimServer {
   void DoReset(const ResetRequest& request);
   void AdoptDelayedPlans();
   void StepOnce();
+  // One disturbance_t per disturbance the last step started, and the summary's list.
+  void AnnounceDisturbances();
   void RunLockstep();
   void RunPaced(bool realtime);
   // Publishes the current state; returns the message sent.

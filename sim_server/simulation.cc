@@ -43,6 +43,12 @@ void Simulation::Reset(const ResetRequest& request) {
     plant_applied_ = !plant_.IsDefault();
   }
   model::ResetToKeyframe(model_.get(), data_.get(), request.keyframe, request.seed, request.noise);
+  // On the episode's plant (a kick's impulse is the kicked subtree's mass times |delta_v|); the
+  // spec was checked against this scene in SetDisturbances, which no plant key changes the bodies
+  // or joints of.
+  schedule_.reset();
+  started_.clear();
+  if (has_disturbances()) schedule_.emplace(disturbance_spec_, request.seed, model_.get());
   if (request.target) {
     SetTarget(*request.target);
     mj_forward(model_.get(), data_.get());  // the reset state's sensors see the target
@@ -71,6 +77,11 @@ void Simulation::SetPlant(const plant::PlantSpec& fixed,
   }
   fixed_plant_ = fixed;
   plant_randomization_ = randomization;
+}
+
+void Simulation::SetDisturbances(const disturbances::DisturbanceSpec& spec) {
+  if (!spec.IsEmpty()) disturbances::Validate(spec, shipped_.get());
+  disturbance_spec_ = spec;
 }
 
 void Simulation::SetTarget(const std::array<double, 3>& position) {
@@ -160,6 +171,9 @@ bool Simulation::Step() {
     past_feedback_ = plan_.num_feedback_knots > 0 && !plan_.FeedbackAt(d->time);
   } else {
     control_source_ = ControlSource::kHoldPlanExpired;
+  }
+  if (schedule_) {
+    started_ = schedule_->Apply(physics_step_, d).started;
   }
   mj_step(model_.get(), d);
   ++physics_step_;

@@ -9,6 +9,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "disturbances/schedule.h"
 
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
@@ -71,6 +74,18 @@ class Simulation {
   const plant::PlantRandomization& plant_randomization() const { return plant_randomization_; }
   // The plant the sim's model has now: the last reset's draw (default before any reset).
   const plant::PlantSpec& plant() const { return plant_; }
+  // Disturbances of every later episode (disturbances/README.md): each reset builds the episode's
+  // Schedule from the reset's seed (the plant's seed; the schedule's draws are a stream of their
+  // own) on the model with the episode's plant, and Step applies it before each mj_step. Throws
+  // disturbances::DisturbanceError naming the key when the spec does not fit this scene (an
+  // unknown body, a kick on a body without a free joint). An empty spec: nothing is applied.
+  void SetDisturbances(const disturbances::DisturbanceSpec& spec);
+  const disturbances::DisturbanceSpec& disturbance_spec() const { return disturbance_spec_; }
+  bool has_disturbances() const { return !disturbance_spec_.IsEmpty(); }
+  // The disturbances that started at the last Step (publish one disturbance_t each).
+  const std::vector<disturbances::Disturbance>& started_disturbances() const {
+    return started_;
+  }
   // The scene as loaded, which the planner's model matches.
   const mjModel* shipped_model() const { return shipped_.get(); }
   void SetTarget(const std::array<double, 3>& position);
@@ -87,8 +102,8 @@ class Simulation {
   // is a duplicate of it.
   PlanDecision AdoptPlan(ValidatedPlan* validated);
 
-  // One physics step: controls from the plan (or the fallback hold), then mj_step. Returns false,
-  // without stepping, once the simulation has diverged.
+  // One physics step: controls from the plan (or the fallback hold), the episode's disturbances
+  // at this step, then mj_step. Returns false, without stepping, once the simulation has diverged.
   bool Step();
 
   void FillState(hbmpc_msgs::robot_state_t* msg) const;
@@ -120,6 +135,9 @@ class Simulation {
   plant::PlantRandomization plant_randomization_;
   plant::PlantSpec plant_;
   bool plant_applied_ = false;  // model_ differs from shipped_ (a plant was applied at a reset)
+  disturbances::DisturbanceSpec disturbance_spec_;
+  std::optional<disturbances::Schedule> schedule_;  // this episode's (with disturbances)
+  std::vector<disturbances::Disturbance> started_;
   model::DataPtr data_;
   int64_t fingerprint_;
   plan::PlanEvaluator evaluator_;

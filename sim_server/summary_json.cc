@@ -1,5 +1,6 @@
 #include "sim_server/summary_json.h"
 
+#include "disturbances/spec_json.h"
 #include "plant/plant.h"
 
 namespace hbmpc::sim_server {
@@ -34,6 +35,27 @@ nlohmann::json SummaryToJson(const ServerSummary& s) {
     j["plant_episode_id"] = s.plant_episode_id;
     j["plant_seed"] = s.plant_seed;
     j["plant_randomization"] = plant::Describe(s.plant_randomization);
+  }
+  if (s.has_disturbances) {
+    j["disturbances"] = disturbances::Describe(s.disturbance_spec);
+    nlohmann::json applied = nlohmann::json::array();
+    for (const auto& [episode_id, d] : s.disturbances_applied) {
+      applied.push_back({
+          {"episode_id", episode_id},
+          {"physics_step", d.start_step},
+          {"kind", d.kind == disturbances::Kind::kPush ? "push" : "kick"},
+          {"source", d.source},
+          {"source_index", d.source_index},
+          {"body", d.body},
+          {"start_time", d.start_time},
+          {"duration", d.duration},
+          {"force", d.force},
+          {"delta_v", d.delta_v},
+          {"impulse", d.impulse},
+      });
+    }
+    j["disturbances_applied"] = applied;
+    j["disturbances_applied_count"] = s.disturbances_applied_count;
   }
   return j;
 }

@@ -137,8 +137,40 @@ EpisodeProgress ProgressFromJson(const Reader& r) {
   return p;
 }
 
+json DisturbancesToJson(const std::vector<DisturbanceRecord>& v) {
+  json out = json::array();
+  for (const DisturbanceRecord& d : v) {
+    out.push_back({{"kind", d.kind},
+                   {"source", d.source},
+                   {"source_index", d.source_index},
+                   {"start_time", Num(d.start_time)},
+                   {"impulse", Num(d.impulse)}});
+  }
+  return out;
+}
+
+// Absent in a checkpoint written before disturbances were counted: none.
+std::vector<DisturbanceRecord> DisturbancesFromJson(const Reader& r) {
+  std::vector<DisturbanceRecord> out;
+  if (!r.raw().contains("disturbances")) return out;
+  const json& list = r.At("disturbances");
+  if (!list.is_array()) r.Fail("disturbances", "must be an array");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const Reader d(list[i], "report.disturbances[" + std::to_string(i) + "].");
+    const int64_t kind = d.Int("kind");
+    if (kind != 1 && kind != 2) d.Fail("kind", "must be 1 (PUSH) or 2 (KICK)");
+    out.push_back({.kind = static_cast<int8_t>(kind),
+                   .source = d.String("source"),
+                   .source_index = static_cast<int32_t>(d.Int("source_index")),
+                   .start_time = d.Double("start_time"),
+                   .impulse = d.Double("impulse")});
+  }
+  return out;
+}
+
 json ReportToJson(const TaskManagerReport& r, size_t planner_ms_from) {
   return {
+      {"disturbances", DisturbancesToJson(r.disturbances)},
       {"planner_ms", Nums(r.planner_ms, planner_ms_from)},
       {"planner_iterations", r.planner_iterations},
       {"planner_seconds", Num(r.planner_seconds)},
@@ -160,6 +192,7 @@ TaskManagerReport ReportFromJson(const Reader& r) {
   for (const auto& [channel, count] : messages.items())
     report.messages[channel] = counts.Int(channel);
   report.state_gaps = r.Int("state_gaps");
+  report.disturbances = DisturbancesFromJson(r);
   return report;
 }
 

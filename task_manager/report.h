@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "hbmpc_msgs/disturbance_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
+#include "task_manager/disturbance_tally.h"
 
 namespace hbmpc::task_manager {
 
@@ -24,10 +26,14 @@ struct TaskManagerReport {
   std::string planner;
   std::map<std::string, int64_t> messages;  // received per channel
   int64_t state_gaps = 0;                   // states never received (sequence-number gaps)
+  std::vector<DisturbanceRecord> disturbances;  // the sim's disturbance_t of the episode
 
   // Accounts one planner status received during the episode (the task manager online and the
   // logger's report from a log both call this).
   void AddPlannerStatus(const hbmpc_msgs::planner_status_t& msg);
+  // Accounts one disturbance of the episode, already checked (episode id, CheckMessage); a repeat
+  // of one accounted (the same source and source_index: a duplicated datagram) is ignored.
+  void AddDisturbance(const hbmpc_msgs::disturbance_t& msg);
 };
 
 }  // namespace hbmpc::task_manager

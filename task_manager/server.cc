@@ -10,6 +10,7 @@
 
 #include "bus/clock.h"
 #include "bus/stop_signal.h"
+#include "disturbances/message.h"
 #include "hbmpc_msgs/episode_command_t.hpp"
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "model/fingerprint.h"
@@ -46,6 +47,9 @@ TaskManager::TaskManager(TaskManagerConfig config, bus::Channels channels, bus::
   bus_->Subscribe<hbmpc_msgs::planner_status_t>(
       channels_.planner_status, "planner_status", [this](const auto& msg) { OnPlannerStatus(msg); },
       1000, bus::Bus::Publishers::kOne);
+  bus_->Subscribe<hbmpc_msgs::disturbance_t>(
+      channels_.disturbance, "disturbance", [this](const auto& msg) { OnDisturbance(msg); }, 1000,
+      bus::Bus::Publishers::kOne);
   LoadCheckpoint();
 }
 
@@ -121,6 +125,22 @@ void TaskManager::OnHeartbeat(const hbmpc_msgs::heartbeat_t& msg) {
 void TaskManager::OnPlannerStatus(const hbmpc_msgs::planner_status_t& msg) {
   if (!started_ || episode_.ended()) return;
   report_.AddPlannerStatus(msg);
+}
+
+void TaskManager::OnDisturbance(const hbmpc_msgs::disturbance_t& msg) {
+  if (msg.episode_id != config_.episode_id) {
+    bus_->counters().Increment("disturbance_rejected_other_episode");
+    return;
+  }
+  if (const std::string why = disturbances::CheckMessage(msg); !why.empty()) {
+    bus_->counters().Increment("disturbance_rejected_inconsistent");
+    log_.Warn("disturbance_inconsistent", "rejected a disturbance: " + why);
+    return;
+  }
+  // As the planner statuses: what happened while the episode ran (a lockstep sim steps, and so
+  // starts disturbances, only between START and STOP).
+  if (!started_ || episode_.ended()) return;
+  report_.AddDisturbance(msg);
 }
 
 void TaskManager::SendCommand(int8_t command, const std::array<double, 3>* target, double goal_time,

@@ -46,6 +46,7 @@
 #include "bus/bus.h"
 #include "bus/channels.h"
 #include "bus/heartbeat.h"
+#include "hbmpc_msgs/disturbance_t.hpp"
 #include "hbmpc_msgs/heartbeat_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
@@ -73,6 +74,7 @@ class TaskManager {
   void OnState(const hbmpc_msgs::robot_state_t& msg);
   void OnHeartbeat(const hbmpc_msgs::heartbeat_t& msg);
   void OnPlannerStatus(const hbmpc_msgs::planner_status_t& msg);
+  void OnDisturbance(const hbmpc_msgs::disturbance_t& msg);
   // goal_time: the sim time of the state that changed the goals (SET_TARGET). RESET and
   // with_parameters carry the cost parameters.
   void SendCommand(int8_t command, const std::array<double, 3>* target = nullptr,

@@ -30,6 +30,8 @@ nlohmann::json SummaryToJson(const TaskManagerConfig& config, const Episode& epi
                              const TaskManagerReport& report, const std::string& git_commit) {
   const EpisodeConfig& e = config.episode;
   nlohmann::json messages = report.messages;
+  std::vector<double> falls;
+  if (episode.fell()) falls.push_back(episode.fall_time());
   return {
       {"task", rewards::TaskKindName(e.task)},
       {"protocol", ProtocolName(e.protocol.kind)},
@@ -70,6 +72,7 @@ nlohmann::json SummaryToJson(const TaskManagerConfig& config, const Episode& epi
       {"messages", messages},
       {"state_gaps", report.state_gaps},
       {"reward_steps_missed", episode.reward_steps_missed()},
+      {"disturbances", TotalsToJson(TallyDisturbances(report.disturbances, falls))},
       {"git_commit", git_commit},
   };
 }

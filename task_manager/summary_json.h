@@ -17,6 +17,9 @@
 //     planner_ms_p95 — per planner iteration; planner_ms_median_first_tenth, _last_tenth — over
 //     the first and the last tenth of the plans (timing drift; 0 under 20 plans);
 //   messages — per channel received, state_gaps — states never received, reward_steps_missed;
+//   disturbances — always (zeros without any): {applied, pushes, kicks, largest_impulse (N s),
+//     falls_within_3s, largest_impulse_survived (N s)} from the sim's disturbance_t messages of the
+//     episode (disturbance_tally.h: a fall within 3 s after one is in [start, start + 3]);
 //   git_commit.
 // `hbmpc run` adds recording_complete (the logger exited 0: DIR/run.lcmlog holds every message)
 // after the task manager has written the file.
