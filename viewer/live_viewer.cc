@@ -16,6 +16,7 @@
 #include "bus/clock.h"
 #include "bus/rate_limited_log.h"
 #include "bus/stop_signal.h"
+#include "disturbances/message.h"
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
@@ -199,6 +200,24 @@ int RunLiveViewer(const LiveOptions& o) {
         new_plan = true;
       },
       kQueue);
+  // The disturbances of the episode drawn, the recent ones only: an arrow lasts a fraction of a
+  // second, and a stream of kicks must not grow without bound.
+  std::deque<hbmpc_msgs::disturbance_t> disturbances;
+  bus.Subscribe<hbmpc_msgs::disturbance_t>(
+      o.channels.disturbance, "disturbance",
+      [&](const hbmpc_msgs::disturbance_t& m) {
+        if (const std::string why = disturbances::CheckMessage(m); !why.empty()) {
+          bus.counters().Increment("disturbance_rejected_inconsistent");
+          rejections.Warn("disturbance_rejected_inconsistent", "ignored a disturbance: " + why);
+          return;
+        }
+        if (!disturbances.empty() && disturbances.back().episode_id != m.episode_id) {
+          disturbances.clear();
+        }
+        disturbances.push_back(m);
+        while (disturbances.size() > 16) disturbances.pop_front();
+      },
+      kQueue);
   spdlog::info("watching {} (listening only)", bus.url());
 
   Mouse mouse;
@@ -252,11 +271,18 @@ int RunLiveViewer(const LiveOptions& o) {
         }
         new_plan = false;
       }
+      std::vector<hbmpc_msgs::disturbance_t> of_episode;
+      for (const auto& x : disturbances) {
+        if (x.episode_id == state->episode_id) of_episode.push_back(x);
+      }
+      scene->renderer->SetArrows(
+          DisturbanceArrows(scene->model.get(), scene->data.get(), of_episode, state->time));
       const double rtf = recent.size() >= 2 ? RealtimeFactor(recent.front(), recent.back()) : -1;
       overlay = MakeOverlay({&*state, status ? &*status : nullptr,
                              planner_status ? &*planner_status : nullptr, rtf,
                              plan ? plan->planner : ""});
     } else {
+      scene->renderer->SetArrows({});
       overlay.titles = "waiting";
       overlay.values = "for states on " + o.channels.state;
       if (state) {

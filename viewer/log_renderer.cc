@@ -66,6 +66,8 @@ Image LogRenderer::Frame(double t) {
     std::snprintf(text, sizeof(text), "%.2f s", m.state->time);
     overlay = Overlay{"t", text, ""};
   }
+  renderer_->SetArrows(
+      DisturbanceArrows(model_.get(), data_.get(), timeline_->disturbances(), m.state->time));
   return renderer_->RenderOffscreen(data_.get(), traces, overlay);
 }
 

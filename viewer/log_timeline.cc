@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "disturbances/message.h"
 #include "logger/logged_scenario.h"
 #include "viewer/overlay.h"
 
@@ -50,6 +51,10 @@ LogTimeline::LogTimeline(const logger::DecodedLog& log, const std::string& sourc
       if (p->episode_id == episode_id_) plans_.push_back(*p);
     } else if (const auto* ps = std::get_if<hbmpc_msgs::planner_status_t>(&e.message)) {
       planner_statuses_.push_back(*ps);
+    } else if (const auto* d = std::get_if<hbmpc_msgs::disturbance_t>(&e.message)) {
+      if (d->episode_id == episode_id_ && disturbances::CheckMessage(*d).empty()) {
+        disturbances_.push_back(*d);
+      }
     }
   }
   // The sim may repeat a state (lockstep resends): keep one per physics step, in time order.
@@ -62,6 +67,7 @@ LogTimeline::LogTimeline(const logger::DecodedLog& log, const std::string& sourc
   SortByUtime(&statuses_);
   SortByUtime(&planner_statuses_);
   SortByUtime(&plans_);
+  SortByUtime(&disturbances_);
 
   try {
     if (const auto scenario = logger::LoggedScenario(log)) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "hbmpc_msgs/disturbance_t.hpp"
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
@@ -35,6 +36,9 @@ class LogTimeline {
   double end_time() const { return states_.back().time; }
   size_t num_states() const { return states_.size(); }
 
+  // The episode's disturbances (those that pass disturbances::CheckMessage), in start order.
+  const std::vector<hbmpc_msgs::disturbance_t>& disturbances() const { return disturbances_; }
+
   // Throws std::runtime_error when t lies outside [start_time(), end_time()].
   Moment At(double t) const;
 
@@ -46,6 +50,7 @@ class LogTimeline {
   std::vector<hbmpc_msgs::episode_status_t> statuses_;
   std::vector<hbmpc_msgs::planner_status_t> planner_statuses_;
   std::vector<hbmpc_msgs::plan_t> plans_;
+  std::vector<hbmpc_msgs::disturbance_t> disturbances_;
 };
 
 }  // namespace hbmpc::viewer

@@ -9,6 +9,7 @@ namespace {
 // Room for the H1 and a Push scene (about 100 geoms) plus long traces.
 constexpr int kMaxGeoms = 4000;
 constexpr double kTraceWidth = 0.008;  // m
+constexpr double kArrowWidth = 0.02;   // m
 
 }  // namespace
 
@@ -62,11 +63,24 @@ void SceneRenderer::AddTrace(const Trace& trace) {
   }
 }
 
+void SceneRenderer::AddArrow(const Arrow& arrow) {
+  static const mjtNum kNoSize[3] = {0, 0, 0};
+  if (scene_.ngeom >= scene_.maxgeom) return;
+  mjvGeom* g = scene_.geoms + scene_.ngeom;
+  mjv_initGeom(g, mjGEOM_ARROW, kNoSize, nullptr, nullptr, arrow.rgba.data());
+  const auto& a = arrow.from;
+  const auto& b = arrow.to;
+  mjv_makeConnector(g, mjGEOM_ARROW, kArrowWidth, a[0], a[1], a[2], b[0], b[1], b[2]);
+  g->category = mjCAT_DECOR;
+  ++scene_.ngeom;
+}
+
 void SceneRenderer::Draw(mjData* d, mjrRect viewport, const std::vector<Trace>& traces,
                          const Overlay& overlay) {
   if (follow_body_ >= 0) FollowBody(d, follow_body_, &camera_);
   mjv_updateScene(model_, d, &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
   for (const Trace& t : traces) AddTrace(t);
+  for (const Arrow& a : arrows_) AddArrow(a);
   mjr_render(viewport, &scene_, &context_);
   if (!overlay.titles.empty()) {
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, overlay.titles.c_str(),

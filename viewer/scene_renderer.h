@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "viewer/camera.h"
+#include "viewer/disturbance_arrows.h"
 #include "viewer/image.h"
 
 namespace hbmpc::viewer {
@@ -43,6 +44,8 @@ class SceneRenderer {
   Image RenderOffscreen(mjData* d, const std::vector<Trace>& traces, const Overlay& overlay);
   // Reads the current framebuffer's viewport back (top row first).
   Image Read(mjrRect viewport);
+  // Arrows (disturbances) drawn in every later frame until set again.
+  void SetArrows(std::vector<Arrow> arrows) { arrows_ = std::move(arrows); }
   // Selects the window's default framebuffer (live viewer) instead of the offscreen one.
   void UseWindowBuffer();
 
@@ -52,6 +55,7 @@ class SceneRenderer {
 
  private:
   void AddTrace(const Trace& trace);
+  void AddArrow(const Arrow& arrow);
 
   const mjModel* model_;
   int width_, height_;
@@ -60,6 +64,7 @@ class SceneRenderer {
   mjvOption option_;
   mjvScene scene_;
   mjrContext context_;
+  std::vector<Arrow> arrows_;
 };
 
 }  // namespace hbmpc::viewer

@@ -3,6 +3,7 @@
 # display or ffmpeg, and, where xvfb-run is installed, snapshots the live viewer under Xvfb.
 set(dir ${CMAKE_CURRENT_LIST_DIR})
 hbmpc_unit_test(viewer_image_test SOURCES ${dir}/image_test.cc ${dir}/overlay_test.cc
+                ${dir}/disturbance_arrows_test.cc
                 LIBS hbmpc_viewer)
 hbmpc_scenario_test(viewer_scenario_test SOURCES ${dir}/viewer_scenario_test.cc
                     LIBS hbmpc_viewer hbmpc_scenario_support TIMEOUT 600)
