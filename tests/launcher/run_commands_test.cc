@@ -120,6 +120,26 @@ TEST(EpisodeCommands, ThePlantAndItsRangesGoToTheSimOnly) {
   }
 }
 
+// Disturbances go to the sim alone, as disturbances::Describe's JSON; without any the sim gets
+// no flag, so that a nominal run's sim is what it always was.
+TEST(EpisodeCommands, DisturbancesGoToTheSimOnly) {
+  scenario::Scenario s = Walk();
+  const RunFiles f("/runs/a");
+  const EpisodeCommands nominal = MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
+  for (const std::string& arg : nominal.services[1].argv) EXPECT_NE(arg, "--disturbances");
+  s.disturbances.random_pushes =
+      disturbances::RandomPushes{.every = {4, 8}, .impulse = 20, .duration = 0.1};
+  const EpisodeCommands e = MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
+  EXPECT_EQ(e.services[0].argv, nominal.services[0].argv);
+  Argv sim = nominal.services[1].argv;
+  sim.insert(sim.end(),
+             {"--disturbances",
+              "{\"pushes\":[],\"random_pushes\":{\"body\":\"pelvis\",\"duration\":0.1,"
+              "\"every\":[4.0,8.0],\"impulse\":20.0,\"start\":0.0},\"velocity_kicks\":null}"});
+  EXPECT_EQ(e.services[1].argv, sim);
+  EXPECT_EQ(e.task_manager.argv, nominal.task_manager.argv);
+}
+
 // scenario.yaml (what the logger stores as the run's metadata) ends with the drawn plant as a
 // comment, so that it still loads as the scenario; a nominal run's is ToYaml alone.
 TEST(ScenarioFileText, EndsWithThePlantTheSimDrawsForTheSeed) {

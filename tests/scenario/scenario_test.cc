@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "disturbances/spec_json.h"
 #include "model/model.h"
 
 namespace hbmpc::scenario {
@@ -183,6 +184,64 @@ TEST(Scenario, BaseFileFirstThenTheFilesOwnKeysWithMapsMerged) {
       ErrorOf(std::string("base: ") + std::filesystem::path(looped).filename().string() + "\n");
   EXPECT_NE(cycle.find("key 'base'"), std::string::npos) << cycle;
   EXPECT_NE(cycle.find("a cycle?"), std::string::npos) << cycle;
+}
+
+TEST(Scenario, DisturbancesLoadMergeThroughBaseAndSetAndWriteBack) {
+  const std::string base = Write(
+      "task: stand\nrandom_pushes: {every: [4, 8], impulse: 20, duration: 0.1}\n"
+      "velocity_kicks: {every: [15, 15], max_dv_xy: 1}\n");
+  const std::string name = std::filesystem::path(base).filename().string();
+  const Scenario s = LoadScenario(
+      Write("base: " + name + "\npushes: [{at: 6, force: [0, 150, 0]}]\n"),
+      {"random_pushes.impulse=30", "random_pushes.start=2", "velocity_kicks=~"});
+  ASSERT_EQ(s.disturbances.pushes.size(), 1u);
+  EXPECT_EQ(s.disturbances.pushes[0].at, 6);
+  EXPECT_EQ(s.disturbances.pushes[0].body, "pelvis");  // the default
+  EXPECT_EQ(s.disturbances.pushes[0].duration, 0.1);
+  ASSERT_TRUE(s.disturbances.random_pushes.has_value());
+  EXPECT_EQ(s.disturbances.random_pushes->every.lo, 4);  // the base's, kept
+  EXPECT_EQ(s.disturbances.random_pushes->every.hi, 8);
+  EXPECT_EQ(s.disturbances.random_pushes->impulse, 30);  // the --set's
+  EXPECT_EQ(s.disturbances.random_pushes->start, 2);
+  EXPECT_FALSE(s.disturbances.velocity_kicks.has_value()) << "null drops the section";
+
+  // The resolved YAML loads back to the same disturbances; a nominal one to none.
+  const Scenario again = LoadScenario(Write(ToYaml(s)));
+  EXPECT_EQ(disturbances::Describe(again.disturbances), disturbances::Describe(s.disturbances));
+  EXPECT_EQ(ToYaml(again), ToYaml(s));
+  EXPECT_TRUE(LoadScenario(Write(ToYaml(LoadScenario(Write("task: stand\n")))))
+                  .disturbances.IsEmpty());
+  // pushes is replaced whole by --set.
+  const Scenario other = LoadScenario(Write(ToYaml(s)), {"pushes=[]"});
+  EXPECT_TRUE(other.disturbances.pushes.empty());
+
+  // Errors name the file (or the --set) and the key.
+  const std::string zero =
+      ErrorOf("task: stand\npushes: [{at: 1, force: [1, 0, 0], duration: 0}]\n");
+  EXPECT_NE(zero.find(": key 'pushes[0].duration': got 0; allowed: (0, inf) s"), std::string::npos)
+      << zero;
+  const std::string missing = ErrorOf("task: stand\n", {"random_pushes.impulse=20"});
+  EXPECT_NE(missing.find("--set random_pushes.impulse=20: key 'random_pushes.every': missing"),
+            std::string::npos)
+      << missing;
+  const std::string dotted = ErrorOf("task: stand\n", {"pushes.at=1"});
+  EXPECT_NE(dotted.find("pushes is a list: set it whole"), std::string::npos) << dotted;
+  const std::string unknown = ErrorOf("task: stand\nrandom_pushes: {every: [4, 8], impulse: 2, "
+                                      "angle: 0}\n");
+  EXPECT_NE(unknown.find("key 'random_pushes.angle': unknown key"), std::string::npos) << unknown;
+
+  // Bodies are checked against the scene.
+  const model::ModelPtr stand = model::LoadModel(model::ResolveScene("stand"));
+  try {
+    CheckDisturbancesFitScene(
+        LoadScenario(Write("task: stand\npushes: [{at: 1, body: tail, force: [1, 0, 0]}]\n")),
+        stand.get());
+    ADD_FAILURE() << "a push on a body the scene does not have was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'pushes[0].body': 'tail' is not a body"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Scenario, PlantAndItsRangesLoadMergeThroughBaseAndSetAndWriteBack) {

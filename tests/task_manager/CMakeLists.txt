@@ -1,3 +1,4 @@
 hbmpc_unit_test(episode_test SOURCES episode_test.cc LIBS hbmpc_task_manager_core hbmpc_model)
 hbmpc_unit_test(walk_schedule_test SOURCES walk_schedule_test.cc LIBS hbmpc_task_manager_core)
 hbmpc_unit_test(checkpoint_test SOURCES checkpoint_test.cc LIBS hbmpc_task_manager)
+hbmpc_unit_test(disturbance_tally_test SOURCES disturbance_tally_test.cc LIBS hbmpc_task_manager)
