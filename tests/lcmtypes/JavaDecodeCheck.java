@@ -200,6 +200,24 @@ public final class JavaDecodeCheck {
     return m;
   }
 
+  static disturbance_t knownDisturbance() {
+    disturbance_t m = new disturbance_t();
+    m.utime = 6000000L;
+    m.seq = 4;
+    m.episode_id = 7;
+    m.physics_step = 3000;
+    m.kind = disturbance_t.PUSH;
+    m.source = "random_pushes";
+    m.source_index = 2;
+    m.body = "pelvis";
+    m.start_time = 6.0;
+    m.duration = 0.1;
+    m.force = new double[] {120.0, -160.0, 0.0};
+    m.delta_v = new double[] {0.0, 0.0, 0.0};
+    m.impulse = 20.0;
+    return m;
+  }
+
   private static byte[] encode(LCMEncodable message) throws IOException {
     ByteArrayOutputStream bytes = new ByteArrayOutputStream();
     message.encode(new DataOutputStream(bytes));
@@ -248,6 +266,7 @@ public final class JavaDecodeCheck {
     known.put("planner_status_t", knownPlannerStatus());
     known.put("heartbeat_t", knownHeartbeat());
     known.put("run_metadata_t", knownRunMetadata());
+    known.put("disturbance_t", knownDisturbance());
 
     int failures = 0;
     for (Map.Entry<String, LCMEncodable> entry : known.entrySet()) {

@@ -175,6 +175,34 @@ std::vector<BadConfig> Table() {
        {"--set", "plant.payload={body: torso_link, mass: -5}"},
        {"--set plant.payload={body: torso_link, mass: -5}: key 'plant.payload.mass': got -5; "
         "allowed: [0, inf)"}},
+      // Disturbances (disturbances/README.md): values in LoadScenario, the bodies in RunScenario.
+      {"push_zero_duration",
+       "task: stand\npushes: [{at: 1, force: [0, 100, 0], duration: 0}]\n",
+       {},
+       {"@/push_zero_duration.yaml: key 'pushes[0].duration': got 0; allowed: (0, inf) s"}},
+      {"push_unknown_body",
+       "task: stand\npushes: [{at: 1, body: tail, force: [0, 100, 0]}]\n",
+       {},
+       {"@/push_unknown_body.yaml: key 'pushes[0].body': 'tail' is not a body of the model; "
+        "allowed: "}},
+      {"random_pushes_interval_reversed",
+       "task: stand\nrandom_pushes: {every: [8, 4], impulse: 20}\n",
+       {},
+       {"@/random_pushes_interval_reversed.yaml: key 'random_pushes.every': got [8, 4]"}},
+      {"random_pushes_override_negative_impulse",
+       "task: stand\nrandom_pushes: {every: [4, 8], impulse: 20}\n",
+       {"--set", "random_pushes.impulse=-20"},
+       {"--set random_pushes.impulse=-20: key 'random_pushes.impulse': got -20; allowed: (0, "
+        "inf)"}},
+      {"kick_without_free_joint",
+       "task: stand\nvelocity_kicks: {every: [15, 15], max_dv_xy: 1, body: torso_link}\n",
+       {},
+       {"@/kick_without_free_joint.yaml: key 'velocity_kicks.body': body 'torso_link' has no free "
+        "joint"}},
+      {"pushes_not_a_list",
+       "task: stand\npushes: {at: 1, force: [0, 100, 0]}\n",
+       {},
+       {"@/pushes_not_a_list.yaml: key 'pushes': expected a list of {at, body, force, duration}"}},
   };
 }
 
@@ -272,6 +300,24 @@ TEST(BadConfig, ABadPlantFlagIsExitTwoNamingTheKey) {
        {"sim_server",
         {"--plant-randomization", "{\"friction\": [0.9, 0.5]}"},
         "plant_randomization.friction: got [0.9, 0.5]; lo must be <= hi"}});
+}
+
+// sim_server's --disturbances given by hand: parsed and checked against the scene before the bus
+// opens; a bad one is exit code 2 naming the key.
+TEST(BadConfig, ABadDisturbancesFlagIsExitTwoNamingTheKey) {
+  ExpectExitTwoNaming(
+      FreshDir("bad_disturbance_flags"),
+      {{"sim_server", {"--disturbances", "{\"pushes\": ["}, "--disturbances: not valid JSON"},
+       {"sim_server",
+        {"--disturbances", "{\"random_pushes\": {\"every\": [4, 8], \"impulse\": -1}}"},
+        "random_pushes.impulse: got -1; allowed: (0, inf)"},
+       {"sim_server",
+        {"--disturbances",
+         "{\"pushes\": [{\"at\": 1, \"body\": \"tail\", \"force\": [0, 1, 0]}]}"},
+        "pushes[0].body: 'tail' is not a body of the model"},
+       {"sim_server",
+        {"--disturbances", "{\"gusts\": {}}"},
+        "disturbances.gusts: unknown key; allowed: pushes, random_pushes, velocity_kicks"}});
 }
 
 }  // namespace

@@ -186,4 +186,23 @@ hbmpc_msgs::run_metadata_t KnownRunMetadata() {
   return m;
 }
 
+hbmpc_msgs::disturbance_t KnownDisturbance() {
+  hbmpc_msgs::disturbance_t m{};
+  m.utime = 6000000;
+  m.seq = 4;
+  m.episode_id = 7;
+  m.physics_step = 3000;
+  m.kind = hbmpc_msgs::disturbance_t::PUSH;
+  m.source = "random_pushes";
+  m.source_index = 2;
+  m.body = "pelvis";
+  m.start_time = 6.0;
+  m.duration = 0.1;
+  m.force[0] = 120.0;
+  m.force[1] = -160.0;
+  m.force[2] = 0.0;
+  m.impulse = 20.0;
+  return m;
+}
+
 }  // namespace hbmpc::wire::testing

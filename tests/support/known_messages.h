@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "hbmpc_msgs/disturbance_t.hpp"
 #include "hbmpc_msgs/episode_command_t.hpp"
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "hbmpc_msgs/heartbeat_t.hpp"
@@ -23,6 +24,7 @@ hbmpc_msgs::episode_status_t KnownEpisodeStatus();
 hbmpc_msgs::planner_status_t KnownPlannerStatus();
 hbmpc_msgs::heartbeat_t KnownHeartbeat();
 hbmpc_msgs::run_metadata_t KnownRunMetadata();
+hbmpc_msgs::disturbance_t KnownDisturbance();
 
 template <class T>
 std::vector<uint8_t> Encode(const T& message) {

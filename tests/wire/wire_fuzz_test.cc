@@ -47,6 +47,10 @@ template <>
 hbmpc_msgs::run_metadata_t Known() {
   return testing::KnownRunMetadata();
 }
+template <>
+hbmpc_msgs::disturbance_t Known() {
+  return testing::KnownDisturbance();
+}
 
 struct Tally {
   int accepted = 0;
@@ -80,7 +84,8 @@ class WireFuzz : public ::testing::Test {
 using AllTypes =
     ::testing::Types<hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t, hbmpc_msgs::episode_command_t,
                      hbmpc_msgs::episode_status_t, hbmpc_msgs::planner_status_t,
-                     hbmpc_msgs::heartbeat_t, hbmpc_msgs::run_metadata_t>;
+                     hbmpc_msgs::heartbeat_t, hbmpc_msgs::run_metadata_t,
+                     hbmpc_msgs::disturbance_t>;
 TYPED_TEST_SUITE(WireFuzz, AllTypes);
 
 TYPED_TEST(WireFuzz, RandomBuffersNeverCrash) {
