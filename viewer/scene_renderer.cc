@@ -1,5 +1,7 @@
 #include "viewer/scene_renderer.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -9,7 +11,9 @@ namespace {
 // Room for the H1 and a Push scene (about 100 geoms) plus long traces.
 constexpr int kMaxGeoms = 4000;
 constexpr double kTraceWidth = 0.008;  // m
-constexpr double kArrowWidth = 0.02;   // m
+constexpr double kArrowWidth = 0.015;     // m, the shaft's radius
+constexpr double kArrowHeadWidth = 0.04;  // m
+constexpr double kArrowHeadLength = 0.12;  // m (at most half the arrow)
 
 }  // namespace
 
@@ -65,14 +69,30 @@ void SceneRenderer::AddTrace(const Trace& trace) {
 
 void SceneRenderer::AddArrow(const Arrow& arrow) {
   static const mjtNum kNoSize[3] = {0, 0, 0};
-  if (scene_.ngeom >= scene_.maxgeom) return;
-  mjvGeom* g = scene_.geoms + scene_.ngeom;
-  mjv_initGeom(g, mjGEOM_ARROW, kNoSize, nullptr, nullptr, arrow.rgba.data());
   const auto& a = arrow.from;
   const auto& b = arrow.to;
-  mjv_makeConnector(g, mjGEOM_ARROW, kArrowWidth, a[0], a[1], a[2], b[0], b[1], b[2]);
-  g->category = mjCAT_DECOR;
-  ++scene_.ngeom;
+  const double length = std::hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+  if (length < 1e-6) return;
+  // A capsule shaft and a wider cylinder head: an mjGEOM_ARROW geom, made with
+  // mjv_makeConnector or as MuJoCo makes its contact-force arrows, did not appear in the frames
+  // rendered here (MuJoCo 2.2.2, EGL on Mesa), where capsules and cylinders do.
+  const double head = std::min(kArrowHeadLength, 0.5 * length) / length;
+  const std::array<double, 3> neck = {b[0] - head * (b[0] - a[0]), b[1] - head * (b[1] - a[1]),
+                                      b[2] - head * (b[2] - a[2])};
+  const struct {
+    int type;
+    double width;
+    std::array<double, 3> from, to;
+  } parts[2] = {{mjGEOM_CAPSULE, kArrowWidth, a, neck}, {mjGEOM_CYLINDER, kArrowHeadWidth, neck, b}};
+  for (const auto& part : parts) {
+    if (scene_.ngeom >= scene_.maxgeom) return;
+    mjvGeom* g = scene_.geoms + scene_.ngeom;
+    mjv_initGeom(g, part.type, kNoSize, nullptr, nullptr, arrow.rgba.data());
+    mjv_makeConnector(g, part.type, part.width, part.from[0], part.from[1], part.from[2],
+                      part.to[0], part.to[1], part.to[2]);
+    g->category = mjCAT_DECOR;
+    ++scene_.ngeom;
+  }
 }
 
 void SceneRenderer::Draw(mjData* d, mjrRect viewport, const std::vector<Trace>& traces,

@@ -188,7 +188,7 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   constexpr int kRandom = 10000;
   const std::vector<std::string> channels = {
       "HBMPC_STATE",          "HBMPC_PLAN",      "HBMPC_EPISODE_COMMAND", "HBMPC_EPISODE_STATUS",
-      "HBMPC_PLANNER_STATUS", "HBMPC_HEARTBEAT", "HBMPC_RUN_METADATA"};
+      "HBMPC_PLANNER_STATUS", "HBMPC_HEARTBEAT", "HBMPC_RUN_METADATA",    "HBMPC_DISTURBANCE"};
   std::map<std::string, int> random_on;
   for (int i = 0; i < kRandom; ++i) {
     const std::string& channel = channels[i % channels.size()];
@@ -360,6 +360,8 @@ TEST(HostileInput, EveryProcessSurvivesCountsAndStaysBounded) {
   EXPECT_EQ(Counter(beats["task_manager"], "heartbeat_undecodable"), random_on["HBMPC_HEARTBEAT"]);
   EXPECT_EQ(Counter(beats["task_manager"], "planner_status_undecodable"),
             random_on["HBMPC_PLANNER_STATUS"]);
+  EXPECT_EQ(Counter(beats["task_manager"], "disturbance_undecodable"),
+            random_on["HBMPC_DISTURBANCE"]);
   // The decodable but wrong states are refused, not used (counted under their own reasons).
   const int64_t planner_rejected = CountersStartingWith(beats["mpc_server"], "state_rejected_");
   const int64_t manager_rejected = CountersStartingWith(beats["task_manager"], "state_rejected_");
