@@ -10,6 +10,7 @@
 #include "model/fingerprint.h"
 #include "model/model.h"
 #include "plan/plan_message.h"
+#include "disturbances/schedule.h"
 #include "plant/plant.h"
 
 namespace hbmpc::sim_server {
@@ -370,6 +371,51 @@ TEST(Simulation, APlantThatDoesNotFitTheSceneIsRefusedNamingTheKey) {
         << e.what();
   }
   EXPECT_FALSE(sim.has_plant()) << "a refused plant is not kept";
+}
+
+// Disturbances: the episode's schedule from the reset's seed, applied at the physics step it
+// names and announced there; none without a spec, and the same physics to the last bit.
+TEST(Simulation, AppliesTheEpisodesDisturbancesAtTheirStepsAndNothingWithout) {
+  disturbances::DisturbanceSpec spec;
+  spec.pushes.push_back({.at = 0.01, .body = "pelvis", .force = {0, 200, 0}, .duration = 0.004});
+  Simulation pushed = MakeSim();
+  Simulation nominal = MakeSim();
+  pushed.SetDisturbances(spec);
+  EXPECT_TRUE(pushed.has_disturbances());
+  EXPECT_FALSE(nominal.has_disturbances());
+  const ResetRequest reset{.episode_id = 1, .seed = 5, .noise = 0.01};
+  pushed.Reset(reset);
+  nominal.Reset(reset);
+  const int pelvis = Body(pushed.model(), "pelvis");
+  std::vector<int64_t> started_at;
+  for (int k = 0; k < 10; ++k) {
+    ASSERT_TRUE(pushed.Step());
+    ASSERT_TRUE(nominal.Step());
+    for (const auto& d : pushed.started_disturbances()) started_at.push_back(d.start_step);
+    // 0.01 s is step 5; 0.004 s is two steps of 2 ms.
+    const bool acting = k == 5 || k == 6;
+    EXPECT_EQ(pushed.data()->xfrc_applied[6 * pelvis + 1], acting ? 200.0 : 0.0) << k;
+    EXPECT_TRUE(nominal.started_disturbances().empty());
+    if (k < 5) {
+      EXPECT_EQ(std::memcmp(pushed.data()->qvel, nominal.data()->qvel,
+                            sizeof(mjtNum) * pushed.model()->nv),
+                0)
+          << "identical before the push, step " << k;
+    }
+  }
+  EXPECT_EQ(started_at, (std::vector<int64_t>{5}));
+  EXPECT_GT(pushed.data()->qvel[1], nominal.data()->qvel[1]) << "pushed along +y";
+  // A body the scene lacks is refused, naming the key, and not kept.
+  disturbances::DisturbanceSpec bad;
+  bad.pushes.push_back({.at = 1, .body = "tail", .force = {1, 0, 0}});
+  try {
+    nominal.SetDisturbances(bad);
+    FAIL() << "a push on a body the scene lacks was accepted";
+  } catch (const disturbances::DisturbanceError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("pushes[0].body: 'tail' is not a body", 0), 0u)
+        << e.what();
+  }
+  EXPECT_FALSE(nominal.has_disturbances());
 }
 
 }  // namespace
