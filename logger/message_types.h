@@ -40,11 +40,10 @@ std::string_view MessageTypeName(MessageType type);
 MessageType IdentifyType(const bus::Channels& channels, const std::string& channel,
                          const void* data, int len);
 
-using AnyMessage =
-    std::variant<std::monostate, hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t,
-                 hbmpc_msgs::episode_command_t, hbmpc_msgs::episode_status_t,
-                 hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t, hbmpc_msgs::run_metadata_t,
-                 hbmpc_msgs::disturbance_t>;
+using AnyMessage = std::variant<std::monostate, hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t,
+                                hbmpc_msgs::episode_command_t, hbmpc_msgs::episode_status_t,
+                                hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t,
+                                hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t>;
 
 // Decodes through wire::DecodeChecked; monostate (and the reason in *why) when the data is not
 // a valid message of `type`.

@@ -272,11 +272,10 @@ void MergeDisturbances(Scenario* s, const std::string& section, const nlohmann::
 }
 
 Key DisturbanceSection(const std::string& section) {
-  return {"disturbances (disturbances/README.md)",
-          [section](Scenario* s, const YAML::Node& n, const std::string& prefix,
-                    const std::string& /*key*/) {
-            MergeDisturbances(s, section, ToJson(n), prefix);
-          }};
+  return {
+      "disturbances (disturbances/README.md)",
+      [section](Scenario* s, const YAML::Node& n, const std::string& prefix,
+                const std::string& /*key*/) { MergeDisturbances(s, section, ToJson(n), prefix); }};
 }
 
 bool IsPlantSection(const std::string& name) {
@@ -383,8 +382,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   Scenario s;
   s.source = path;
   ApplyFile(&s, path, 0);
-  // Consecutive plant.* (or plant_randomization.*, random_pushes.*, ...) overrides make one patch, so that a payload's
-  // keys may come one --set at a time (a body alone is not yet a payload).
+  // Consecutive plant.* (or plant_randomization.*, random_pushes.*, ...) overrides make one patch,
+  // so that a payload's keys may come one --set at a time (a body alone is not yet a payload).
   std::string plant_head, plant_where;
   nlohmann::json plant_patch;
   auto flush_plant = [&] {
@@ -401,8 +400,9 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     const std::string head = key.substr(0, dot);
     if (head != plant_head || dot == std::string::npos) flush_plant();
     if (dot != std::string::npos && head == "pushes") {
-      Fail(where, "pushes is a list: set it whole, e.g. --set 'pushes=[{at: 6, body: pelvis, "
-                  "force: [0, 150, 0], duration: 0.1}]'");
+      Fail(where,
+           "pushes is a list: set it whole, e.g. --set 'pushes=[{at: 6, body: pelvis, "
+           "force: [0, 150, 0], duration: 0.1}]'");
     }
     if (dot != std::string::npos && IsMergedSection(head)) {
       if (plant_head.empty()) {

@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "disturbances/schedule.h"
-
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "model/model.h"
@@ -83,9 +82,7 @@ class Simulation {
   const disturbances::DisturbanceSpec& disturbance_spec() const { return disturbance_spec_; }
   bool has_disturbances() const { return !disturbance_spec_.IsEmpty(); }
   // The disturbances that started at the last Step (publish one disturbance_t each).
-  const std::vector<disturbances::Disturbance>& started_disturbances() const {
-    return started_;
-  }
+  const std::vector<disturbances::Disturbance>& started_disturbances() const { return started_; }
   // The scene as loaded, which the planner's model matches.
   const mjModel* shipped_model() const { return shipped_.get(); }
   void SetTarget(const std::array<double, 3>& position);

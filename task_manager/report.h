@@ -26,7 +26,8 @@ struct TaskManagerReport {
   std::string planner;
   std::map<std::string, int64_t> messages;  // received per channel
   int64_t state_gaps = 0;                   // states never received (sequence-number gaps)
-  std::vector<DisturbanceRecord> disturbances;  // the sim's disturbance_t of the episode
+  // The sim's disturbance_t of the episode.
+  std::vector<DisturbanceRecord> disturbances;
 
   // Accounts one planner status received during the episode (the task manager online and the
   // logger's report from a log both call this).

@@ -11,9 +11,12 @@ namespace {
 // Room for the H1 and a Push scene (about 100 geoms) plus long traces.
 constexpr int kMaxGeoms = 4000;
 constexpr double kTraceWidth = 0.008;  // m
-constexpr double kArrowWidth = 0.015;     // m, the shaft's radius
-constexpr double kArrowHeadWidth = 0.04;  // m
-constexpr double kArrowHeadLength = 0.12;  // m (at most half the arrow)
+
+// Disturbance arrows (m): the shaft's and the head's radius, the head's length (at most half the
+// arrow's).
+constexpr double kArrowWidth = 0.015;
+constexpr double kArrowHeadWidth = 0.04;
+constexpr double kArrowHeadLength = 0.12;
 
 }  // namespace
 
@@ -83,7 +86,8 @@ void SceneRenderer::AddArrow(const Arrow& arrow) {
     int type;
     double width;
     std::array<double, 3> from, to;
-  } parts[2] = {{mjGEOM_CAPSULE, kArrowWidth, a, neck}, {mjGEOM_CYLINDER, kArrowHeadWidth, neck, b}};
+  } parts[2] = {{mjGEOM_CAPSULE, kArrowWidth, a, neck},
+                {mjGEOM_CYLINDER, kArrowHeadWidth, neck, b}};
   for (const auto& part : parts) {
     if (scene_.ngeom >= scene_.maxgeom) return;
     mjvGeom* g = scene_.geoms + scene_.ngeom;

@@ -161,9 +161,8 @@ TEST(DisturbanceScenario, ScheduledPushAndKickArePublishedCountedAndDeterministi
 // sideways is recovered from (pelvis above 0.96 m).
 TEST(DisturbanceScenario, ABigPushKnocksStandOverWithinThreeSeconds) {
   const fs::path dir = Root() / "big";
-  const std::string yaml =
-      std::string(kStand) + "episode_seconds: 4\n" +
-      "pushes: [{at: 0.5, body: pelvis, force: [500, 0, 0], duration: 0.2}]\n";
+  const std::string yaml = std::string(kStand) + "episode_seconds: 4\n" +
+                           "pushes: [{at: 0.5, body: pelvis, force: [500, 0, 0], duration: 0.2}]\n";
   ASSERT_EQ(RunToEnd(dir, yaml), 0) << Slurp(dir / "hbmpc.log");
   const nlohmann::json s = Json(dir / "out/summary.json");
   std::printf("Stand with 100 N s at 0.5 s: fell %s at %.3f s, score %.3f\n",

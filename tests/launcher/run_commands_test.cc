@@ -125,7 +125,8 @@ TEST(EpisodeCommands, ThePlantAndItsRangesGoToTheSimOnly) {
 TEST(EpisodeCommands, DisturbancesGoToTheSimOnly) {
   scenario::Scenario s = Walk();
   const RunFiles f("/runs/a");
-  const EpisodeCommands nominal = MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
+  const EpisodeCommands nominal =
+      MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
   for (const std::string& arg : nominal.services[1].argv) EXPECT_NE(arg, "--disturbances");
   s.disturbances.random_pushes =
       disturbances::RandomPushes{.every = {4, 8}, .impulse = 20, .duration = 0.1};

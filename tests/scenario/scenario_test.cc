@@ -191,9 +191,9 @@ TEST(Scenario, DisturbancesLoadMergeThroughBaseAndSetAndWriteBack) {
       "task: stand\nrandom_pushes: {every: [4, 8], impulse: 20, duration: 0.1}\n"
       "velocity_kicks: {every: [15, 15], max_dv_xy: 1}\n");
   const std::string name = std::filesystem::path(base).filename().string();
-  const Scenario s = LoadScenario(
-      Write("base: " + name + "\npushes: [{at: 6, force: [0, 150, 0]}]\n"),
-      {"random_pushes.impulse=30", "random_pushes.start=2", "velocity_kicks=~"});
+  const Scenario s =
+      LoadScenario(Write("base: " + name + "\npushes: [{at: 6, force: [0, 150, 0]}]\n"),
+                   {"random_pushes.impulse=30", "random_pushes.start=2", "velocity_kicks=~"});
   ASSERT_EQ(s.disturbances.pushes.size(), 1u);
   EXPECT_EQ(s.disturbances.pushes[0].at, 6);
   EXPECT_EQ(s.disturbances.pushes[0].body, "pelvis");  // the default
@@ -209,8 +209,8 @@ TEST(Scenario, DisturbancesLoadMergeThroughBaseAndSetAndWriteBack) {
   const Scenario again = LoadScenario(Write(ToYaml(s)));
   EXPECT_EQ(disturbances::Describe(again.disturbances), disturbances::Describe(s.disturbances));
   EXPECT_EQ(ToYaml(again), ToYaml(s));
-  EXPECT_TRUE(LoadScenario(Write(ToYaml(LoadScenario(Write("task: stand\n")))))
-                  .disturbances.IsEmpty());
+  EXPECT_TRUE(
+      LoadScenario(Write(ToYaml(LoadScenario(Write("task: stand\n"))))).disturbances.IsEmpty());
   // pushes is replaced whole by --set.
   const Scenario other = LoadScenario(Write(ToYaml(s)), {"pushes=[]"});
   EXPECT_TRUE(other.disturbances.pushes.empty());
@@ -226,8 +226,9 @@ TEST(Scenario, DisturbancesLoadMergeThroughBaseAndSetAndWriteBack) {
       << missing;
   const std::string dotted = ErrorOf("task: stand\n", {"pushes.at=1"});
   EXPECT_NE(dotted.find("pushes is a list: set it whole"), std::string::npos) << dotted;
-  const std::string unknown = ErrorOf("task: stand\nrandom_pushes: {every: [4, 8], impulse: 2, "
-                                      "angle: 0}\n");
+  const std::string unknown = ErrorOf(
+      "task: stand\nrandom_pushes: {every: [4, 8], impulse: 2, "
+      "angle: 0}\n");
   EXPECT_NE(unknown.find("key 'random_pushes.angle': unknown key"), std::string::npos) << unknown;
 
   // Bodies are checked against the scene.

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <cstring>
 
+#include "disturbances/schedule.h"
 #include "model/fingerprint.h"
 #include "model/model.h"
 #include "plan/plan_message.h"
-#include "disturbances/schedule.h"
 #include "plant/plant.h"
 
 namespace hbmpc::sim_server {

@@ -4,9 +4,9 @@
 #include "task_manager/disturbance_tally.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
-#include <unistd.h>
 #include <vector>
 
 #include "hbmpc_msgs/disturbance_t.hpp"
@@ -123,7 +123,7 @@ TEST(DisturbanceTally, TheReportIgnoresARepeatedMessage) {
   TaskManagerReport r;
   r.AddDisturbance(Message("random_pushes", 0, 4.5, 20.0));
   r.AddDisturbance(Message("random_pushes", 0, 4.5, 20.0));  // a duplicated datagram
-  r.AddDisturbance(Message("pushes", 0, 6.0, 15.0));        // same index, another source
+  r.AddDisturbance(Message("pushes", 0, 6.0, 15.0));         // same index, another source
   ASSERT_EQ(r.disturbances.size(), 2u);
   EXPECT_EQ(r.messages.at("disturbance"), 2);
   EXPECT_EQ(r.disturbances[1].source, "pushes");
