@@ -5,9 +5,12 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "bus/bus.h"
 #include "bus/clock.h"
+#include "disturbances/spec_json.h"
 #include "launcher/child_process.h"
 #include "logger/csv_table.h"
 #include "logger/logged_scenario.h"
@@ -159,9 +162,8 @@ ResimResult Resim(const DecodedLog& log, const ResimOptions& o) {
     return result;
   }
   std::string scene = ep.reset->task;
-  if (const auto scenario = LoggedScenario(log); scenario && !scenario->scene.empty()) {
-    scene = scenario->scene;
-  }
+  const auto scenario = LoggedScenario(log);
+  if (scenario && !scenario->scene.empty()) scene = scenario->scene;
   const int64_t id = ep.reset->episode_id;
 
   bus::Bus bus(o.lcm_url);
@@ -177,11 +179,25 @@ ResimResult Resim(const DecodedLog& log, const ResimOptions& o) {
                                          [&](const hbmpc_msgs::heartbeat_t& h) {
                                            if (h.process == "sim_server") sim_up = true;
                                          });
-  launcher::Process sim(
-      {o.sim_server, "--lcm-url", o.lcm_url, "--scene", scene, "--clock", "lockstep",
-       "--plan-every", std::to_string(ep.plan_every), "--publish-every",
-       std::to_string(ep.publish_every), "--wait-for-episode-status"},
-      o.sim_log);
+  std::vector<std::string> argv = {o.sim_server,
+                                   "--lcm-url",
+                                   o.lcm_url,
+                                   "--scene",
+                                   scene,
+                                   "--clock",
+                                   "lockstep",
+                                   "--plan-every",
+                                   std::to_string(ep.plan_every),
+                                   "--publish-every",
+                                   std::to_string(ep.publish_every),
+                                   "--wait-for-episode-status"};
+  // The logged run's disturbances, drawn again from the logged RESET's seed: the same pushes at
+  // the same steps, as hbmpc run passed them.
+  if (scenario && !scenario->disturbances.IsEmpty()) {
+    argv.push_back("--disturbances");
+    argv.push_back(disturbances::Describe(scenario->disturbances).dump());
+  }
+  launcher::Process sim(argv, o.sim_log);
   const double deadline = bus::MonotonicSeconds() + o.timeout_s;
   auto timed_out = [&] { return bus::MonotonicSeconds() > deadline; };
   while (!sim_up) {

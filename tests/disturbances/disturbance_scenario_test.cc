@@ -1,8 +1,8 @@
 // Issue 19, part 2: disturbances through `hbmpc run` with every process real (lockstep iLQG
 // Stand). A scheduled push and a velocity kick: the log holds exactly the disturbance_t messages
 // the library's Schedule gives for the episode's seed, summary.json counts them, the logger's
-// report counts the same, and a rerun is the same bit for bit. A 500 N push for 0.2 s knocks
-// Stand over within 3 s of it.
+// report counts the same, a rerun is the same bit for bit and so is `logger resim`. A 500 N push
+// for 0.2 s knocks Stand over within 3 s of it.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -149,6 +149,16 @@ TEST(DisturbanceScenario, ScheduledPushAndKickArePublishedCountedAndDeterministi
   EXPECT_NE(yaml.find("pushes: [{at: 0.5"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("velocity_kicks: {body: \"pelvis\", every: [1.2, 1.2]"), std::string::npos)
       << yaml;
+
+  // logger resim re-applies the logged scenario's disturbances: the states bit for bit.
+  const fs::path resim_log = Root() / "small_a" / "resim.log";
+  testing::Process resim({testing::BinPath("logger"), "resim", (out / "run.lcmlog").string()},
+                         resim_log.string());
+  EXPECT_EQ(resim.Wait(300).value_or(-1), 0) << Slurp(resim_log);
+  EXPECT_NE(Slurp(resim_log).find("REPRODUCED: reproduced 102 states bit for bit up to physics "
+                                  "step 1000"),
+            std::string::npos)
+      << Slurp(resim_log);
 
   if (!::testing::Test::HasFailure()) {
     std::error_code ignored;
