@@ -250,6 +250,7 @@ Campaign LoadCampaign(const std::string& path) {
       }
       if (const mjModel* scene = scenes[s.scene].get()) {
         scenario::CheckPlantFitsScene(s, scene);
+        scenario::CheckDisturbancesFitScene(s, scene);
         ResolveCadence(s, scene->opt.timestep);
       }
     } catch (const scenario::ScenarioError& e) {

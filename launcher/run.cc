@@ -234,6 +234,7 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   const model::ModelPtr model = LoadScene(s);
   scenario::CheckPlantFitsScene(s, model.get());
   scenario::CheckCpusFitThisMachine(s);
+  scenario::CheckDisturbancesFitScene(s, model.get());
   CheckFitsTheTask(s, model.get(), o);
   const Cadence cadence = ResolveCadence(s, model->opt.timestep);
   const RunFiles files(o.out_dir);

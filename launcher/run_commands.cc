@@ -4,6 +4,7 @@
 #include <optional>
 #include <sstream>
 
+#include "disturbances/spec_json.h"
 #include "plant/plant.h"
 #include "rewards/task_kind.h"
 #include "task_manager/protocol.h"
@@ -128,6 +129,9 @@ ChildCommand SimCommand(const Scenario& s, const RunOptions& o, const RunFiles& 
     Append(&c.argv, {"--plant-randomization", plant::Describe(s.plant_randomization).dump()});
   }
   AppendResources(&c.argv, s.realtime_resources.sim);
+  if (!s.disturbances.IsEmpty()) {
+    Append(&c.argv, {"--disturbances", disturbances::Describe(s.disturbances).dump()});
+  }
   return c;
 }
 

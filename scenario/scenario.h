@@ -57,11 +57,18 @@
 //                              # of what it got goes into summary.json (realtime_resources).
 //   plan_budget_ms: 0          # realtime: a plan's time budget; slower iterations make the
 //                              # planner do less (mpc_server/degradation.h); 0: off
+//   pushes: [{at: 6, body: pelvis, force: [0, 150, 0], duration: 0.1}]
+//   random_pushes: {every: [4, 8], impulse: 20, duration: 0.1, body: pelvis, start: 0}
+//   velocity_kicks: {every: [15, 15], max_dv_xy: 1, max_dv_z: 0, body: pelvis, start: 0}
+//                              # disturbances the sim applies (disturbances/README.md), seeded
+//                              # by the episode's seed; absent, [] or null: none
 //
 // `--set key=value` overrides any key; map entries as `planner_settings.horizon=0.5`, plant keys
 // as `plant.friction=0.5` or `plant_randomization.payload.mass=[0, 5]`. A plant: section (in a
 // file, its base or --set) changes the keys it names and keeps the others; a key set to null (~)
 // goes back to the shipped scene's value, and `plant: ~` drops them all.
+// random_pushes: and velocity_kicks: merge the same way (`--set random_pushes.impulse=20`); pushes:
+// is a list, replaced whole (`--set 'pushes=[{at: 1, force: [0, 150, 0]}]'`).
 
 #include <mujoco/mujoco.h>
 
@@ -70,6 +77,7 @@
 #include <string>
 #include <vector>
 
+#include "disturbances/schedule.h"
 #include "plant/plant.h"
 #include "realtime_resources/realtime_resources.h"
 #include "task_manager/walk_schedule.h"
@@ -120,6 +128,8 @@ struct Scenario {
   plant::PlantSpec planner_model;
   RealtimeResources realtime_resources;
   double plan_budget_ms = 0;
+  // pushes:, random_pushes:, velocity_kicks: (disturbances/README.md); sim_server applies them.
+  disturbances::DisturbanceSpec disturbances;
 };
 
 // Thrown for anything wrong in a scenario; what() names the file, the key and what is allowed.
@@ -142,6 +152,9 @@ void CheckPlantFitsScene(const Scenario& scenario, const mjModel* scene);
 // list names a CPU this process may not use (sched_getaffinity): a check of the machine that runs
 // the scenario, not of the file, so that a log recorded elsewhere still loads.
 void CheckCpusFitThisMachine(const Scenario& scenario);
+// Throws ScenarioError naming the file and the key (e.g. "key 'pushes[0].body'") when a
+// disturbance names a body the scene does not have, or kicks a body without a free joint.
+void CheckDisturbancesFitScene(const Scenario& scenario, const mjModel* scene);
 
 // The plant sim_server applies in the run's episode: plant_randomization drawn from the seed the
 // task manager resets with (the scenario's) on top of plant — plant::Draw, so the same values.

@@ -189,7 +189,7 @@ INSTANTIATE_TEST_SUITE_P(Tasks, Balance, ::testing::Values("stand", "walk", "pus
 // 300 N down and 200 N sideways uses 0.67 of its normal force: at ratio 0.4 that is 200 − 120 − 15
 // = 65 N too much (|F_h| smoothed: sqrt(200² + 1) − 1); a foot tilted 90° about x (its y axis is
 // world z) reads the same force on other axes; a lightly used foot costs nothing.
-TEST(WalkResidual, FrictionIsTheFootForceOutsideTheCone) {
+TEST(WalkFrictionResidual, IsTheFootForceOutsideTheCone) {
   H1Scene scene("walk");
   const auto cost = MakeTaskCost(scene.m.get(), "walk", "shaped");
   const int friction = TermOffset(*cost, "friction");

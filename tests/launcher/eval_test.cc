@@ -230,8 +230,15 @@ TEST(HbmpcRobustnessSmoke, EachPerturbationReachesTheSimAndTheReportComparesIt) 
   EXPECT_NEAR(delayed["plan_age_ms_max"].get<double>() - nominal["plan_age_ms_max"].get<double>(),
               16.0, 1e-6);
 
+  // The push reached the sim and the task manager counted it; the nominal run had none.
+  const nlohmann::json pushed = ReadJson(runs / "stand-push40-seed0/summary.json")["disturbances"];
+  EXPECT_EQ(pushed["applied"], 1) << pushed;
+  EXPECT_EQ(pushed["pushes"], 1) << pushed;
+  EXPECT_NEAR(pushed["largest_impulse"].get<double>(), 40.0, 1e-9) << pushed;
+  EXPECT_EQ(ReadJson(runs / "stand-seed0/summary.json")["disturbances"]["applied"], 0);
+
   const std::string report = Slurp(out / "report.md");
-  EXPECT_NE(report.find("4 of 4 runs done."), std::string::npos) << report;
+  EXPECT_NE(report.find("5 of 5 runs done."), std::string::npos) << report;
   const size_t section = report.find("## Robustness");
   ASSERT_NE(section, std::string::npos) << report;
   size_t at = section;
@@ -242,7 +249,9 @@ TEST(HbmpcRobustnessSmoke, EachPerturbationReachesTheSimAndTheReportComparesIt) 
            {"### payload (`plant.payload.mass`)",
             {"| stand | 0 | 1 | 0 | 0.00 | – |", "| stand | 10 | 1 | 0 | 0.00 | – |"}},
            {"### plan_delay (`plan_delay_steps`)",
-            {"| stand | 0 | 1 | 0 | 0.00 | – |", "| stand | 8 | 1 | 0 | 0.00 | – |"}}}) {
+            {"| stand | 0 | 1 | 0 | 0.00 | – |", "| stand | 8 | 1 | 0 | 0.00 | – |"}},
+           {"### push (`random_pushes.impulse`)",
+            {"| stand | 0 | 1 | 0 | 0.00 | – |", "| stand | 40 | 1 | 0 | 0.00 | – |"}}}) {
     at = report.find(heading, at);
     ASSERT_NE(at, std::string::npos) << heading << "\n" << report;
     for (const std::string& row : rows) {
@@ -252,7 +261,7 @@ TEST(HbmpcRobustnessSmoke, EachPerturbationReachesTheSimAndTheReportComparesIt) 
   }
   EXPECT_LT(at, report.find("## Table 2"));
   const nlohmann::json data = ReadJson(out / "report_data.json");
-  ASSERT_EQ(data["robustness"].size(), 3u);
+  ASSERT_EQ(data["robustness"].size(), 4u);
   EXPECT_EQ(data["robustness"][0]["lines"][0]["points"][0]["magnitude"], 0.5);
   // The nominal run's score is the 1.0 row's, the same run standing at every sweep's nominal.
   EXPECT_EQ(data["robustness"][0]["lines"][0]["points"][1]["median_score"],

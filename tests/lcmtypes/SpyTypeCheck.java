@@ -40,9 +40,9 @@ public final class SpyTypeCheck {
         System.out.printf("ok   0x%016x -> %s%n", fingerprint, wanted);
       }
     }
-    if (types != 7) {
+    if (types != 8) {
       ++failures;
-      System.out.println("FAIL the manifest lists " + types + " types, expected 7");
+      System.out.println("FAIL the manifest lists " + types + " types, expected 8");
     }
     System.exit(failures == 0 ? 0 : 1);
   }
