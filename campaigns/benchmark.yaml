@@ -9,6 +9,7 @@ axes:
   seed: [0, 1, 2, 3, 4, 5]
 per_task:
   walk:
+    planner_model: ~
     cost_parameters.weight.walk: 40
     cost_parameters.walk.p: 0.2
     cost_parameters.walk.q: 2
@@ -18,5 +19,6 @@ per_task:
     cost_parameters.goal.speed: 1.15
     cost_parameters.weight.control: 1.0
   push:
+    planner_model: ~
     planner: sampling
     iterations: 5

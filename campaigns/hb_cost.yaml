@@ -9,6 +9,7 @@ axes:
   seed: [0, 1, 2, 3, 4, 5]
 set:
   cost: hb
+  planner_model: ~   # as measured: the planner on the shipped scene (stand.yaml's is conservative)
 per_task:
   push:
     planner: sampling

@@ -26,9 +26,11 @@ std::string Scalar(const YAML::Node& node, const std::string& source, const std:
 }
 
 // A set value as `--set` reads it: a scalar as written, a list or map as flow YAML
-// (`random_pushes.every: [4, 8]` becomes `random_pushes.every=[4, 8]`).
+// (`random_pushes.every: [4, 8]` becomes `random_pushes.every=[4, 8]`), null as `~` (a section
+// dropped: `planner_model: ~` plans on the shipped scene whatever the base says).
 std::string SetValue(const YAML::Node& node, const std::string& source, const std::string& key) {
   if (node.IsScalar()) return node.as<std::string>();
+  if (node.IsNull()) return "~";
   if (!node.IsSequence() && !node.IsMap()) Fail(source, key, "expected a value, a list or a map");
   YAML::Emitter out;
   out << YAML::Flow << node;

@@ -275,6 +275,11 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   }
   AddToSummary(files.summary, "recording_complete", recording_problem.empty());
   if (!s.plant.IsDefault() || !s.plant_randomization.IsEmpty()) AddPlantToSummary(s, files);
+  // The model the planner planned on, where it was not the shipped scene (mpc_server logs the
+  // same spec as it starts).
+  if (!s.planner_model.IsDefault()) {
+    AddToSummary(files.summary, "planner_model", plant::Describe(s.planner_model));
+  }
   if (!s.realtime_resources.IsDefault()) AddResourcesToSummary(files, commands);
   return 0;
 }

@@ -339,5 +339,21 @@ TEST(Campaign, ListValuesInSetAreWrittenAsFlowYaml) {
   EXPECT_EQ(s.plant_randomization.friction->hi, 0.9);
 }
 
+// A null drops a section the base sets: benchmark.yaml's Walk and Push plan on the shipped scene
+// although stand.yaml, their base, plans on a conservative one.
+TEST(Campaign, ANullInPerTaskDropsTheBasesSection) {
+  const std::string path =
+      WriteCampaign("null",
+                    "name: n\nbase: conservative.yaml\naxes: {task: [stand, walk]}\n"
+                    "per_task: {walk: {planner_model: ~}}\n");
+  std::ofstream(fs::path(path).parent_path() / "conservative.yaml")
+      << "task: stand\nplanner: scripted\nplanner_model: {friction: 0.5}\n";
+  const auto runs = ExpandRuns(LoadCampaign(path));
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[1].overrides.back(), "planner_model=~");
+  EXPECT_FALSE(scenario::LoadScenario(runs[0].base, runs[0].overrides).planner_model.IsDefault());
+  EXPECT_TRUE(scenario::LoadScenario(runs[1].base, runs[1].overrides).planner_model.IsDefault());
+}
+
 }  // namespace
 }  // namespace hbmpc::launcher

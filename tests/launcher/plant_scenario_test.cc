@@ -138,5 +138,39 @@ TEST(PlantScenario, StandOnAHeavierSlipperierPlantPlansOnTheShippedSceneAndRepor
   }
 }
 
+// The converse: planner_model changes the planner's model alone. The sim runs the shipped scene
+// (no plant, every plan accepted), the planner says what it plans on, summary.json records it, and
+// the episode differs from the shipped planner's.
+TEST(PlantScenario, APlannerModelIsThePlannersOnlyAndRecorded) {
+  const std::string nominal =
+      "task: stand\nplanner: ilqg\ncost: shaped\nclock: lockstep\nepisode_seconds: 1\nseed: 0\n";
+  const std::string conservative = nominal + "planner_model: {servo_gain_scale: {all: 0.9}}\n";
+  const fs::path dir = Root() / "planner_model", plain = Root() / "planner_model_nominal";
+  ASSERT_EQ(RunToEnd(dir, conservative), 0) << Slurp(dir / "hbmpc.log");
+  ASSERT_EQ(RunToEnd(plain, nominal), 0) << Slurp(plain / "hbmpc.log");
+  const nlohmann::json summary = Json(dir / "out/summary.json");
+  ASSERT_TRUE(summary.contains("planner_model")) << summary.dump();
+  EXPECT_EQ(summary["planner_model"]["servo_gain_scale"], (nlohmann::json{{"all", 0.9}}));
+  EXPECT_FALSE(summary.contains("plant"));
+  EXPECT_FALSE(Json(plain / "out/summary.json").contains("planner_model"));
+  EXPECT_NE(summary["rewards"], Json(plain / "out/summary.json")["rewards"]);
+  EXPECT_NE(Slurp(dir / "out/logs/mpc_server.log").find("planning on a changed model"),
+            std::string::npos);
+  EXPECT_TRUE(Json(dir / "out/sim_summary.json")["plant"].is_null());
+  const logger::DecodedLog log =
+      logger::LoadLog((dir / "out/run.lcmlog").string(), bus::Channels{});
+  const auto beats = LastHeartbeats(log);
+  ASSERT_TRUE(beats.count("sim_server") && beats.count("mpc_server"));
+  EXPECT_EQ(Counter(beats.at("sim_server"), "plan_rejected_wrong_model"), 0);
+  EXPECT_GE(Counter(beats.at("sim_server"), "plan_accepted"), 49);
+  const model::ModelPtr shipped = model::LoadModel(model::ResolveScene("stand"));
+  EXPECT_EQ(beats.at("mpc_server").model_fingerprint, model::InterfaceFingerprint(shipped.get()));
+  if (!::testing::Test::HasFailure()) {
+    std::error_code ignored;
+    fs::remove_all(dir, ignored);
+    fs::remove_all(plain, ignored);
+  }
+}
+
 }  // namespace
 }  // namespace hbmpc
