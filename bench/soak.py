@@ -5,6 +5,7 @@ memory growth per process, messages lost, planner timing drift and the log's che
 not a CI test: the default is 30 minutes of wall time at full speed.
 
     bench/soak.py [--minutes 30] [--rate 1.0] [--bin build/bin] [--out out/soak]
+                  [--realtime-resources]
 
 The processes are started here, as `hbmpc run` would start them, inside a private network
 namespace (the script re-runs itself under scripts/private-bus). The episode is one task manager:
@@ -80,6 +81,9 @@ def main():
                    help="planner setting KEY=VALUE on top of walk_realtime.yaml's (repeatable)")
     p.add_argument("--whole-iterations", action="store_true",
                    help="no split_iteration (walk_realtime.yaml before 2026-12-15's change)")
+    p.add_argument("--realtime-resources", action="store_true",
+                   help="SCHED_FIFO sim 60 > planner 50 > task manager 40 and locked memory "
+                        "(realtime_resources/README.md), as a lab would run it")
     p.add_argument("--sample-seconds", type=float, default=10.0, help="memory sampling period")
     a = p.parse_args()
     if os.environ.get("HBMPC_PRIVATE_BUS") != "1":
@@ -109,14 +113,18 @@ def main():
                          "--stats-json", stats_path], os.path.join(logs, "logger.log")),
     }
     time.sleep(1.0)  # the logger first, so that it sees every message
+    def resources(priority):
+        return ["--priority", priority, "--lock-memory"] if a.realtime_resources else []
+
     procs["mpc_server"] = start(
         [binary("mpc_server"), "--lcm-url", URL, "--scene", "walk", "--planner", "ilqg", "--mode",
-         "realtime", "--threads", "2", "--task", "walk", "--cost", "shaped"] + planner_flags,
-        os.path.join(logs, "mpc_server.log"))
+         "realtime", "--threads", "2", "--task", "walk", "--cost", "shaped"] + planner_flags +
+        resources("fifo:50"), os.path.join(logs, "mpc_server.log"))
     procs["sim_server"] = start(
         [binary("sim_server"), "--lcm-url", URL, "--scene", "walk", "--clock", "realtime",
          "--realtime-rate", str(a.rate), "--publish-every", "1", "--summary-json",
-         os.path.join(out, "sim_summary.json")], os.path.join(logs, "sim_server.log"))
+         os.path.join(out, "sim_summary.json")] + resources("fifo:60"),
+        os.path.join(logs, "sim_server.log"))
 
     samples = []  # (wall s, {process: MB})
     episodes = []
@@ -130,6 +138,7 @@ def main():
                 "--episode-id", str(episode_id), "--seed", str(episode_id - 1),
                 "--cost", "shaped", "--clock", "realtime", "--wait-for", "sim_server,mpc_server",
                 "--summary-json", summary_path, "--walk-schedule", schedule(sim_seconds)]
+        argv += resources("fifo:40")
         for name, value in COST_PARAMETERS.items():
             argv += ["--cost-param", f"{name}={value}"]
         manager = start(argv, os.path.join(logs, f"task_manager-{episode_id}.log"))
