@@ -10,6 +10,7 @@
 
 #include "bus/bus.h"
 #include "bus/channels.h"
+#include "bus/json_flag.h"
 #include "bus/logging.h"
 #include "bus/name_value_flag.h"
 #include "bus/stop_signal.h"
@@ -26,13 +27,7 @@ namespace {
 
 // --planner-model's JSON as a plant spec; a bad one names the flag and the key.
 hbmpc::plant::PlantSpec ParsePlannerModel(const std::string& text) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw hbmpc::plant::PlantError("--planner-model: not valid JSON (" + std::string(e.what()) +
-                                   "): " + text);
-  }
+  const nlohmann::json j = hbmpc::bus::ParseJsonFlag("--planner-model", text);
   try {
     return hbmpc::plant::PlantSpecFromJson(j);
   } catch (const hbmpc::plant::PlantError& e) {

@@ -307,6 +307,10 @@ bool PlantRandomization::IsEmpty() const {
          !push_box_friction;
 }
 
+std::string InSection(const std::string& what, const std::string& section) {
+  return what.rfind("plant.", 0) == 0 ? section + what.substr(5) : what;
+}
+
 std::vector<int> RobotBodies(const mjModel* m, const std::string& root_body) {
   const int id = mj_name2id(m, mjOBJ_BODY, root_body.c_str());
   if (id <= 0) {

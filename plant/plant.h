@@ -130,6 +130,11 @@ PlantSpec PlantSpecFromJson(const nlohmann::json& j);
 // naming "plant_randomization.<key>".
 PlantRandomization PlantRandomizationFromJson(const nlohmann::json& j);
 
+// A PlantError's what() for a spec read under another section: its leading "plant." key replaced
+// by `section` + "." ("plant.friction: ..." as "planner_model.friction: ..." or, for a plant drawn
+// from ranges, "plant_randomization.friction: ..."); any other message unchanged.
+std::string InSection(const std::string& what, const std::string& section);
+
 // The bodies this library calls the robot: the subtree of the root body that holds `root_body`
 // ("pelvis" for the H1), i.e. every body whose body_rootid is that root's id. Throws PlantError if
 // the body does not exist.

@@ -223,18 +223,15 @@ void MergePlant(Scenario* s, const std::string& section, const nlohmann::json& p
     }
   } catch (const plant::PlantError& e) {
     // The library names its keys "plant.KEY"; a planner_model: section's are its own.
-    std::string what = e.what();
-    if (section == "planner_model" && what.rfind("plant.", 0) == 0) {
-      what = "planner_model." + what.substr(6);
-    }
-    FailPlant(prefix, section, what);
+    FailPlant(prefix, section,
+              section == "planner_model" ? plant::InSection(e.what(), section) : e.what());
   }
 }
 
 // An error of the drawn plant (plant::Draw, or a check of its result) comes from the ranges: the
 // fixed keys were checked alone. The library names the spec's key ("plant.payload.body").
 std::string OnTopOfPlant(const std::string& what) {
-  return what.rfind("plant.", 0) == 0 ? "plant_randomization." + what.substr(6) : what;
+  return plant::InSection(what, "plant_randomization");
 }
 
 Key PlantSection(const std::string& section) {
@@ -252,9 +249,7 @@ Key RealtimeResourcesSection() {
   return {allowed, [allowed](Scenario* s, const YAML::Node& n, const std::string& prefix,
                              const std::string& key) {
             if (!n.IsMap()) Fail(Where(prefix, key), "expected " + allowed);
-            RealtimeResources& r = s->realtime_resources;
-            const std::vector<std::pair<std::string, realtime_resources::Request*>> processes = {
-                {"sim", &r.sim}, {"planner", &r.planner}, {"task_manager", &r.task_manager}};
+            const auto processes = s->realtime_resources.ByProcess();
             for (const auto& entry : n) {
               const std::string field = entry.first.as<std::string>();
               if (field != "priority" && field != "cpus" && field != "lock_memory") {
@@ -450,11 +445,11 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   ApplyFile(&s, path, 0);
   // Consecutive plant.* (or plant_randomization.*, random_pushes.*, ...) overrides make one patch,
   // so that a payload's keys may come one --set at a time (a body alone is not yet a payload).
-  std::string plant_head, plant_where;
-  nlohmann::json plant_patch;
-  auto flush_plant = [&] {
-    if (!plant_head.empty()) MergeSection(&s, plant_head, plant_patch, plant_where);
-    plant_head.clear();
+  std::string section_head, section_where;
+  nlohmann::json section_patch;
+  auto flush_section = [&] {
+    if (!section_head.empty()) MergeSection(&s, section_head, section_patch, section_where);
+    section_head.clear();
   };
   for (const std::string& o : overrides) {
     const size_t eq = o.find('=');
@@ -464,21 +459,21 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     const YAML::Node value = YAML::Load(o.substr(eq + 1));
     const size_t dot = key.find('.');
     const std::string head = key.substr(0, dot);
-    if (head != plant_head || dot == std::string::npos) flush_plant();
+    if (head != section_head || dot == std::string::npos) flush_section();
     if (dot != std::string::npos && head == "pushes") {
       Fail(where,
            "pushes is a list: set it whole, e.g. --set 'pushes=[{at: 6, body: pelvis, "
            "force: [0, 150, 0], duration: 0.1}]'");
     }
     if (dot != std::string::npos && IsMergedSection(head)) {
-      if (plant_head.empty()) {
-        plant_head = head;
-        plant_where = where;
-        plant_patch = nlohmann::json::object();
+      if (section_head.empty()) {
+        section_head = head;
+        section_where = where;
+        section_patch = nlohmann::json::object();
       } else {
-        plant_where += " " + where;
+        section_where += " " + where;
       }
-      nlohmann::json* at = &plant_patch;
+      nlohmann::json* at = &section_patch;
       for (size_t from = dot + 1;;) {
         const size_t next = key.find('.', from);
         const std::string part = key.substr(from, next - from);
@@ -509,7 +504,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       Apply(&s, key, value, where);
     }
   }
-  flush_plant();
+  flush_section();
   // The ranges drawn on top of the fixed keys must make a plant too (a servo group ranged while
   // an overlapping one is fixed does not); what needs the scene is CheckPlantFitsScene's.
   try {
@@ -583,9 +578,7 @@ std::string ToYaml(const Scenario& s) {
   out << YAML::Key << "planner_model" << YAML::Value;
   EmitJson(out, plant::Describe(s.planner_model));
   out << YAML::Key << "realtime_resources" << YAML::Value << YAML::BeginMap;
-  const RealtimeResources& r = s.realtime_resources;
-  const std::vector<std::pair<std::string, const realtime_resources::Request*>> processes = {
-      {"sim", &r.sim}, {"planner", &r.planner}, {"task_manager", &r.task_manager}};
+  const auto processes = s.realtime_resources.ByProcess();
   for (const char* field : {"priority", "cpus", "lock_memory"}) {
     out << YAML::Key << field << YAML::Value << YAML::Flow << YAML::BeginMap;
     for (const auto& [process, q] : processes) {
@@ -623,21 +616,17 @@ void CheckPlantFitsScene(const Scenario& s, const mjModel* scene) {
   try {
     plant::ValidatePlantSpec(s.planner_model, scene);
   } catch (const plant::PlantError& e) {
-    const std::string what = e.what();
-    FailPlant(s.source, "planner_model",
-              what.rfind("plant.", 0) == 0 ? "planner_model." + what.substr(6) : what);
+    FailPlant(s.source, "planner_model", plant::InSection(e.what(), "planner_model"));
   }
 }
 
 void CheckCpusFitThisMachine(const Scenario& s) {
-  const RealtimeResources& r = s.realtime_resources;
   const std::vector<int> allowed = realtime_resources::AllowedCpus();
-  const std::vector<std::pair<std::string, const realtime_resources::Request*>> processes = {
-      {"sim", &r.sim}, {"planner", &r.planner}, {"task_manager", &r.task_manager}};
-  for (const auto& [process, request] : processes) {
+  for (const auto& [process, request] : s.realtime_resources.ByProcess()) {
     try {
-      realtime_resources::CheckCpusAllowed(request->cpus, allowed,
-                                           Where(s.source, "realtime_resources.cpus." + process));
+      realtime_resources::CheckCpusAllowed(
+          request->cpus, allowed,
+          Where(s.source, std::string("realtime_resources.cpus.") + process));
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(e.what());
     }

@@ -72,9 +72,11 @@
 
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "disturbances/schedule.h"
@@ -89,6 +91,13 @@ struct RealtimeResources {
   realtime_resources::Request sim, planner, task_manager;
   bool IsDefault() const {
     return sim.IsDefault() && planner.IsDefault() && task_manager.IsDefault();
+  }
+  // Each process's request under its scenario name (sim, planner, task_manager), in that order.
+  std::array<std::pair<const char*, realtime_resources::Request*>, 3> ByProcess() {
+    return {{{"sim", &sim}, {"planner", &planner}, {"task_manager", &task_manager}}};
+  }
+  std::array<std::pair<const char*, const realtime_resources::Request*>, 3> ByProcess() const {
+    return {{{"sim", &sim}, {"planner", &planner}, {"task_manager", &task_manager}}};
   }
 };
 

@@ -10,6 +10,7 @@
 
 #include "bus/bus.h"
 #include "bus/channels.h"
+#include "bus/json_flag.h"
 #include "bus/logging.h"
 #include "bus/stop_signal.h"
 #include "disturbances/spec_json.h"
@@ -107,28 +108,15 @@ int main(int argc, char** argv) {
     }
     sim_server::Simulation simulation(model::LoadModel(model::ResolveScene(scene)));
     // Checked, against the scene, before the bus opens: a bad value starts nothing.
-    auto parse = [](const std::string& flag, const std::string& text) {
-      try {
-        return nlohmann::json::parse(text);
-      } catch (const nlohmann::json::parse_error& e) {
-        throw plant::PlantError(flag + ": not valid JSON (" + e.what() + "): " + text);
-      }
-    };
-    simulation.SetPlant(plant_json.empty() ? plant::PlantSpec{}
-                                           : plant::PlantSpecFromJson(parse("--plant", plant_json)),
-                        plant_randomization_json.empty()
-                            ? plant::PlantRandomization{}
-                            : plant::PlantRandomizationFromJson(
-                                  parse("--plant-randomization", plant_randomization_json)));
+    simulation.SetPlant(
+        plant_json.empty() ? plant::PlantSpec{}
+                           : plant::PlantSpecFromJson(bus::ParseJsonFlag("--plant", plant_json)),
+        plant_randomization_json.empty() ? plant::PlantRandomization{}
+                                         : plant::PlantRandomizationFromJson(bus::ParseJsonFlag(
+                                               "--plant-randomization", plant_randomization_json)));
     if (!disturbances_json.empty()) {
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(disturbances_json);
-      } catch (const nlohmann::json::parse_error& e) {
-        throw disturbances::DisturbanceError(std::string("--disturbances: not valid JSON (") +
-                                             e.what() + "): " + disturbances_json);
-      }
-      simulation.SetDisturbances(disturbances::DisturbanceSpecFromJson(j));
+      simulation.SetDisturbances(disturbances::DisturbanceSpecFromJson(
+          bus::ParseJsonFlag("--disturbances", disturbances_json)));
     }
     bus::Bus bus(lcm_url);
     bus::InstallStopSignals();

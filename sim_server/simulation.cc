@@ -71,9 +71,7 @@ void Simulation::SetPlant(const plant::PlantSpec& fixed,
   try {
     plant::ValidatePlantSpec(plant::Draw(randomization, 0, fixed), shipped_.get());
   } catch (const plant::PlantError& e) {
-    const std::string what = e.what();
-    throw plant::PlantError(what.rfind("plant.", 0) == 0 ? "plant_randomization." + what.substr(6)
-                                                         : what);
+    throw plant::PlantError(plant::InSection(e.what(), "plant_randomization"));
   }
   fixed_plant_ = fixed;
   plant_randomization_ = randomization;

@@ -20,6 +20,7 @@
 #include "logger/decoded_log.h"
 #include "model/fingerprint.h"
 #include "model/model.h"
+#include "tests/support/heartbeat_counter.h"
 #include "tests/support/process.h"
 
 namespace hbmpc {
@@ -59,13 +60,6 @@ std::map<std::string, heartbeat_t> LastHeartbeats(const logger::DecodedLog& log)
     if (const auto* h = std::get_if<heartbeat_t>(&e.message)) last[h->process] = *h;
   }
   return last;
-}
-
-int64_t Counter(const heartbeat_t& h, const std::string& name) {
-  for (int i = 0; i < h.num_counters; ++i) {
-    if (h.counter_names[i] == name) return h.counter_values[i];
-  }
-  return 0;
 }
 
 // Measured: score 47.772859 on the plant, 48.054120 nominal; 12 s of wall time for the three
@@ -126,8 +120,8 @@ TEST(PlantScenario, StandOnAHeavierSlipperierPlantPlansOnTheShippedSceneAndRepor
   const auto beats = LastHeartbeats(log);
   ASSERT_TRUE(beats.count("sim_server") && beats.count("mpc_server"));
   const heartbeat_t& sim_beat = beats.at("sim_server");
-  EXPECT_EQ(Counter(sim_beat, "plan_rejected_wrong_model"), 0);
-  EXPECT_GE(Counter(sim_beat, "plan_accepted"), 49);
+  EXPECT_EQ(testing::Counter(sim_beat, "plan_rejected_wrong_model"), 0);
+  EXPECT_GE(testing::Counter(sim_beat, "plan_accepted"), 49);
   const model::ModelPtr shipped = model::LoadModel(model::ResolveScene("stand"));
   EXPECT_EQ(beats.at("mpc_server").model_fingerprint, model::InterfaceFingerprint(shipped.get()));
   EXPECT_EQ(sim_beat.model_fingerprint, model::InterfaceFingerprint(shipped.get()));
@@ -161,8 +155,8 @@ TEST(PlantScenario, APlannerModelIsThePlannersOnlyAndRecorded) {
       logger::LoadLog((dir / "out/run.lcmlog").string(), bus::Channels{});
   const auto beats = LastHeartbeats(log);
   ASSERT_TRUE(beats.count("sim_server") && beats.count("mpc_server"));
-  EXPECT_EQ(Counter(beats.at("sim_server"), "plan_rejected_wrong_model"), 0);
-  EXPECT_GE(Counter(beats.at("sim_server"), "plan_accepted"), 49);
+  EXPECT_EQ(testing::Counter(beats.at("sim_server"), "plan_rejected_wrong_model"), 0);
+  EXPECT_GE(testing::Counter(beats.at("sim_server"), "plan_accepted"), 49);
   const model::ModelPtr shipped = model::LoadModel(model::ResolveScene("stand"));
   EXPECT_EQ(beats.at("mpc_server").model_fingerprint, model::InterfaceFingerprint(shipped.get()));
   if (!::testing::Test::HasFailure()) {

@@ -735,5 +735,16 @@ TEST(FromJson, BadInputsNameTheKey) {
          {"plant_randomization.servo_gain_scale", "disjoint"});
 }
 
+// A spec's error under another section's name: only a leading "plant." key is renamed.
+TEST(InSection, RenamesTheLeadingPlantKeyOnly) {
+  EXPECT_EQ(InSection("plant.friction: got -1; allowed: [1e-05, inf)", "planner_model"),
+            "planner_model.friction: got -1; allowed: [1e-05, inf)");
+  EXPECT_EQ(InSection("plant.payload.body: missing", "plant_randomization"),
+            "plant_randomization.payload.body: missing");
+  EXPECT_EQ(InSection("plant: the model has no body 'pelvis'", "planner_model"),
+            "plant: the model has no body 'pelvis'");
+  EXPECT_EQ(InSection("--plant: not valid JSON", "planner_model"), "--plant: not valid JSON");
+}
+
 }  // namespace
 }  // namespace hbmpc::plant
