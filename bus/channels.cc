@@ -24,6 +24,7 @@ void AddBusFlags(CLI::App* app, std::string* lcm_url, Channels* channels) {
   app->add_option("--heartbeat-channel", channels->heartbeat)->capture_default_str();
   app->add_option("--run-metadata-channel", channels->run_metadata)->capture_default_str();
   app->add_option("--disturbance-channel", channels->disturbance)->capture_default_str();
+  app->add_option("--sensors-channel", channels->sensors)->capture_default_str();
 }
 
 }  // namespace hbmpc::bus

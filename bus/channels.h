@@ -19,6 +19,7 @@ struct Channels {
   std::string heartbeat = "HBMPC_HEARTBEAT";
   std::string run_metadata = "HBMPC_RUN_METADATA";
   std::string disturbance = "HBMPC_DISTURBANCE";  // sim_server: one disturbance_t as each starts
+  std::string sensors = "HBMPC_SENSORS";          // sim_server / robot driver: robot_sensors_t
 };
 
 // Adds --lcm-url and one --<name>-channel flag per channel.

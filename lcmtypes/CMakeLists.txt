@@ -8,7 +8,8 @@ set(hbmpc_msgs_lcm_files
     planner_status_t.lcm
     heartbeat_t.lcm
     run_metadata_t.lcm
-    disturbance_t.lcm)
+    disturbance_t.lcm
+    robot_sensors_t.lcm)
 hbmpc_add_lcm_types(hbmpc_msgs PACKAGE hbmpc_msgs FILES ${hbmpc_msgs_lcm_files})
 
 list(TRANSFORM hbmpc_msgs_lcm_files PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
