@@ -1,0 +1,5 @@
+# Tests for sensors/ (the readings and the noise model) and state/sensors_check.h.
+hbmpc_unit_test(sensors_test SOURCES sensors_test.cc
+                LIBS hbmpc_sensors hbmpc_model hbmpc_plan_test_models)
+hbmpc_unit_test(sensor_noise_test SOURCES sensor_noise_test.cc
+                LIBS hbmpc_sensors hbmpc_state hbmpc_model)
