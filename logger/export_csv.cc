@@ -143,6 +143,30 @@ void Fill(Row* r, const hbmpc_msgs::disturbance_t& m) {
   r->Set("impulse", m.impulse);
 }
 
+void Fill(Row* r, const hbmpc_msgs::robot_sensors_t& m) {
+  r->Set("utime", m.utime);
+  r->Set("seq", m.seq);
+  r->Set("publish_wall_utime", m.publish_wall_utime);
+  r->Set("episode_id", m.episode_id);
+  r->Set("physics_step", m.physics_step);
+  r->Set("state_seq", m.state_seq);
+  r->Set("awaiting_plan", int64_t{m.awaiting_plan});
+  r->SetArray("joint_pos", m.joint_pos.data(), m.joint_pos.size());
+  r->SetArray("joint_vel", m.joint_vel.data(), m.joint_vel.size());
+  r->SetArray("gyro", m.gyro, 3);
+  r->SetArray("accelerometer", m.accelerometer, 3);
+  r->Set("has_orientation", int64_t{m.has_orientation});
+  r->SetArray("orientation", m.orientation, 4);
+  r->SetArray("ctrl", m.ctrl.data(), m.ctrl.size());
+  r->SetArray("object_qpos", m.object_qpos.data(), m.object_qpos.size());
+  r->SetArray("object_qvel", m.object_qvel.data(), m.object_qvel.size());
+  for (size_t i = 0; i < m.mocap_pos.size(); ++i) {
+    r->SetArray("mocap_pos_" + std::to_string(i), m.mocap_pos[i].data(), 3);
+    r->SetArray("mocap_quat_" + std::to_string(i), m.mocap_quat[i].data(), 4);
+  }
+  r->Set("noise", int64_t{m.noise});
+}
+
 // Channel names become file names: keep them to a safe alphabet.
 std::string FileName(const std::string& channel) {
   std::string out;

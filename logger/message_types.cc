@@ -38,6 +38,8 @@ std::string_view MessageTypeName(MessageType type) {
       return "run_metadata_t";
     case MessageType::kDisturbance:
       return "disturbance_t";
+    case MessageType::kRobotSensors:
+      return "robot_sensors_t";
     case MessageType::kUnknown:
       break;
   }
@@ -54,6 +56,7 @@ MessageType IdentifyType(const bus::Channels& c, const std::string& channel, con
   if (channel == c.heartbeat) return MessageType::kHeartbeat;
   if (channel == c.run_metadata) return MessageType::kRunMetadata;
   if (channel == c.disturbance) return MessageType::kDisturbance;
+  if (channel == c.sensors) return MessageType::kRobotSensors;
   const int64_t hash = LeadingFingerprint(data, len);
   if (hash == 0) return MessageType::kUnknown;
   if (hash == hbmpc_msgs::robot_state_t::getHash()) return MessageType::kRobotState;
@@ -64,6 +67,7 @@ MessageType IdentifyType(const bus::Channels& c, const std::string& channel, con
   if (hash == hbmpc_msgs::heartbeat_t::getHash()) return MessageType::kHeartbeat;
   if (hash == hbmpc_msgs::run_metadata_t::getHash()) return MessageType::kRunMetadata;
   if (hash == hbmpc_msgs::disturbance_t::getHash()) return MessageType::kDisturbance;
+  if (hash == hbmpc_msgs::robot_sensors_t::getHash()) return MessageType::kRobotSensors;
   return MessageType::kUnknown;
 }
 
@@ -85,6 +89,8 @@ AnyMessage DecodeAs(MessageType type, const void* data, int len, wire::WireCheck
       return Decode<hbmpc_msgs::run_metadata_t>(data, len, why);
     case MessageType::kDisturbance:
       return Decode<hbmpc_msgs::disturbance_t>(data, len, why);
+    case MessageType::kRobotSensors:
+      return Decode<hbmpc_msgs::robot_sensors_t>(data, len, why);
     case MessageType::kUnknown:
       break;
   }

@@ -16,6 +16,7 @@
 #include "hbmpc_msgs/heartbeat_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
+#include "hbmpc_msgs/robot_sensors_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "hbmpc_msgs/run_metadata_t.hpp"
 #include "wire/wire_check.h"
@@ -32,6 +33,7 @@ enum class MessageType {
   kHeartbeat,
   kRunMetadata,
   kDisturbance,
+  kRobotSensors,
 };
 std::string_view MessageTypeName(MessageType type);
 
@@ -43,7 +45,8 @@ MessageType IdentifyType(const bus::Channels& channels, const std::string& chann
 using AnyMessage = std::variant<std::monostate, hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t,
                                 hbmpc_msgs::episode_command_t, hbmpc_msgs::episode_status_t,
                                 hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t,
-                                hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t>;
+                                hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t,
+                                hbmpc_msgs::robot_sensors_t>;
 
 // Decodes through wire::DecodeChecked; monostate (and the reason in *why) when the data is not
 // a valid message of `type`.

@@ -8,6 +8,8 @@
 #include "model/fingerprint.h"
 #include "model/model.h"
 #include "rewards/factor_list.h"
+#include "sensors/sensors.h"
+#include "state/sensors_check.h"
 #include "state/state_check.h"
 #include "task_manager/config.h"
 #include "task_manager/episode.h"
@@ -94,7 +96,40 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
   int64_t last_state_seq = -1;
   double first_state_time = -1, last_state_time = -1;
   const episode_status_t* last_status = nullptr;
+  // Sensor messages of the episode: the physics steps missing between them are the messages the
+  // noise model dropped (a drop takes no seq) and those lost on the way (seq gaps tell those).
+  struct SensorTally {
+    int64_t messages = 0, rejected = 0, steps_missing = 0, last_step = -1, last_seq = -1,
+            seq_gaps = 0;
+  } sensors_seen;
+  std::optional<sensors::SensorLayout> sensor_layout;
   for (const auto& e : log.events) {
+    if (const auto* ss = std::get_if<hbmpc_msgs::robot_sensors_t>(&e.message)) {
+      if (ss->episode_id != config.episode_id) continue;
+      if (!sensor_layout) {
+        try {
+          sensor_layout = sensors::MakeLayout(model.get());
+        } catch (const std::exception& error) {
+          throw ReportError(std::string("the log has sensor messages, but: ") + error.what());
+        }
+      }
+      if (!state::CheckSensors(*ss, model.get(), *sensor_layout, fingerprint).ok()) {
+        ++sensors_seen.rejected;
+        continue;
+      }
+      if (ss->seq <= sensors_seen.last_seq) continue;  // a lockstep re-send, or out of order
+      if (sensors_seen.last_seq >= 0) sensors_seen.seq_gaps += ss->seq - sensors_seen.last_seq - 1;
+      sensors_seen.last_seq = ss->seq;
+      ++sensors_seen.messages;
+      // A state published again for the same step (the reset state) brings its reading again.
+      if (ss->physics_step > sensors_seen.last_step) {
+        if (sensors_seen.last_step >= 0) {
+          sensors_seen.steps_missing += ss->physics_step - sensors_seen.last_step - 1;
+        }
+        sensors_seen.last_step = ss->physics_step;
+      }
+      continue;
+    }
     if (const auto* c = std::get_if<episode_command_t>(&e.message)) {
       if (c->command == episode_command_t::START && c->episode_id == config.episode_id) {
         started = true;
@@ -150,6 +185,12 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
                 {"unknown", log.unknown},
                 {"undecodable", undecodable},
                 {"truncated_tail_bytes", log.file.truncated_tail_bytes}};
+  if (sensors_seen.messages + sensors_seen.rejected > 0) {
+    out["log"]["sensors"] = {{"messages", sensors_seen.messages},
+                             {"physics_steps_missing", sensors_seen.steps_missing},
+                             {"sequence_gaps", sensors_seen.seq_gaps},
+                             {"rejected", sensors_seen.rejected}};
+  }
   return out;
 }
 

@@ -218,6 +218,36 @@ public final class JavaDecodeCheck {
     return m;
   }
 
+  static robot_sensors_t knownRobotSensors() {
+    robot_sensors_t m = new robot_sensors_t();
+    m.utime = 1234000L;
+    m.seq = 617;
+    m.publish_wall_utime = 1700000000123456L;
+    m.model_fingerprint = MODEL_FINGERPRINT;
+    m.episode_id = 7;
+    m.physics_step = 617;
+    m.state_seq = 42;
+    m.awaiting_plan = true;
+    m.num_joints = 19;
+    m.joint_pos = ramp(m.num_joints, -1.0, 0.125);
+    m.joint_vel = ramp(m.num_joints, 2.0, -0.25);
+    m.gyro = new double[] {0.5, -0.25, 0.125};
+    m.accelerometer = new double[] {0.0625, -0.5, 9.75};
+    m.has_orientation = true;
+    m.orientation = new double[] {0.5, 0.5, -0.5, 0.5};
+    m.nu = 19;
+    m.ctrl = ramp(m.nu, -2.0, 0.25);
+    m.num_object_qpos = 7;
+    m.object_qpos = ramp(m.num_object_qpos, 0.5, 0.0625);
+    m.num_object_qvel = 6;
+    m.object_qvel = ramp(m.num_object_qvel, -0.5, 0.03125);
+    m.nmocap = 1;
+    m.mocap_pos = new double[][] {{0.5, -0.25, 1.0}};
+    m.mocap_quat = new double[][] {{1.0, 0.0, 0.0, 0.0}};
+    m.noise = robot_sensors_t.NOISE_MODEL;
+    return m;
+  }
+
   private static byte[] encode(LCMEncodable message) throws IOException {
     ByteArrayOutputStream bytes = new ByteArrayOutputStream();
     message.encode(new DataOutputStream(bytes));
@@ -267,6 +297,7 @@ public final class JavaDecodeCheck {
     known.put("heartbeat_t", knownHeartbeat());
     known.put("run_metadata_t", knownRunMetadata());
     known.put("disturbance_t", knownDisturbance());
+    known.put("robot_sensors_t", knownRobotSensors());
 
     int failures = 0;
     for (Map.Entry<String, LCMEncodable> entry : known.entrySet()) {

@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
                   Write(dir, known::KnownPlannerStatus(), manifest) &&
                   Write(dir, known::KnownHeartbeat(), manifest) &&
                   Write(dir, known::KnownRunMetadata(), manifest) &&
-                  Write(dir, known::KnownDisturbance(), manifest);
+                  Write(dir, known::KnownDisturbance(), manifest) &&
+                  Write(dir, known::KnownRobotSensors(), manifest);
   manifest.close();
   if (!ok || !manifest) {
     std::cerr << "lcmtypes_java_fixture: cannot write into " << dir << "\n";

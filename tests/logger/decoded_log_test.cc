@@ -109,6 +109,45 @@ TEST(DecodedLog, IdentifiesByChannelThenFingerprintAndCountsGapsPerPublisher) {
   EXPECT_NE(r.verdict.find("skipped 1 events of unknown types"), std::string::npos) << r.verdict;
 }
 
+// Sensor messages are the logger's too: by their channel, and by fingerprint on another one; the
+// CSV export has their readings.
+TEST(DecodedLog, SensorMessagesAreDecodedAndExported) {
+  hbmpc_msgs::robot_sensors_t s{};
+  s.seq = 3;
+  s.physics_step = 12;
+  s.num_joints = 2;
+  s.joint_pos = {0.25, -0.5};
+  s.joint_vel = {1, 2};
+  s.accelerometer[2] = 9.81;
+  s.orientation[0] = 1;
+  s.noise = hbmpc_msgs::robot_sensors_t::NOISE_MODEL;
+  std::vector<RawEvent> raw = {Event("HBMPC_SENSORS", s, 0), Event("ELSEWHERE", s, 1)};
+  const DecodedLog log = DecodeEvents(raw, bus::Channels{});
+  ASSERT_EQ(log.events.size(), 2u);
+  for (const DecodedEvent& e : log.events) {
+    EXPECT_EQ(e.type, MessageType::kRobotSensors) << e.channel;
+    ASSERT_TRUE(std::holds_alternative<hbmpc_msgs::robot_sensors_t>(e.message));
+    EXPECT_EQ(std::get<hbmpc_msgs::robot_sensors_t>(e.message).joint_pos, s.joint_pos);
+  }
+  EXPECT_EQ(MessageTypeName(MessageType::kRobotSensors), "robot_sensors_t");
+  EXPECT_EQ(log.sequences.streams().at("HBMPC_SENSORS").received, 1);
+  std::stringstream csv;
+  ExportTables(log).at("HBMPC_SENSORS").Write(csv);
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  const std::vector<std::string> columns = SplitCsvLine(header), cells = SplitCsvLine(row);
+  const auto at = [&](const std::string& name) {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    EXPECT_NE(it, columns.end()) << name;
+    return cells.at(static_cast<size_t>(it - columns.begin()));
+  };
+  EXPECT_EQ(at("physics_step"), "12");
+  EXPECT_EQ(std::strtod(at("joint_pos_1").c_str(), nullptr), -0.5);
+  EXPECT_EQ(std::strtod(at("accelerometer_2").c_str(), nullptr), 9.81);
+  EXPECT_EQ(at("noise"), "1");
+}
+
 TEST(ExportCsv, StateValuesRoundTripExactly) {
   std::vector<RawEvent> raw = {Event("HBMPC_STATE", State(1), 0),
                                Event("HBMPC_STATE", State(2), 1)};

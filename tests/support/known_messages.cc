@@ -205,4 +205,41 @@ hbmpc_msgs::disturbance_t KnownDisturbance() {
   return m;
 }
 
+hbmpc_msgs::robot_sensors_t KnownRobotSensors() {
+  hbmpc_msgs::robot_sensors_t m{};
+  m.utime = 1234000;
+  m.seq = 617;
+  m.publish_wall_utime = 1700000000123456LL;
+  m.model_fingerprint = kModelFingerprint;
+  m.episode_id = 7;
+  m.physics_step = 617;
+  m.state_seq = 42;
+  m.awaiting_plan = 1;
+  m.num_joints = 19;
+  m.joint_pos = Ramp(m.num_joints, -1.0, 0.125);
+  m.joint_vel = Ramp(m.num_joints, 2.0, -0.25);
+  m.gyro[0] = 0.5;
+  m.gyro[1] = -0.25;
+  m.gyro[2] = 0.125;
+  m.accelerometer[0] = 0.0625;
+  m.accelerometer[1] = -0.5;
+  m.accelerometer[2] = 9.75;
+  m.has_orientation = 1;
+  m.orientation[0] = 0.5;
+  m.orientation[1] = 0.5;
+  m.orientation[2] = -0.5;
+  m.orientation[3] = 0.5;
+  m.nu = 19;
+  m.ctrl = Ramp(m.nu, -2.0, 0.25);
+  m.num_object_qpos = 7;
+  m.object_qpos = Ramp(m.num_object_qpos, 0.5, 0.0625);
+  m.num_object_qvel = 6;
+  m.object_qvel = Ramp(m.num_object_qvel, -0.5, 0.03125);
+  m.nmocap = 1;
+  m.mocap_pos = {{0.5, -0.25, 1.0}};
+  m.mocap_quat = {{1.0, 0.0, 0.0, 0.0}};
+  m.noise = hbmpc_msgs::robot_sensors_t::NOISE_MODEL;
+  return m;
+}
+
 }  // namespace hbmpc::wire::testing

@@ -12,6 +12,7 @@
 #include "hbmpc_msgs/heartbeat_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
 #include "hbmpc_msgs/planner_status_t.hpp"
+#include "hbmpc_msgs/robot_sensors_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "hbmpc_msgs/run_metadata_t.hpp"
 
@@ -25,6 +26,7 @@ hbmpc_msgs::planner_status_t KnownPlannerStatus();
 hbmpc_msgs::heartbeat_t KnownHeartbeat();
 hbmpc_msgs::run_metadata_t KnownRunMetadata();
 hbmpc_msgs::disturbance_t KnownDisturbance();
+hbmpc_msgs::robot_sensors_t KnownRobotSensors();
 
 template <class T>
 std::vector<uint8_t> Encode(const T& message) {

@@ -50,6 +50,10 @@ template <>
 hbmpc_msgs::disturbance_t Known() {
   return testing::KnownDisturbance();
 }
+template <>
+hbmpc_msgs::robot_sensors_t Known() {
+  return testing::KnownRobotSensors();
+}
 
 void PutInt32(std::vector<uint8_t>& bytes, size_t offset, int32_t value) {
   const auto u = static_cast<uint32_t>(value);
@@ -68,7 +72,8 @@ class WireCheckAllTypes : public ::testing::Test {};
 using AllTypes = ::testing::Types<hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t,
                                   hbmpc_msgs::episode_command_t, hbmpc_msgs::episode_status_t,
                                   hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t,
-                                  hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t>;
+                                  hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t,
+                                  hbmpc_msgs::robot_sensors_t>;
 TYPED_TEST_SUITE(WireCheckAllTypes, AllTypes);
 
 // The generator computes the fingerprint from its own parse of the .lcm file; lcm-gen's equals it
@@ -126,7 +131,8 @@ TYPED_TEST(WireCheckAllTypes, OtherTypesAreRejected) {
       Encode(testing::KnownRobotState()),     Encode(testing::KnownPlan()),
       Encode(testing::KnownEpisodeCommand()), Encode(testing::KnownEpisodeStatus()),
       Encode(testing::KnownPlannerStatus()),  Encode(testing::KnownHeartbeat()),
-      Encode(testing::KnownRunMetadata()),    Encode(testing::KnownDisturbance())};
+      Encode(testing::KnownRunMetadata()),    Encode(testing::KnownDisturbance()),
+      Encode(testing::KnownRobotSensors())};
   const std::vector<uint8_t> own = Encode(Known<TypeParam>());
   int accepted = 0;
   for (const auto& bytes : others) {

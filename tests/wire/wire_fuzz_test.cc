@@ -51,6 +51,10 @@ template <>
 hbmpc_msgs::disturbance_t Known() {
   return testing::KnownDisturbance();
 }
+template <>
+hbmpc_msgs::robot_sensors_t Known() {
+  return testing::KnownRobotSensors();
+}
 
 struct Tally {
   int accepted = 0;
@@ -84,7 +88,8 @@ class WireFuzz : public ::testing::Test {
 using AllTypes = ::testing::Types<hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t,
                                   hbmpc_msgs::episode_command_t, hbmpc_msgs::episode_status_t,
                                   hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t,
-                                  hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t>;
+                                  hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t,
+                                  hbmpc_msgs::robot_sensors_t>;
 TYPED_TEST_SUITE(WireFuzz, AllTypes);
 
 TYPED_TEST(WireFuzz, RandomBuffersNeverCrash) {
