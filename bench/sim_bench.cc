@@ -1,6 +1,8 @@
 // Sim benchmark: bare mj_step rate on a scene versus sim_server's free-running rate with a constant
 // plan, measured side by side in one run (interleaved repetitions, medians). Both follow the same
 // trajectory — the same seeded reset, the keyframe posture held — so they do the same physics.
+// A third sim_server run publishes a state and a sensor message (--publish-sensors, default noise)
+// every step: what sensors cost the realtime sim.
 //
 // Run inside a private network namespace: scripts/private-bus build/bin/sim_bench [--out FILE]
 
@@ -52,19 +54,20 @@ double BareStepsPerSecond(const mjModel* m, int64_t seed, int64_t steps) {
 }
 
 nlohmann::json ServerRun(const std::string& scene, int64_t seed, double sim_seconds,
-                         int publish_every, int port, const std::string& tmp) {
+                         int publish_every, bool sensors, int port, const std::string& tmp) {
   const std::string url = "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
   testing::Process planner({testing::BinPath("scripted_planner"), "--lcm-url", url, "--scene",
                             scene, "--mode", "constant"},
                            tmp + "/planner.log");
   usleep(300000);  // let the planner subscribe before the sim publishes its first state
   const std::string summary = tmp + "/sim_summary.json";
-  testing::Process sim(
-      {testing::BinPath("sim_server"), "--lcm-url", url, "--scene", scene, "--clock", "lockstep",
-       "--plan-every", "100000000", "--publish-every", std::to_string(publish_every), "--autostart",
-       "--seed", std::to_string(seed), "--max-sim-seconds", std::to_string(sim_seconds),
-       "--summary-json", summary},
-      tmp + "/sim.log");
+  std::vector<std::string> argv = {
+      testing::BinPath("sim_server"), "--lcm-url", url, "--scene", scene, "--clock", "lockstep",
+      "--plan-every", "100000000", "--publish-every", std::to_string(publish_every), "--autostart",
+      "--seed", std::to_string(seed), "--max-sim-seconds", std::to_string(sim_seconds),
+      "--summary-json", summary};
+  if (sensors) argv.push_back("--publish-sensors");
+  testing::Process sim(argv, tmp + "/sim.log");
   const auto status = sim.Wait(600);
   planner.Stop();
   if (!status || *status != 0)
@@ -94,20 +97,23 @@ int main(int argc, char** argv) {
   try {
     model::ModelPtr m = model::LoadModel(model::ResolveScene(scene));
     const int64_t steps = static_cast<int64_t>(std::llround(sim_seconds / m->opt.timestep));
-    std::vector<double> bare, server_10, server_1;
+    std::vector<double> bare, server_10, server_1, server_sensors, sensors_us;
     for (int r = 0; r < repeats; ++r) {
       bare.push_back(BareStepsPerSecond(m.get(), seed, steps));
-      for (int publish_every : {10, 1}) {
-        const nlohmann::json s = ServerRun(scene, seed, sim_seconds, publish_every, 7801 + r, tmp);
+      for (const auto& [publish_every, sensors] : {std::pair{10, false}, {1, false}, {1, true}}) {
+        const nlohmann::json s =
+            ServerRun(scene, seed, sim_seconds, publish_every, sensors, 7801 + r, tmp);
         const double busy =
             s["wall_seconds"].get<double>() - s["lockstep_wait_seconds"].get<double>();
         const double rate = s["physics_steps"].get<double>() / busy;
-        (publish_every == 10 ? server_10 : server_1).push_back(rate);
+        (sensors ? server_sensors : publish_every == 10 ? server_10 : server_1).push_back(rate);
+        if (sensors) sensors_us.push_back(s["sensors_us_per_step"].get<double>());
       }
       spdlog::info(
           "repeat {}: bare {:.0f}, sim_server {:.0f} (state every 10 steps), {:.0f} "
-          "(every step) steps/s",
-          r, bare.back(), server_10.back(), server_1.back());
+          "(every step), {:.0f} (state and sensors every step; sensors {:.1f} us a step) steps/s",
+          r, bare.back(), server_10.back(), server_1.back(), server_sensors.back(),
+          sensors_us.back());
     }
     const nlohmann::json report = {
         {"benchmark", "sim"},
@@ -119,10 +125,15 @@ int main(int argc, char** argv) {
         {"sim_server_publish_every_step_steps_per_second_median", Median(server_1)},
         {"ratio_sim_server_to_bare", Median(server_10) / Median(bare)},
         {"ratio_sim_server_publish_every_step_to_bare", Median(server_1) / Median(bare)},
+        {"sim_server_with_sensors_steps_per_second_median", Median(server_sensors)},
+        {"ratio_with_sensors_to_without", Median(server_sensors) / Median(server_1)},
+        {"sensors_us_per_step_median", Median(sensors_us)},
         {"target_ratio", 0.9},
         {"bare_all", bare},
         {"sim_server_all", server_10},
         {"sim_server_publish_every_step_all", server_1},
+        {"sim_server_with_sensors_all", server_sensors},
+        {"sensors_us_per_step_all", sensors_us},
     };
     std::cout << report.dump(2) << std::endl;
     if (!out.empty()) std::ofstream(out) << report.dump(2) << "\n";

@@ -6,6 +6,7 @@
 
 #include "disturbances/spec_json.h"
 #include "plant/plant.h"
+#include "sensors/noise.h"
 #include "rewards/task_kind.h"
 #include "task_manager/protocol.h"
 #include "task_manager/walk_schedule.h"
@@ -131,6 +132,10 @@ ChildCommand SimCommand(const Scenario& s, const RunOptions& o, const RunFiles& 
   AppendResources(&c.argv, s.realtime_resources.sim);
   if (!s.disturbances.IsEmpty()) {
     Append(&c.argv, {"--disturbances", disturbances::Describe(s.disturbances).dump()});
+  }
+  // No flag without the key, so that a run without sensors steps and publishes as it always did.
+  if (s.sensor_noise) {
+    Append(&c.argv, {"--publish-sensors", "--sensor-noise", sensors::Describe(*s.sensor_noise).dump()});
   }
   return c;
 }

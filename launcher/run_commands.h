@@ -47,7 +47,8 @@ struct ChildCommand {
 // The process that plans: mpc_server, or scripted_planner for `planner: scripted`.
 ChildCommand PlannerCommand(const scenario::Scenario& s, const RunOptions& o, const RunFiles& f);
 // With a plant: --plant and --plant-randomization (plant::Describe's JSON), the sim's only;
-// with disturbances: --disturbances (disturbances::Describe's JSON).
+// with disturbances: --disturbances (disturbances::Describe's JSON); with sensor_noise:
+// --publish-sensors and --sensor-noise (sensors::Describe's JSON).
 ChildCommand SimCommand(const scenario::Scenario& s, const RunOptions& o, const RunFiles& f,
                         const Cadence& c);
 // DIR/scenario.yaml: ToYaml, and with a plant a last comment line `# plant_drawn: JSON`, the plant

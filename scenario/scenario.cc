@@ -335,18 +335,41 @@ Key DisturbanceSection(const std::string& section) {
                 const std::string& /*key*/) { MergeDisturbances(s, section, ToJson(n), prefix); }};
 }
 
+// sensor_noise: off | default | a map of keys, which changes the keys it names (of the value so
+// far, or of the defaults) and keeps the others; null drops it (no sensor messages).
+void MergeSensorNoise(Scenario* s, const nlohmann::json& patch, const std::string& prefix) {
+  if (patch.is_null()) {
+    s->sensor_noise.reset();
+    return;
+  }
+  try {
+    s->sensor_noise =
+        sensors::NoiseSpecFromJson(patch, s->sensor_noise.value_or(sensors::NoiseSpec{}));
+  } catch (const sensors::NoiseError& e) {
+    FailPlant(prefix, "sensor_noise", e.what());
+  }
+}
+
+Key SensorNoiseSection() {
+  return {"off | default | a map of sensor noise keys (sensors/README.md)",
+          [](Scenario* s, const YAML::Node& n, const std::string& prefix,
+             const std::string& /*key*/) { MergeSensorNoise(s, ToJson(n), prefix); }};
+}
+
 bool IsPlantSection(const std::string& name) {
   return name == "plant" || name == "plant_randomization" || name == "planner_model";
 }
 
 // The sections whose keys --set may name one at a time (plant.friction, random_pushes.impulse).
 bool IsMergedSection(const std::string& name) {
-  return IsPlantSection(name) || name == "random_pushes" || name == "velocity_kicks";
+  return IsPlantSection(name) || name == "random_pushes" || name == "velocity_kicks" ||
+         name == "sensor_noise";
 }
 
 void MergeSection(Scenario* s, const std::string& section, const nlohmann::json& patch,
                   const std::string& prefix) {
   if (IsDisturbanceSection(section)) return MergeDisturbances(s, section, patch, prefix);
+  if (section == "sensor_noise") return MergeSensorNoise(s, patch, prefix);
   MergePlant(s, section, patch, prefix);
 }
 
@@ -391,6 +414,7 @@ const std::map<std::string, Key>& Keys() {
       {"pushes", DisturbanceSection("pushes")},
       {"random_pushes", DisturbanceSection("random_pushes")},
       {"velocity_kicks", DisturbanceSection("velocity_kicks")},
+      {"sensor_noise", SensorNoiseSection()},
   };
   return keys;
 }
@@ -595,6 +619,11 @@ std::string ToYaml(const Scenario& s) {
   for (const char* section : {"pushes", "random_pushes", "velocity_kicks"}) {
     out << YAML::Key << section << YAML::Value;
     EmitJson(out, disturbances[section]);
+  }
+  // Only when set: absent means no sensor messages, which a file says by leaving the key out.
+  if (s.sensor_noise) {
+    out << YAML::Key << "sensor_noise" << YAML::Value;
+    EmitJson(out, sensors::Describe(*s.sensor_noise));
   }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

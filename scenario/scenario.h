@@ -62,18 +62,24 @@
 //   velocity_kicks: {every: [15, 15], max_dv_xy: 1, max_dv_z: 0, body: pelvis, start: 0}
 //                              # disturbances the sim applies (disturbances/README.md), seeded
 //                              # by the episode's seed; absent, [] or null: none
+//   sensor_noise: default      # the sim also publishes what the robot's sensors measure
+//                              # (robot_sensors_t, every physics step), with this noise
+//                              # (sensors/README.md): off (exact readings) | default | a map of
+//                              # keys overriding the defaults ({drop_probability: 0.01});
+//                              # absent or null: no sensor messages
 //
 // `--set key=value` overrides any key; map entries as `planner_settings.horizon=0.5`, plant keys
 // as `plant.friction=0.5` or `plant_randomization.payload.mass=[0, 5]`. A plant: section (in a
 // file, its base or --set) changes the keys it names and keeps the others; a key set to null (~)
 // goes back to the shipped scene's value, and `plant: ~` drops them all.
-// random_pushes: and velocity_kicks: merge the same way (`--set random_pushes.impulse=20`); pushes:
+// random_pushes:, velocity_kicks: and sensor_noise: merge the same way (`--set random_pushes.impulse=20`); pushes:
 // is a list, replaced whole (`--set 'pushes=[{at: 1, force: [0, 150, 0]}]'`).
 
 #include <mujoco/mujoco.h>
 
 #include <array>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -82,6 +88,7 @@
 #include "disturbances/schedule.h"
 #include "plant/plant.h"
 #include "realtime_resources/realtime_resources.h"
+#include "sensors/noise.h"
 #include "task_manager/walk_schedule.h"
 
 namespace hbmpc::scenario {
@@ -139,6 +146,8 @@ struct Scenario {
   double plan_budget_ms = 0;
   // pushes:, random_pushes:, velocity_kicks: (disturbances/README.md); sim_server applies them.
   disturbances::DisturbanceSpec disturbances;
+  // sensor_noise: (sensors/README.md); sim_server publishes sensor messages with it. Absent: none.
+  std::optional<sensors::NoiseSpec> sensor_noise;
 };
 
 // Thrown for anything wrong in a scenario; what() names the file, the key and what is allowed.

@@ -1,7 +1,7 @@
 # hbmpc_sim: the physics core (no transport) and the LCM loop; sim_server: the process.
 add_library(hbmpc_sim latency_histogram.cc simulation.cc server.cc summary_json.cc)
 target_include_directories(hbmpc_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hbmpc_sim PUBLIC hbmpc_model hbmpc_plan hbmpc_plant hbmpc_disturbances hbmpc_bus hbmpc_msgs
+target_link_libraries(hbmpc_sim PUBLIC hbmpc_model hbmpc_plan hbmpc_plant hbmpc_disturbances hbmpc_sensors hbmpc_bus hbmpc_msgs
                                        nlohmann_json::nlohmann_json spdlog::spdlog)
 hbmpc_strict(hbmpc_sim)
 

@@ -18,6 +18,7 @@
 #include "model/mujoco_log.h"
 #include "plant/plant.h"
 #include "realtime_resources/flags.h"
+#include "sensors/noise.h"
 #include "sim_server/server.h"
 #include "sim_server/simulation.h"
 #include "sim_server/summary_json.h"
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   sim_server::ResetRequest reset;
   int64_t seed = 0;
   std::string summary_path;
-  std::string plant_json, plant_randomization_json, disturbances_json;
+  std::string plant_json, plant_randomization_json, disturbances_json, sensor_noise_json;
   app.add_option("--scene", scene, "scene name (stand, walk, push) or path to an MJCF file")
       ->capture_default_str();
   app.add_option("--clock", clock, "lockstep | realtime | free")->capture_default_str();
@@ -92,6 +93,13 @@ int main(int argc, char** argv) {
                  "reset's seed: JSON of disturbances/README.md's keys, e.g. '{\"random_pushes\": "
                  "{\"every\": [4, 8], \"impulse\": 20}}'; each one is announced on the "
                  "disturbance channel as it starts");
+  app.add_flag("--publish-sensors", config.publish_sensors,
+               "publish one robot_sensors_t per physics step on the sensors channel: what the "
+               "robot's encoders and IMU measure (sensors/README.md)");
+  app.add_option("--sensor-noise", sensor_noise_json,
+                 "with --publish-sensors: the sensors' noise, seeded by each reset's seed: off, "
+                 "default (the default without this flag) or JSON of sensors/README.md's keys "
+                 "overriding the defaults, e.g. '{\"drop_probability\": 0.1}'");
   bus::AddBusFlags(&app, &lcm_url, &channels);
   CLI11_PARSE(app, argc, argv);
   bus::LogToStderr("sim_server");
@@ -118,6 +126,16 @@ int main(int argc, char** argv) {
       simulation.SetDisturbances(disturbances::DisturbanceSpecFromJson(
           bus::ParseJsonFlag("--disturbances", disturbances_json)));
     }
+    if (!sensor_noise_json.empty()) {
+      if (!config.publish_sensors) {
+        throw std::invalid_argument("--sensor-noise needs --publish-sensors");
+      }
+      // A bare word is a preset; anything else is JSON.
+      config.sensor_noise = sensors::NoiseSpecFromJson(
+          sensor_noise_json == "off" || sensor_noise_json == "default"
+              ? nlohmann::json(sensor_noise_json)
+              : bus::ParseJsonFlag("--sensor-noise", sensor_noise_json));
+    }
     bus::Bus bus(lcm_url);
     bus::InstallStopSignals();
     sim_server::SimServer server(config, channels, &bus, &simulation);
@@ -130,6 +148,10 @@ int main(int argc, char** argv) {
     if (simulation.has_disturbances()) {
       spdlog::info("disturbances (drawn at each reset from its seed): {}",
                    disturbances::Describe(simulation.disturbance_spec()).dump());
+    }
+    if (config.publish_sensors) {
+      spdlog::info("sensors: published on {} every physics step, noise {}", channels.sensors,
+                   sensors::Describe(config.sensor_noise).dump());
     }
     const int code = server.Run();
     const std::string summary = sim_server::SummaryToJson(server.Summary()).dump();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 #include <utility>
 
@@ -20,6 +21,14 @@ namespace {
 constexpr size_t kLatencyRing = 4096;
 
 bool Finite(double x) { return std::isfinite(x); }
+
+// The sim thread's own CPU time: what sensors cost the sim, without the time another process on a
+// busy machine held the core.
+double ThreadCpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 }  // namespace
 
@@ -63,6 +72,13 @@ SimServer::SimServer(ServerConfig config, bus::Channels channels, bus::Bus* bus,
     bus_->Subscribe<hbmpc_msgs::episode_status_t>(
         channels_.episode_status, "episode_status",
         [this](const auto& msg) { OnEpisodeStatus(msg); });
+  }
+  if (config_.publish_sensors) {
+    sensor_reader_.emplace(sim_->model());
+    sensor_noise_.emplace(config_.sensor_noise, sim_->model()->opt.timestep);
+    bus_->counters().Increment("sensors_published", 0);
+    bus_->counters().Increment("sensors_dropped", 0);
+    ReadSensors(false);
   }
 }
 
@@ -171,6 +187,10 @@ void SimServer::OnCommand(const hbmpc_msgs::episode_command_t& msg) {
 void SimServer::DoReset(const ResetRequest& request) {
   if (running_) summary_.wall_seconds += bus::MonotonicSeconds() - run_started_s_;
   sim_->Reset(request);
+  if (sensor_reader_) {
+    sensor_noise_->Reset(request.seed);
+    ReadSensors(false);
+  }
   running_ = false;
   awaited_state_seq_ = -1;
   boundary_answered_ = false;
@@ -195,7 +215,53 @@ const hbmpc_msgs::robot_state_t& SimServer::PublishState(bool awaiting_plan) {
   bus_->Publish(channels_.state, &msg);
   last_state_seq_ = msg.seq;
   published_at_[static_cast<size_t>(msg.seq) % kLatencyRing] = {msg.seq, bus::MonotonicSeconds()};
+  if (sensor_reader_) PublishSensors(msg.seq, awaiting_plan);
   return msg;
+}
+
+void SimServer::ReadSensors(bool stepped) {
+  const double started = ThreadCpuSeconds();
+  hbmpc_msgs::robot_sensors_t& msg = sensors_msg_;
+  sensor_reader_->Read(sim_->data(), stepped, &msg);
+  msg.model_fingerprint = sim_->fingerprint();
+  msg.episode_id = sim_->episode_id();
+  msg.physics_step = sim_->physics_step();
+  sensor_noise_->Corrupt(stepped, &msg);
+  sensors_pending_ = true;
+  sensors_resendable_ = false;
+  summary_.sensors_seconds += ThreadCpuSeconds() - started;
+}
+
+void SimServer::PublishSensors(int64_t state_seq, bool awaiting_plan) {
+  const double started = ThreadCpuSeconds();
+  hbmpc_msgs::robot_sensors_t& msg = sensors_msg_;
+  msg.state_seq = state_seq;
+  msg.awaiting_plan = awaiting_plan;
+  sensors_pending_ = false;
+  // One draw per message offered, resends excepted: a lockstep run drops the same messages.
+  if (sensor_noise_->Drop()) {
+    sensors_resendable_ = false;
+    ++summary_.sensors_dropped;
+    bus_->counters().Increment("sensors_dropped");
+  } else {
+    msg.publish_wall_utime = bus::WallMicros();
+    bus_->Publish(channels_.sensors, &msg);
+    sensors_resendable_ = true;
+    ++summary_.sensors_published;
+    bus_->counters().Increment("sensors_published");
+  }
+  summary_.sensors_seconds += ThreadCpuSeconds() - started;
+}
+
+void SimServer::FlushSensors() {
+  if (!sensor_reader_ || !sensors_pending_) return;
+  // A lockstep boundary's state goes out awaiting its plan at the top of the next iteration, and
+  // its reading with it (the estimator forwards awaiting_plan).
+  if (config_.clock == Clock::kLockstep && running_ && !sim_->diverged() &&
+      sim_->physics_step() % config_.plan_every == 0 && !bus::StopRequested() && !Finished()) {
+    return;
+  }
+  PublishSensors(-1, false);
 }
 
 void SimServer::AnnounceDisturbances() {
@@ -216,6 +282,7 @@ void SimServer::AnnounceDisturbances() {
 
 void SimServer::StepOnce() {
   if (!sim_->Step()) return;
+  if (sensor_reader_) ReadSensors(true);
   AnnounceDisturbances();
   ++summary_.physics_steps;
   if (sim_->control_source() == ControlSource::kPlan) {
@@ -301,6 +368,10 @@ void SimServer::RunLockstep() {
         if (now - announced >= config_.heartbeat_period_s) {
           bus_->Resend(channels_.state, last_state_);
           bus_->counters().Increment("state_resent");
+          if (sensors_resendable_ && sensors_msg_.state_seq == last_state_.seq) {
+            bus_->Resend(channels_.sensors, sensors_msg_);
+            bus_->counters().Increment("sensors_resent");
+          }
           announced = now;
         }
         const double waited = now - wait_started;
@@ -322,6 +393,7 @@ void SimServer::RunLockstep() {
     awaited_state_seq_ = -1;
     const int64_t step = sim_->physics_step();
     if (step % config_.plan_every != 0 && step % config_.publish_every == 0) PublishState(false);
+    FlushSensors();
     Beat();
   }
 }
@@ -356,6 +428,7 @@ void SimServer::RunPaced(bool realtime) {
     if (!running_) continue;
     StepOnce();
     if (sim_->physics_step() % config_.publish_every == 0) PublishState(false);
+    FlushSensors();
     Beat();
   }
 }
@@ -375,6 +448,7 @@ int SimServer::Run() {
   }
   if (running_) summary_.wall_seconds += bus::MonotonicSeconds() - run_started_s_;
   running_ = false;
+  FlushSensors();  // the last step's reading, if no state took it
   heartbeat_.Publish(hbmpc_msgs::heartbeat_t::STOPPING, "exiting");
   // A bounded run that diverged did not do what it was asked; an open-ended one reports the
   // divergence in its states and heartbeats and is stopped by whoever owns the episode.
@@ -398,6 +472,8 @@ ServerSummary SimServer::Summary() const {
   s.plant_seed = plant_seed_;
   s.has_disturbances = sim_->has_disturbances();
   s.disturbance_spec = sim_->disturbance_spec();
+  s.has_sensors = config_.publish_sensors;
+  s.sensor_noise = config_.sensor_noise;
   return s;
 }
 

@@ -19,7 +19,10 @@
 #include "hbmpc_msgs/episode_command_t.hpp"
 #include "hbmpc_msgs/episode_status_t.hpp"
 #include "hbmpc_msgs/plan_t.hpp"
+#include "hbmpc_msgs/robot_sensors_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
+#include "sensors/noise.h"
+#include "sensors/sensors.h"
 #include "sim_server/latency_histogram.h"
 #include "sim_server/simulation.h"
 
@@ -49,6 +52,10 @@ struct ServerConfig {
   // A step under a plan answering a state older than this (sim s) counts as a stale-plan step:
   // one planning step of the planners' default 0.015 s timestep.
   double stale_plan_age_s = 0.015;
+  // Publish one robot_sensors_t per physics step on the sensors channel, with this noise (the
+  // noise's draws are seeded by each reset's seed). Off: nothing of it runs.
+  bool publish_sensors = false;
+  sensors::NoiseSpec sensor_noise;
 };
 
 // What the run did, printed as JSON when sim_server exits.
@@ -87,6 +94,14 @@ struct ServerSummary {
   std::vector<AppliedDisturbance> disturbances_applied;
   int64_t disturbances_applied_count = 0;
   static constexpr size_t kMaxListedDisturbances = 10000;
+  // With --publish-sensors: the noise, the sensor messages published and those the noise model
+  // dropped, and the sim thread's CPU time spent reading, corrupting and publishing them. Absent
+  // without it.
+  bool has_sensors = false;
+  sensors::NoiseSpec sensor_noise;
+  int64_t sensors_published = 0;
+  int64_t sensors_dropped = 0;
+  double sensors_seconds = 0;
 };
 
 class SimServer {
@@ -110,8 +125,17 @@ class SimServer {
   void AnnounceDisturbances();
   void RunLockstep();
   void RunPaced(bool realtime);
-  // Publishes the current state; returns the message sent.
+  // Publishes the current state; returns the message sent. With sensors, also the sensor message
+  // of the same physics step, naming that state.
   const hbmpc_msgs::robot_state_t& PublishState(bool awaiting_plan);
+  // Reads the sensors of the current state (after a step, or after a reset when !stepped) into
+  // sensors_msg_, with this reading's noise; it is published with the next state of the same
+  // physics step, or by FlushSensors.
+  void ReadSensors(bool stepped);
+  // Publishes the last reading unless it was already (states of the same step publish it again).
+  // In lockstep a boundary's reading waits for its awaiting state.
+  void FlushSensors();
+  void PublishSensors(int64_t state_seq, bool awaiting_plan);
   void Beat();
   bool Finished() const;
 
@@ -135,6 +159,14 @@ class SimServer {
   int64_t last_applied_plan_ = -1;
 
   int64_t last_state_seq_ = -1;
+  // Sensors (config_.publish_sensors): the reader and noise of the sim's model, the current
+  // step's reading, whether it has gone out yet, and whether the last message sent is the one to
+  // resend with a resent state.
+  std::optional<sensors::SensorReader> sensor_reader_;
+  std::optional<sensors::NoiseModel> sensor_noise_;
+  hbmpc_msgs::robot_sensors_t sensors_msg_{};
+  bool sensors_pending_ = false;
+  bool sensors_resendable_ = false;
   double run_started_s_ = 0;
   bool plant_drawn_ = false;
   int64_t plant_episode_id_ = -1;

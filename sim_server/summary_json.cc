@@ -2,6 +2,7 @@
 
 #include "disturbances/spec_json.h"
 #include "plant/plant.h"
+#include "sensors/noise.h"
 
 namespace hbmpc::sim_server {
 nlohmann::json SummaryToJson(const ServerSummary& s) {
@@ -56,6 +57,13 @@ nlohmann::json SummaryToJson(const ServerSummary& s) {
     }
     j["disturbances_applied"] = applied;
     j["disturbances_applied_count"] = s.disturbances_applied_count;
+  }
+  if (s.has_sensors) {
+    j["sensor_noise"] = sensors::Describe(s.sensor_noise);
+    j["sensors_published"] = s.sensors_published;
+    j["sensors_dropped"] = s.sensors_dropped;
+    j["sensors_us_per_step"] =
+        s.physics_steps > 0 ? 1e6 * s.sensors_seconds / static_cast<double>(s.physics_steps) : 0.0;
   }
   return j;
 }

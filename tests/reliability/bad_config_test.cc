@@ -233,6 +233,26 @@ std::vector<BadConfig> Table() {
        "task: stand\npushes: {at: 1, force: [0, 100, 0]}\n",
        {},
        {"@/pushes_not_a_list.yaml: key 'pushes': expected a list of {at, body, force, duration}"}},
+      // Sensor noise (sensors/README.md).
+      {"sensor_noise_drop_out_of_range",
+       "task: stand\nsensor_noise: {drop_probability: 1.5}\n",
+       {},
+       {"@/sensor_noise_drop_out_of_range.yaml: key 'sensor_noise.drop_probability': 1.5 is "
+        "outside [0, 0.99] per message"}},
+      {"sensor_noise_unknown_key",
+       "task: stand\nsensor_noise: {gyro_nosie: 1}\n",
+       {},
+       {"@/sensor_noise_unknown_key.yaml: key 'sensor_noise.gyro_nosie': unknown key; allowed: "
+        "gyro_noise_density, "}},
+      {"sensor_noise_unknown_preset",
+       "task: stand\nsensor_noise: loud\n",
+       {},
+       {"@/sensor_noise_unknown_preset.yaml: key 'sensor_noise': expected off, default or a map"}},
+      {"sensor_noise_override_negative",
+       "task: stand\nsensor_noise: default\n",
+       {"--set", "sensor_noise.gyro_noise_density=-1"},
+       {"--set sensor_noise.gyro_noise_density=-1: key 'sensor_noise.gyro_noise_density': -1 is "
+        "outside [0, 0.1] rad/s/sqrt(Hz)"}},
   };
 }
 
@@ -362,6 +382,23 @@ TEST(BadConfig, ABadDisturbancesFlagIsExitTwoNamingTheKey) {
        {"sim_server",
         {"--disturbances", "{\"gusts\": {}}"},
         "disturbances.gusts: unknown key; allowed: pushes, random_pushes, velocity_kicks"}});
+}
+
+// sim_server's --sensor-noise given by hand: parsed before the bus opens; a bad one is exit code 2
+// naming the key and the allowed range.
+TEST(BadConfig, ABadSensorNoiseFlagIsExitTwoNamingTheKey) {
+  ExpectExitTwoNaming(
+      FreshDir("bad_sensor_noise_flags"),
+      {{"sim_server",
+        {"--publish-sensors", "--sensor-noise", "{\"drop_probability\": 2}"},
+        "sensor_noise.drop_probability: 2 is outside [0, 0.99] per message"},
+       {"sim_server",
+        {"--publish-sensors", "--sensor-noise", "{\"drop_probability\": "},
+        "--sensor-noise: not valid JSON"},
+       {"sim_server",
+        {"--publish-sensors", "--sensor-noise", "{\"gyro\": 0}"},
+        "sensor_noise.gyro: unknown key; allowed: gyro_noise_density"},
+       {"sim_server", {"--sensor-noise", "off"}, "--sensor-noise needs --publish-sensors"}});
 }
 
 }  // namespace
