@@ -113,7 +113,7 @@ NoiseSpec NoiseSpecFromJson(const json& j, const NoiseSpec& base) {
     }
     const double v = value.get<double>();
     if (!std::isfinite(v) || v < key->lo || v > key->hi) {
-      throw NoiseError(Prefix(name) + value.dump() + " is outside " + range);
+      throw NoiseError(Prefix(name) + Number(v) + " is outside " + range);
     }
     spec.*key->field = v;
   }

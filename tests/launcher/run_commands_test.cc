@@ -190,6 +190,32 @@ TEST(EpisodeCommands, DisturbancesGoToTheSimOnly) {
   EXPECT_EQ(e.task_manager.argv, nominal.task_manager.argv);
 }
 
+// sensor_noise: the sim publishes sensors, with every noise value; without the key it gets no
+// flag, so that a run without sensors is what it always was.
+TEST(EpisodeCommands, SensorNoiseGoesToTheSimOnly) {
+  scenario::Scenario s = Walk();
+  const RunFiles f("/runs/a");
+  const EpisodeCommands nominal =
+      MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
+  for (const std::string& arg : nominal.services[1].argv) {
+    EXPECT_NE(arg, "--publish-sensors");
+    EXPECT_NE(arg, "--sensor-noise");
+  }
+  s.sensor_noise = sensors::NoiseSpec::Off();
+  s.sensor_noise->drop_probability = 0.25;
+  const EpisodeCommands e = MakeEpisodeCommands(s, Options(), f, ResolveCadence(s, kTimestep));
+  EXPECT_EQ(e.services[0].argv, nominal.services[0].argv);
+  Argv sim = nominal.services[1].argv;
+  sim.insert(sim.end(),
+             {"--publish-sensors", "--sensor-noise",
+              "{\"accel_bias_sigma\":0.0,\"accel_bias_walk\":0.0,\"accel_noise_density\":0.0,"
+              "\"drop_probability\":0.25,\"encoder_resolution\":0.0,\"encoder_velocity_noise\":"
+              "0.0,\"gyro_bias_sigma\":0.0,\"gyro_bias_walk\":0.0,\"gyro_noise_density\":0.0,"
+              "\"orientation_tilt_noise\":0.0,\"orientation_yaw_drift\":0.0}"});
+  EXPECT_EQ(e.services[1].argv, sim);
+  EXPECT_EQ(e.task_manager.argv, nominal.task_manager.argv);
+}
+
 // scenario.yaml (what the logger stores as the run's metadata) ends with the drawn plant as a
 // comment, so that it still loads as the scenario; a nominal run's is ToYaml alone.
 TEST(ScenarioFileText, EndsWithThePlantTheSimDrawsForTheSeed) {

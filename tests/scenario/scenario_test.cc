@@ -245,6 +245,47 @@ TEST(Scenario, DisturbancesLoadMergeThroughBaseAndSetAndWriteBack) {
   }
 }
 
+// sensor_noise: off | default | a map over the defaults (or over the value so far), through base
+// and --set; written back only when set, since absent means no sensor messages.
+TEST(Scenario, SensorNoiseLoadsMergesAndWritesBack) {
+  EXPECT_FALSE(LoadScenario(Write("task: stand\n")).sensor_noise.has_value());
+  EXPECT_EQ(ToYaml(LoadScenario(Write("task: stand\n"))).find("sensor_noise"), std::string::npos);
+  EXPECT_EQ(LoadScenario(Write("task: stand\nsensor_noise: off\n")).sensor_noise,
+            sensors::NoiseSpec::Off());
+  EXPECT_EQ(LoadScenario(Write("task: stand\nsensor_noise: default\n")).sensor_noise,
+            sensors::NoiseSpec{});
+  const std::string base = Write("task: stand\nsensor_noise: off\n");
+  const std::string name = std::filesystem::path(base).filename().string();
+  // A map changes the keys it names of the base's off; --set goes on from there.
+  const Scenario s = LoadScenario(Write("base: " + name + "\nsensor_noise: {drop_probability: 0.1}\n"),
+                                  {"sensor_noise.encoder_resolution=0.001"});
+  sensors::NoiseSpec expected = sensors::NoiseSpec::Off();
+  expected.drop_probability = 0.1;
+  expected.encoder_resolution = 0.001;
+  ASSERT_TRUE(s.sensor_noise.has_value());
+  EXPECT_EQ(*s.sensor_noise, expected);
+  // Without a base value a map overrides the defaults.
+  sensors::NoiseSpec defaults_but;
+  defaults_but.gyro_bias_sigma = 0;
+  EXPECT_EQ(LoadScenario(Write("task: stand\n"), {"sensor_noise.gyro_bias_sigma=0"}).sensor_noise,
+            defaults_but);
+  const Scenario again = LoadScenario(Write(ToYaml(s)));
+  EXPECT_EQ(again.sensor_noise, s.sensor_noise);
+  EXPECT_EQ(ToYaml(again), ToYaml(s));
+  EXPECT_FALSE(LoadScenario(Write(ToYaml(s)), {"sensor_noise=~"}).sensor_noise.has_value());
+
+  const std::string range = ErrorOf("task: stand\nsensor_noise: {drop_probability: 1}\n");
+  EXPECT_NE(range.find(": key 'sensor_noise.drop_probability': 1 is outside [0, 0.99] per "
+                       "message"),
+            std::string::npos)
+      << range;
+  const std::string preset = ErrorOf("task: stand\n", {"sensor_noise=loud"});
+  EXPECT_NE(preset.find("--set sensor_noise=loud: key 'sensor_noise': expected off, default or a "
+                        "map of keys overriding the defaults"),
+            std::string::npos)
+      << preset;
+}
+
 TEST(Scenario, PlantAndItsRangesLoadMergeThroughBaseAndSetAndWriteBack) {
   const std::string base = Write(
       "task: walk\nplant: {friction: 0.5, payload: {body: torso_link, mass: 5, pos: [0, 0, "
