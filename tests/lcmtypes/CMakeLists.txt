@@ -3,7 +3,8 @@
 
 # The sizes lcmtypes/README.md states, against the shipped scenarios' real messages.
 hbmpc_unit_test(encoded_size_test SOURCES encoded_size_test.cc
-                LIBS hbmpc_msgs hbmpc_sim hbmpc_mpc_server hbmpc_costs hbmpc_scenario hbmpc_model)
+                LIBS hbmpc_msgs hbmpc_sim hbmpc_mpc_server hbmpc_costs hbmpc_scenario hbmpc_model
+                     hbmpc_sensors)
 target_compile_definitions(encoded_size_test PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Java: C++-encoded messages decoded by the types jar, and tools/lcm-spy's classpath.

@@ -40,9 +40,9 @@ public final class SpyTypeCheck {
         System.out.printf("ok   0x%016x -> %s%n", fingerprint, wanted);
       }
     }
-    if (types != 8) {
+    if (types != 9) {
       ++failures;
-      System.out.println("FAIL the manifest lists " + types + " types, expected 8");
+      System.out.println("FAIL the manifest lists " + types + " types, expected 9");
     }
     System.exit(failures == 0 ? 0 : 1);
   }

@@ -1,7 +1,8 @@
 // The encoded sizes lcmtypes/README.md states, kept true: for every shipped scenario
 // (scenarios/*.yaml) the test builds the real messages its processes publish — the state of its
 // scene from the sim library after a reset, the plan of its planner with its settings after one
-// iteration from that state — encodes them, and compares with the README's table row for that
+// iteration from that state, and (for a run with sensor_noise) the sensor message of the state —
+// encodes them, and compares with the README's table row for that
 // scenario. A scenario without a row, a row without a scenario, or a size that drifts fails, so
 // the text cannot drift from the code. The byte counts are also worked out from the .lcm layouts.
 
@@ -25,6 +26,7 @@
 #include "mpc_server/thread_pool.h"
 #include "plan/plan_message.h"
 #include "scenario/scenario.h"
+#include "sensors/sensors.h"
 #include "sim_server/simulation.h"
 
 namespace hbmpc {
@@ -35,9 +37,10 @@ namespace fs = std::filesystem;
 const fs::path kSource = HBMPC_SOURCE_DIR;
 
 // One row of the README's table:
-//   | `stand.yaml` | state | plan | knots | feedback knots | gain knots |
+//   | `stand.yaml` | state | plan | knots | feedback knots | gain knots | sensors |
 struct Row {
-  int state_bytes = 0, plan_bytes = 0, knots = 0, feedback_knots = 0, gain_knots = 0;
+  int state_bytes = 0, plan_bytes = 0, knots = 0, feedback_knots = 0, gain_knots = 0,
+      sensors_bytes = 0;
 };
 
 std::map<std::string, Row> ReadmeTable() {
@@ -51,11 +54,11 @@ std::map<std::string, Row> ReadmeTable() {
     std::vector<std::string> cells;
     std::stringstream cells_in(line.substr(1));
     for (std::string cell; std::getline(cells_in, cell, '|');) cells.push_back(cell);
-    if (cells.size() < 6) continue;
+    if (cells.size() < 7) continue;
     const std::string name =
         cells[0].substr(cells[0].find('`') + 1, cells[0].rfind('`') - cells[0].find('`') - 1);
     rows[name] = {std::stoi(cells[1]), std::stoi(cells[2]), std::stoi(cells[3]),
-                  std::stoi(cells[4]), std::stoi(cells[5])};
+                  std::stoi(cells[4]), std::stoi(cells[5]), std::stoi(cells[6])};
   }
   return rows;
 }
@@ -63,6 +66,7 @@ std::map<std::string, Row> ReadmeTable() {
 struct Messages {
   hbmpc_msgs::robot_state_t state;
   hbmpc_msgs::plan_t plan;
+  hbmpc_msgs::robot_sensors_t sensors;
 };
 
 // What the scenario's sim and planner publish first, as they fill the messages.
@@ -75,6 +79,7 @@ Messages Publish(const scenario::Scenario& s) {
   reset.noise = s.reset_noise;
   sim.Reset(reset);
   sim.FillState(&out.state);
+  sensors::SensorReader(sim.model()).Read(sim.data(), false, &out.sensors);
 
   const mjModel* m = sim.model();
   std::unique_ptr<mpc_server::Planner> planner =
@@ -114,6 +119,7 @@ TEST(EncodedSizeTest, ReadmeStatesTheSizesOfEveryShippedScenariosMessages) {
     const Messages msg = Publish(s);
     const hbmpc_msgs::robot_state_t& st = msg.state;
     const hbmpc_msgs::plan_t& p = msg.plan;
+    const hbmpc_msgs::robot_sensors_t& se = msg.sensors;
     // robot_state_t: hash 8, six int64 48, time 8, two booleans and an int8 3, applied_plan_seq 8,
     // six int32 counts 24 (99 bytes), then 8 per double.
     EXPECT_EQ(st.getEncodedSize(),
@@ -125,11 +131,18 @@ TEST(EncodedSizeTest, ReadmeStatesTheSizesOfEveryShippedScenariosMessages) {
                                       8 * p.num_knots * (1 + p.nu) +
                                       p.num_feedback_knots * 8 * (p.nq + p.nv + p.na) +
                                       p.num_gain_knots * 4 * p.nu * p.ndx);
+    // robot_sensors_t: hash 8, seven int64 56, two booleans and an int8 3, gyro, accelerometer
+    // and orientation 80, five int32 counts 20 (167 bytes), then 8 per double (two per joint,
+    // ctrl, the objects' qpos and qvel, 7 per mocap body).
+    EXPECT_EQ(se.getEncodedSize(),
+              167 + 8 * (2 * se.num_joints + se.nu + se.num_object_qpos + se.num_object_qvel +
+                         7 * se.nmocap));
     const auto row = table.find(name);
     if (row == table.end()) {
       ADD_FAILURE() << "lcmtypes/README.md has no row | `" << name << "` | " << st.getEncodedSize()
                     << " | " << p.getEncodedSize() << " | " << p.num_knots << " | "
-                    << p.num_feedback_knots << " | " << p.num_gain_knots << " |";
+                    << p.num_feedback_knots << " | " << p.num_gain_knots << " | "
+                    << se.getEncodedSize() << " |";
       continue;
     }
     EXPECT_EQ(row->second.state_bytes, st.getEncodedSize());
@@ -137,6 +150,7 @@ TEST(EncodedSizeTest, ReadmeStatesTheSizesOfEveryShippedScenariosMessages) {
     EXPECT_EQ(row->second.knots, p.num_knots);
     EXPECT_EQ(row->second.feedback_knots, p.num_feedback_knots);
     EXPECT_EQ(row->second.gain_knots, p.num_gain_knots);
+    EXPECT_EQ(row->second.sensors_bytes, se.getEncodedSize());
     // One UDP datagram each: LCM 1.3.1 fragments larger messages, and one lost fragment loses it.
     EXPECT_LT(p.getEncodedSize(), 60000);
   }
