@@ -61,11 +61,24 @@ nlohmann::json ServerRun(const std::string& scene, int64_t seed, double sim_seco
                            tmp + "/planner.log");
   usleep(300000);  // let the planner subscribe before the sim publishes its first state
   const std::string summary = tmp + "/sim_summary.json";
-  std::vector<std::string> argv = {
-      testing::BinPath("sim_server"), "--lcm-url", url, "--scene", scene, "--clock", "lockstep",
-      "--plan-every", "100000000", "--publish-every", std::to_string(publish_every), "--autostart",
-      "--seed", std::to_string(seed), "--max-sim-seconds", std::to_string(sim_seconds),
-      "--summary-json", summary};
+  std::vector<std::string> argv = {testing::BinPath("sim_server"),
+                                   "--lcm-url",
+                                   url,
+                                   "--scene",
+                                   scene,
+                                   "--clock",
+                                   "lockstep",
+                                   "--plan-every",
+                                   "100000000",
+                                   "--publish-every",
+                                   std::to_string(publish_every),
+                                   "--autostart",
+                                   "--seed",
+                                   std::to_string(seed),
+                                   "--max-sim-seconds",
+                                   std::to_string(sim_seconds),
+                                   "--summary-json",
+                                   summary};
   if (sensors) argv.push_back("--publish-sensors");
   testing::Process sim(argv, tmp + "/sim.log");
   const auto status = sim.Wait(600);

@@ -6,8 +6,8 @@
 
 #include "disturbances/spec_json.h"
 #include "plant/plant.h"
-#include "sensors/noise.h"
 #include "rewards/task_kind.h"
+#include "sensors/noise.h"
 #include "task_manager/protocol.h"
 #include "task_manager/walk_schedule.h"
 
@@ -135,7 +135,8 @@ ChildCommand SimCommand(const Scenario& s, const RunOptions& o, const RunFiles& 
   }
   // No flag without the key, so that a run without sensors steps and publishes as it always did.
   if (s.sensor_noise) {
-    Append(&c.argv, {"--publish-sensors", "--sensor-noise", sensors::Describe(*s.sensor_noise).dump()});
+    Append(&c.argv,
+           {"--publish-sensors", "--sensor-noise", sensors::Describe(*s.sensor_noise).dump()});
   }
   return c;
 }

@@ -42,11 +42,11 @@ std::string_view MessageTypeName(MessageType type);
 MessageType IdentifyType(const bus::Channels& channels, const std::string& channel,
                          const void* data, int len);
 
-using AnyMessage = std::variant<std::monostate, hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t,
-                                hbmpc_msgs::episode_command_t, hbmpc_msgs::episode_status_t,
-                                hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t,
-                                hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t,
-                                hbmpc_msgs::robot_sensors_t>;
+using AnyMessage =
+    std::variant<std::monostate, hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t,
+                 hbmpc_msgs::episode_command_t, hbmpc_msgs::episode_status_t,
+                 hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t, hbmpc_msgs::run_metadata_t,
+                 hbmpc_msgs::disturbance_t, hbmpc_msgs::robot_sensors_t>;
 
 // Decodes through wire::DecodeChecked; monostate (and the reason in *why) when the data is not
 // a valid message of `type`.

@@ -72,8 +72,9 @@
 // as `plant.friction=0.5` or `plant_randomization.payload.mass=[0, 5]`. A plant: section (in a
 // file, its base or --set) changes the keys it names and keeps the others; a key set to null (~)
 // goes back to the shipped scene's value, and `plant: ~` drops them all.
-// random_pushes:, velocity_kicks: and sensor_noise: merge the same way (`--set random_pushes.impulse=20`); pushes:
-// is a list, replaced whole (`--set 'pushes=[{at: 1, force: [0, 150, 0]}]'`).
+// random_pushes:, velocity_kicks: and sensor_noise: merge the same way
+// (`--set random_pushes.impulse=20`); pushes: is a list, replaced whole
+// (`--set 'pushes=[{at: 1, force: [0, 150, 0]}]'`).
 
 #include <mujoco/mujoco.h>
 

@@ -93,9 +93,10 @@ NoiseSpec NoiseSpecFromJson(const json& j, const NoiseSpec& base) {
   if (j.is_string() && j.get<std::string>() == "off") return NoiseSpec::Off();
   if (j.is_string() && j.get<std::string>() == "default") return NoiseSpec{};
   if (!j.is_object()) {
-    throw NoiseError("sensor_noise: expected off, default or a map of keys overriding the "
-                     "defaults (" +
-                     AllowedKeys() + "), got " + j.dump());
+    throw NoiseError(
+        "sensor_noise: expected off, default or a map of keys overriding the "
+        "defaults (" +
+        AllowedKeys() + "), got " + j.dump());
   }
   NoiseSpec spec = base;
   for (const auto& [name, value] : j.items()) {
@@ -107,7 +108,11 @@ NoiseSpec NoiseSpecFromJson(const json& j, const NoiseSpec& base) {
       throw NoiseError(Prefix(name) + "unknown key; allowed: " + AllowedKeys());
     }
     std::string range = "[";
-    range.append(Number(key->lo)).append(", ").append(Number(key->hi)).append("] ").append(key->unit);
+    range.append(Number(key->lo))
+        .append(", ")
+        .append(Number(key->hi))
+        .append("] ")
+        .append(key->unit);
     if (!value.is_number()) {
       throw NoiseError(Prefix(name) + "expected a number in " + range + ", got " + value.dump());
     }

@@ -27,14 +27,14 @@ class NoiseError : public std::invalid_argument {
 // The defaults are a Bosch BMI088 IMU (after a start-up calibration) and 14-bit joint encoders;
 // README.md has the arithmetic.
 struct NoiseSpec {
-  double gyro_noise_density = 2.4434609527920614e-4;  // rad/s/sqrt(Hz): 0.014 deg/s/sqrt(Hz)
-  double gyro_bias_sigma = 1.7453292519943296e-3;     // rad/s, per axis, per episode: 0.1 deg/s
-  double gyro_bias_walk = 4e-5;                       // rad/s/sqrt(s)
-  double accel_noise_density = 1.7161637500000001e-3;  // m/s^2/sqrt(Hz): 175 ug/sqrt(Hz)
-  double accel_bias_sigma = 0.04903325;                // m/s^2, per axis, per episode: 5 mg
-  double accel_bias_walk = 4e-4;                       // m/s^2/sqrt(s)
-  double encoder_resolution = 3.8349519697141029e-4;   // rad: 2 pi / 2^14 (0: not quantised)
-  double encoder_velocity_noise = 0.05;                // rad/s
+  double gyro_noise_density = 2.4434609527920614e-4;      // rad/s/sqrt(Hz): 0.014 deg/s/sqrt(Hz)
+  double gyro_bias_sigma = 1.7453292519943296e-3;         // rad/s, per axis, per episode: 0.1 deg/s
+  double gyro_bias_walk = 4e-5;                           // rad/s/sqrt(s)
+  double accel_noise_density = 1.7161637500000001e-3;     // m/s^2/sqrt(Hz): 175 ug/sqrt(Hz)
+  double accel_bias_sigma = 0.04903325;                   // m/s^2, per axis, per episode: 5 mg
+  double accel_bias_walk = 4e-4;                          // m/s^2/sqrt(s)
+  double encoder_resolution = 3.8349519697141029e-4;      // rad: 2 pi / 2^14 (0: not quantised)
+  double encoder_velocity_noise = 0.05;                   // rad/s
   double orientation_tilt_noise = 3.4906585039886592e-3;  // rad, roll and pitch: 0.2 deg
   double orientation_yaw_drift = 1.7453292519943296e-3;   // rad/s, per episode: 0.1 deg/s
   double drop_probability = 0.001;                        // per message

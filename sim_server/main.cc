@@ -131,10 +131,10 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--sensor-noise needs --publish-sensors");
       }
       // A bare word is a preset; anything else is JSON.
-      config.sensor_noise = sensors::NoiseSpecFromJson(
-          sensor_noise_json == "off" || sensor_noise_json == "default"
-              ? nlohmann::json(sensor_noise_json)
-              : bus::ParseJsonFlag("--sensor-noise", sensor_noise_json));
+      config.sensor_noise =
+          sensors::NoiseSpecFromJson(sensor_noise_json == "off" || sensor_noise_json == "default"
+                                         ? nlohmann::json(sensor_noise_json)
+                                         : bus::ParseJsonFlag("--sensor-noise", sensor_noise_json));
     }
     bus::Bus bus(lcm_url);
     bus::InstallStopSignals();

@@ -74,8 +74,10 @@ SensorsCheck CheckSensors(const hbmpc_msgs::robot_sensors_t& msg, const mjModel*
     return Reject(SensorsRejection::kBadValue, "physics_step must be >= 0");
   }
   const std::pair<const char*, const std::vector<double>*> arrays[] = {
-      {"joint_pos", &msg.joint_pos},     {"joint_vel", &msg.joint_vel},
-      {"ctrl", &msg.ctrl},               {"object_qpos", &msg.object_qpos},
+      {"joint_pos", &msg.joint_pos},
+      {"joint_vel", &msg.joint_vel},
+      {"ctrl", &msg.ctrl},
+      {"object_qpos", &msg.object_qpos},
       {"object_qvel", &msg.object_qvel}};
   for (const auto& [name, values] : arrays) {
     if (!AllFinite(*values)) {
@@ -95,10 +97,9 @@ SensorsCheck CheckSensors(const hbmpc_msgs::robot_sensors_t& msg, const mjModel*
     if (!AllFinite(msg.orientation, 4)) {
       return Reject(SensorsRejection::kNonFinite, "orientation has a non-finite entry");
     }
-    const double norm = std::sqrt(msg.orientation[0] * msg.orientation[0] +
-                                  msg.orientation[1] * msg.orientation[1] +
-                                  msg.orientation[2] * msg.orientation[2] +
-                                  msg.orientation[3] * msg.orientation[3]);
+    const double norm = std::sqrt(
+        msg.orientation[0] * msg.orientation[0] + msg.orientation[1] * msg.orientation[1] +
+        msg.orientation[2] * msg.orientation[2] + msg.orientation[3] * msg.orientation[3]);
     if (std::abs(norm - 1) > 1e-6) {
       return Reject(SensorsRejection::kBadValue,
                     "orientation is not a unit quaternion (norm " + std::to_string(norm) + ")");

@@ -134,9 +134,8 @@ TEST(EncodedSizeTest, ReadmeStatesTheSizesOfEveryShippedScenariosMessages) {
     // robot_sensors_t: hash 8, seven int64 56, two booleans and an int8 3, gyro, accelerometer
     // and orientation 80, five int32 counts 20 (167 bytes), then 8 per double (two per joint,
     // ctrl, the objects' qpos and qvel, 7 per mocap body).
-    EXPECT_EQ(se.getEncodedSize(),
-              167 + 8 * (2 * se.num_joints + se.nu + se.num_object_qpos + se.num_object_qvel +
-                         7 * se.nmocap));
+    EXPECT_EQ(se.getEncodedSize(), 167 + 8 * (2 * se.num_joints + se.nu + se.num_object_qpos +
+                                              se.num_object_qvel + 7 * se.nmocap));
     const auto row = table.find(name);
     if (row == table.end()) {
       ADD_FAILURE() << "lcmtypes/README.md has no row | `" << name << "` | " << st.getEncodedSize()

@@ -257,8 +257,9 @@ TEST(Scenario, SensorNoiseLoadsMergesAndWritesBack) {
   const std::string base = Write("task: stand\nsensor_noise: off\n");
   const std::string name = std::filesystem::path(base).filename().string();
   // A map changes the keys it names of the base's off; --set goes on from there.
-  const Scenario s = LoadScenario(Write("base: " + name + "\nsensor_noise: {drop_probability: 0.1}\n"),
-                                  {"sensor_noise.encoder_resolution=0.001"});
+  const Scenario s =
+      LoadScenario(Write("base: " + name + "\nsensor_noise: {drop_probability: 0.1}\n"),
+                   {"sensor_noise.encoder_resolution=0.001"});
   sensors::NoiseSpec expected = sensors::NoiseSpec::Off();
   expected.drop_probability = 0.1;
   expected.encoder_resolution = 0.001;

@@ -2,8 +2,6 @@
 // arithmetic, seeding, the JSON form with its errors; and state/sensors_check.h on the readings of
 // the Push scene.
 
-#include "sensors/noise.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +11,7 @@
 
 #include "model/fingerprint.h"
 #include "model/model.h"
+#include "sensors/noise.h"
 #include "sensors/sensors.h"
 #include "state/sensors_check.h"
 
@@ -214,13 +213,15 @@ TEST(NoiseSpecJson, BadValuesNameTheKeyAndTheAllowedRange) {
             "sensor_noise.drop_probability: 1.5 is outside [0, 0.99] per message");
   EXPECT_EQ(ErrorOf({{"gyro_noise_density", -1}}),
             "sensor_noise.gyro_noise_density: -1 is outside [0, 0.1] rad/s/sqrt(Hz)");
-  EXPECT_EQ(ErrorOf({{"gyro_bias_walk", "big"}}).rfind("sensor_noise.gyro_bias_walk: expected a "
-                                                       "number in [0, 0.1] rad/s/sqrt(s)",
-                                                       0),
+  EXPECT_EQ(ErrorOf({{"gyro_bias_walk", "big"}})
+                .rfind("sensor_noise.gyro_bias_walk: expected a "
+                       "number in [0, 0.1] rad/s/sqrt(s)",
+                       0),
             0u);
-  EXPECT_EQ(ErrorOf({{"gyro_nosie", 1}}).rfind("sensor_noise.gyro_nosie: unknown key; allowed: "
-                                               "gyro_noise_density, ",
-                                               0),
+  EXPECT_EQ(ErrorOf({{"gyro_nosie", 1}})
+                .rfind("sensor_noise.gyro_nosie: unknown key; allowed: "
+                       "gyro_noise_density, ",
+                       0),
             0u);
   EXPECT_EQ(ErrorOf("loud").rfind("sensor_noise: expected off, default or a map", 0), 0u);
 }
@@ -241,7 +242,8 @@ TEST(CheckSensors, APushReadingPassesAndEachDefectIsNamed) {
   auto rejection = [&](auto mutate) {
     robot_sensors_t bad = good;
     mutate(&bad);
-    return std::string(state::RejectionName(state::CheckSensors(bad, m.get(), layout, fp).rejection));
+    return std::string(
+        state::RejectionName(state::CheckSensors(bad, m.get(), layout, fp).rejection));
   };
   EXPECT_EQ(rejection([](robot_sensors_t* s) { s->model_fingerprint ^= 1; }), "wrong_model");
   EXPECT_EQ(rejection([](robot_sensors_t* s) {

@@ -69,11 +69,11 @@ int32_t GetInt32(const std::vector<uint8_t>& bytes, size_t offset) {
 
 template <class T>
 class WireCheckAllTypes : public ::testing::Test {};
-using AllTypes = ::testing::Types<hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t,
-                                  hbmpc_msgs::episode_command_t, hbmpc_msgs::episode_status_t,
-                                  hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t,
-                                  hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t,
-                                  hbmpc_msgs::robot_sensors_t>;
+using AllTypes =
+    ::testing::Types<hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t, hbmpc_msgs::episode_command_t,
+                     hbmpc_msgs::episode_status_t, hbmpc_msgs::planner_status_t,
+                     hbmpc_msgs::heartbeat_t, hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t,
+                     hbmpc_msgs::robot_sensors_t>;
 TYPED_TEST_SUITE(WireCheckAllTypes, AllTypes);
 
 // The generator computes the fingerprint from its own parse of the .lcm file; lcm-gen's equals it

@@ -85,11 +85,11 @@ class WireFuzz : public ::testing::Test {
   // A bug that let a hostile count through would fail with bad_alloc instead of taking the machine.
   void SetUp() override { ASSERT_TRUE(testing::LimitAddressSpace(size_t{1} << 30)); }
 };
-using AllTypes = ::testing::Types<hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t,
-                                  hbmpc_msgs::episode_command_t, hbmpc_msgs::episode_status_t,
-                                  hbmpc_msgs::planner_status_t, hbmpc_msgs::heartbeat_t,
-                                  hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t,
-                                  hbmpc_msgs::robot_sensors_t>;
+using AllTypes =
+    ::testing::Types<hbmpc_msgs::robot_state_t, hbmpc_msgs::plan_t, hbmpc_msgs::episode_command_t,
+                     hbmpc_msgs::episode_status_t, hbmpc_msgs::planner_status_t,
+                     hbmpc_msgs::heartbeat_t, hbmpc_msgs::run_metadata_t, hbmpc_msgs::disturbance_t,
+                     hbmpc_msgs::robot_sensors_t>;
 TYPED_TEST_SUITE(WireFuzz, AllTypes);
 
 TYPED_TEST(WireFuzz, RandomBuffersNeverCrash) {
