@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -226,6 +227,45 @@ TEST(SensorsScenario, NoisySensorsRepeatBitForBitAndDropWhatTheSeedSays) {
               static_cast<long long>(predicted));
   EXPECT_EQ(Json(a / "out/summary.json")["score"].dump(),
             Json(b / "out/summary.json")["score"].dump());
+  if (!::testing::Test::HasFailure()) {
+    std::error_code ignored;
+    fs::remove_all(Root(), ignored);
+  }
+}
+
+// In real time the sim publishes a state after every physics step, and each sensor message goes
+// out with it, naming it; only the noise model drops messages (none with noise off).
+TEST(SensorsScenario, InRealTimeEveryStepsReadingGoesOutWithItsState) {
+  const fs::path dir = Root() / "realtime";
+  ASSERT_EQ(RunToEnd(dir,
+                     "task: stand\nplanner: ilqg\ncost: shaped\nclock: realtime\n"
+                     "episode_seconds: 1\nseed: 0\nsensor_noise: off\n"),
+            0)
+      << Slurp(dir / "hbmpc.log");
+  const Recorded r = Load(dir / "out");
+  const model::ModelPtr m = model::LoadModel(model::ResolveScene("stand"));
+  ASSERT_GE(r.sensors.size(), 500u);
+  int64_t previous_step = -1, with_state = 0, missing = 0;
+  for (const robot_sensors_t& s : r.sensors) {
+    if (previous_step >= 0 && s.physics_step > previous_step) {
+      missing += s.physics_step - previous_step - 1;
+    }
+    previous_step = std::max(previous_step, s.physics_step);
+    const auto state = r.states_by_seq.find(s.state_seq);
+    if (state == r.states_by_seq.end()) continue;
+    ++with_state;
+    EXPECT_EQ(state->second.physics_step, s.physics_step);
+    EXPECT_EQ(s.joint_pos[3], state->second.qpos[m->jnt_qposadr[m->actuator_trnid[6]]]);
+  }
+  // The logger may lose a datagram on a loaded machine; the sim sent every one.
+  const nlohmann::json sim = Json(dir / "out/sim_summary.json");
+  EXPECT_EQ(sim["sensors_dropped"], 0);
+  EXPECT_GE(sim["sensors_published"].get<int64_t>(), sim["physics_steps"].get<int64_t>());
+  EXPECT_LE(missing, 5) << "of " << r.sensors.size();
+  EXPECT_GE(with_state, static_cast<int64_t>(r.sensors.size()) - 5);
+  std::printf("realtime sensors: %zu messages, %lld with their state, %lld steps missing\n",
+              r.sensors.size(), static_cast<long long>(with_state),
+              static_cast<long long>(missing));
   if (!::testing::Test::HasFailure()) {
     std::error_code ignored;
     fs::remove_all(Root(), ignored);
