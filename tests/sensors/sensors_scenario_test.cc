@@ -90,7 +90,7 @@ std::vector<uint8_t> SimClockBytes(robot_sensors_t m) {
 const std::string kStand =
     "task: stand\nplanner: ilqg\ncost: shaped\nclock: lockstep\nepisode_seconds: 1\nseed: 0\n";
 
-// Measured: 1.2 s of wall time per run on 2 busy cores.
+// Measured: 10.5 s for its two runs and 9.4 s for the noisy pair, on 2 busy cores.
 TEST(SensorsScenario, ExactSensorsReadEveryPhysicsStepAndNameTheirState) {
   const fs::path dir = Root() / "off", nominal = Root() / "nominal";
   ASSERT_EQ(RunToEnd(dir, kStand + "sensor_noise: off\n"), 0) << Slurp(dir / "hbmpc.log");
