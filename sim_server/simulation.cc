@@ -211,6 +211,8 @@ void Simulation::FillState(hbmpc_msgs::robot_state_t* msg) const {
   msg->control_source = static_cast<int8_t>(control_source_);
   msg->applied_plan_seq = control_source_ == ControlSource::kPlan ? applied_plan_seq_ : -1;
   msg->diverged = diverged_;
+  msg->source = hbmpc_msgs::robot_state_t::SOURCE_SIM_TRUTH;
+  msg->trusted = 1;  // the simulator's exact state; its std fields stay 0
   msg->nq = m->nq;
   msg->qpos.assign(d->qpos, d->qpos + m->nq);
   msg->nv = m->nv;

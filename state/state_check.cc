@@ -33,6 +33,8 @@ const char* RejectionName(StateRejection r) {
       return "wrong_size";
     case StateRejection::kNonFinite:
       return "non_finite";
+    case StateRejection::kBadValue:
+      return "bad_value";
   }
   return "unknown";
 }
@@ -64,6 +66,24 @@ StateCheck CheckState(const hbmpc_msgs::robot_state_t& msg, const mjModel* m, in
   for (const auto& [name, values] : arrays) {
     if (!AllFinite(*values))
       return Reject(StateRejection::kNonFinite, std::string(name) + " has a non-finite entry");
+  }
+  if (msg.source != hbmpc_msgs::robot_state_t::SOURCE_SIM_TRUTH &&
+      msg.source != hbmpc_msgs::robot_state_t::SOURCE_ESTIMATE) {
+    return Reject(StateRejection::kBadValue,
+                  "source " + std::to_string(msg.source) +
+                      " is neither SOURCE_SIM_TRUTH (0) nor SOURCE_ESTIMATE (1)");
+  }
+  const std::pair<const char*, const double*> stds[] = {
+      {"base_position_std", msg.base_position_std},
+      {"base_orientation_std", msg.base_orientation_std},
+      {"base_linear_velocity_std", msg.base_linear_velocity_std}};
+  for (const auto& [name, values] : stds) {
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(values[i]))
+        return Reject(StateRejection::kNonFinite, std::string(name) + " has a non-finite entry");
+      if (values[i] < 0)
+        return Reject(StateRejection::kBadValue, std::string(name) + " has a negative entry");
+    }
   }
   for (int i = 0; i < msg.nmocap; ++i) {
     if (msg.mocap_pos[i].size() != 3 || msg.mocap_quat[i].size() != 4) {

@@ -12,7 +12,8 @@
 namespace hbmpc::state {
 
 // Names are stable: they become counter names ("state_rejected_" + name).
-enum class StateRejection { kNone, kWrongModel, kWrongSize, kNonFinite };
+// kBadValue: a source that is none of the SOURCE_* constants, or a negative standard deviation.
+enum class StateRejection { kNone, kWrongModel, kWrongSize, kNonFinite, kBadValue };
 const char* RejectionName(StateRejection r);
 
 struct StateCheck {

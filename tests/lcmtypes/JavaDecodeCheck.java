@@ -42,6 +42,16 @@ public final class JavaDecodeCheck {
     m.control_source = robot_state_t.CONTROL_PLAN;
     m.applied_plan_seq = 41;
     m.diverged = false;
+    m.source = robot_state_t.SOURCE_ESTIMATE;
+    m.trusted = true;
+    m.base_position_std = new double[3];
+    m.base_orientation_std = new double[3];
+    m.base_linear_velocity_std = new double[3];
+    for (int i = 0; i < 3; ++i) {
+      m.base_position_std[i] = 0.0078125 * (i + 1);
+      m.base_orientation_std[i] = 0.001953125 * (i + 1);
+      m.base_linear_velocity_std[i] = 0.03125 * (i + 1);
+    }
     m.nq = 26;
     m.qpos = ramp(m.nq, -3.0, 0.5);
     m.nv = 25;
@@ -162,6 +172,7 @@ public final class JavaDecodeCheck {
     m.step_size = 0.5;
     m.diverged_rollouts = 1;
     m.state_prediction_ms = 32.0;
+    m.states_untrusted = 9;
     m.num_goals = 2;
     m.goal_names = new String[] {"goal.speed", "goal.direction"};
     m.goal_values = new double[] {0.6, 30.0};

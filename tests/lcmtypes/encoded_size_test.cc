@@ -115,9 +115,10 @@ TEST(EncodedSizeTest, ReadmeStatesTheSizesOfEveryShippedScenariosMessages) {
     const hbmpc_msgs::robot_state_t& st = msg.state;
     const hbmpc_msgs::plan_t& p = msg.plan;
     // robot_state_t: hash 8, six int64 48, time 8, two booleans and an int8 3, applied_plan_seq 8,
-    // six int32 counts 24 (99 bytes), then 8 per double.
+    // source and trusted 2, the three base std triples 72, six int32 counts 24 (173 bytes), then 8
+    // per double.
     EXPECT_EQ(st.getEncodedSize(),
-              99 + 8 * (st.nq + st.nv + st.na + st.nu + 7 * st.nmocap + st.nsensordata));
+              173 + 8 * (st.nq + st.nv + st.na + st.nu + 7 * st.nmocap + st.nsensordata));
     // plan_t: hash 8, five int64 40, the planner's name (4 + length + 1), an int8 1, eight int32
     // 32 (81 bytes + name), 8 per knot time and action, 8 (nq + nv + na) per feedback knot and
     // 4 nu ndx per gain knot.

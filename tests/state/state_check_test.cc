@@ -70,5 +70,42 @@ TEST_F(StateCheckTest, RejectsNonFiniteNumbersAnywhere) {
   EXPECT_EQ(Check(m).rejection, StateRejection::kNonFinite);
 }
 
+TEST_F(StateCheckTest, TheSimsStateIsTrustedTruthWithoutUncertainty) {
+  EXPECT_EQ(good_.source, +hbmpc_msgs::robot_state_t::SOURCE_SIM_TRUTH);
+  EXPECT_EQ(good_.trusted, 1);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(good_.base_position_std[i], 0);
+    EXPECT_EQ(good_.base_orientation_std[i], 0);
+    EXPECT_EQ(good_.base_linear_velocity_std[i], 0);
+  }
+}
+
+TEST_F(StateCheckTest, AcceptsAnUntrustedEstimateWithItsUncertainty) {
+  auto s = good_;
+  s.source = hbmpc_msgs::robot_state_t::SOURCE_ESTIMATE;
+  s.trusted = 0;  // a planner holds on it, but it is a valid message
+  s.base_position_std[2] = 0.01;
+  EXPECT_TRUE(Check(s).ok());
+}
+
+TEST_F(StateCheckTest, RejectsAnUnknownSourceAndBadUncertainties) {
+  auto source = good_;
+  source.source = 2;
+  StateCheck c = Check(source);
+  EXPECT_EQ(c.rejection, StateRejection::kBadValue);
+  EXPECT_NE(c.detail.find("source 2"), std::string::npos) << c.detail;
+  auto negative = good_;
+  negative.base_orientation_std[1] = -0.1;
+  c = Check(negative);
+  EXPECT_EQ(c.rejection, StateRejection::kBadValue);
+  EXPECT_NE(c.detail.find("base_orientation_std"), std::string::npos) << c.detail;
+  auto nan = good_;
+  nan.base_linear_velocity_std[0] = std::nan("");
+  c = Check(nan);
+  EXPECT_EQ(c.rejection, StateRejection::kNonFinite);
+  EXPECT_NE(c.detail.find("base_linear_velocity_std"), std::string::npos) << c.detail;
+  EXPECT_STREQ(RejectionName(StateRejection::kBadValue), "bad_value");
+}
+
 }  // namespace
 }  // namespace hbmpc::state

@@ -27,6 +27,13 @@ hbmpc_msgs::robot_state_t KnownRobotState() {
   m.control_source = hbmpc_msgs::robot_state_t::CONTROL_PLAN;
   m.applied_plan_seq = 41;
   m.diverged = 0;
+  m.source = hbmpc_msgs::robot_state_t::SOURCE_ESTIMATE;
+  m.trusted = 1;
+  for (int i = 0; i < 3; ++i) {
+    m.base_position_std[i] = 0.0078125 * (i + 1);
+    m.base_orientation_std[i] = 0.001953125 * (i + 1);
+    m.base_linear_velocity_std[i] = 0.03125 * (i + 1);
+  }
   m.nq = 26;
   m.qpos = Ramp(m.nq, -3.0, 0.5);
   m.nv = 25;
@@ -148,6 +155,7 @@ hbmpc_msgs::planner_status_t KnownPlannerStatus() {
   m.step_size = 0.5;
   m.diverged_rollouts = 1;
   m.state_prediction_ms = 32.0;
+  m.states_untrusted = 9;
   m.num_goals = 2;
   m.goal_names = {"goal.speed", "goal.direction"};
   m.goal_values = {0.6, 30.0};

@@ -153,8 +153,8 @@ TEST(WireCheck, NullOrNegativeLengthIsTruncated) {
 
 // Byte offsets of the count fields, worked out from the .lcm layout:
 // robot_state_t: hash 8 + six int64 48 + time 8 + awaiting_plan 1 + control_source 1 +
-// applied_plan_seq 8 + diverged 1 = 75.
-constexpr size_t kRobotStateNqOffset = 75;
+// applied_plan_seq 8 + diverged 1 + source 1 + trusted 1 + three double[3] 72 = 149.
+constexpr size_t kRobotStateNqOffset = 149;
 // plan_t (KnownPlan, planner "ilqg"): hash 8 + five int64 40 = 48 (planner length); text 52..56
 // ("ilqg\0"); interpolation 57; num_knots 58; knot_times 62 + 4 x 8 = 94 (nu).
 constexpr size_t kPlanPlannerLengthOffset = 48;
