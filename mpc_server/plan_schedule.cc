@@ -20,7 +20,8 @@ PlanSchedule::PlanSchedule(ScheduleConfig config) : config_(std::move(config)) {
 
 Offered PlanSchedule::Offer(const StateStamp& state) {
   const bool lockstep = config_.mode == Mode::kLockstep;
-  if (lockstep && !state.awaiting_plan) return Offered::kNotAwaited;
+  // An untrusted state holds the planner whether or not the sim awaits a plan for it.
+  if (lockstep && !state.awaiting_plan && state.trusted) return Offered::kNotAwaited;
   // Against the newest state taken, not the last one planned: the realtime planner takes states
   // mid-iteration, and a state overtaken on the bus must not replace a newer one.
   if (state.seq <= newest_seq_) {
@@ -28,6 +29,12 @@ Offered PlanSchedule::Offer(const StateStamp& state) {
     return state.seq == newest_seq_ ? Offered::kDuplicate : Offered::kStale;
   }
   newest_seq_ = state.seq;
+  if (!state.trusted) {
+    has_pending_ = false;  // nor is an older pending state planned: this one says it is untrue
+    holding_ = true;
+    return Offered::kUntrusted;
+  }
+  holding_ = false;
   const bool superseding = lockstep && has_pending_;  // the sim moved on without this answer
   pending_ = state;
   has_pending_ = true;
@@ -40,6 +47,7 @@ void PlanSchedule::ForgetNewest() { newest_seq_ = -1; }
 void PlanSchedule::Reset() {
   newest_seq_ = -1;
   has_pending_ = false;
+  holding_ = false;
 }
 
 bool PlanSchedule::TakePending(Host* host) {
@@ -62,6 +70,10 @@ void PlanSchedule::PlanAndPublish(Host* host, int iterations) {
     } else {
       host->Iterate();
     }
+  }
+  if (holding_) {
+    host->Withhold();
+    return;
   }
   host->Publish(iterations);
 }
@@ -89,7 +101,7 @@ void PlanSchedule::RunOnce(Host* host) {
       host->Handle(0.0);
       if (config_.measure_delay && has_pending_) host->ObserveDelay(planned_.time, pending_.time);
       if (config_.fresh_state) WaitForNextState(host);
-      if (!has_pending_) {  // keep refining until a newer one
+      if (!has_pending_ && !holding_) {  // keep refining until a newer one
         host->RepeatPlanned();
         pending_ = planned_;
         has_pending_ = true;

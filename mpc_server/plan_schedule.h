@@ -11,6 +11,11 @@
 //              fresh_state_wait_s, for a state that arrived after the plan went out.
 // A state no newer (seq) than the newest one taken is dropped, in either mode: a repeat, or one
 // overtaken on the bus, must not replace a newer one pending or being planned.
+// An untrusted state (an estimator initialising or lost: robot_state_t.trusted false) holds the
+// schedule: the pending state is dropped, nothing is published (a plan being made when it arrived
+// is withheld) and, in realtime, nothing is refined, until a trusted state newer than it arrives.
+// The sim's fallback holds the robot meanwhile (in lockstep only after sim_server's
+// --plan-timeout; without one the sim waits for a plan as it always does).
 //
 // The schedule holds only the states' stamps; the host (MpcServer) keeps the states themselves in
 // two slots, pending and planned, that it swaps and copies when told, so that nothing is allocated.
@@ -47,6 +52,7 @@ struct StateStamp {
   int64_t seq = -1;
   double time = 0;  // sim time (s)
   bool awaiting_plan = false;
+  bool trusted = true;
 };
 
 // What became of a state offered to the schedule.
@@ -56,6 +62,7 @@ enum class Offered {
   kNotAwaited,        // lockstep: the sim awaits no plan for it
   kDuplicate,         // the newest seq taken, again
   kStale,             // older than the newest taken
+  kUntrusted,         // newest, but not to be planned from: the schedule holds (see above)
 };
 
 class PlanSchedule {
@@ -81,6 +88,8 @@ class PlanSchedule {
     virtual void FinishIteration() = 0;
     // Publishes the plan answering the planned state, made with `iterations` iterations.
     virtual void Publish(int iterations) = 0;
+    // The plan made for the planned state is not published: an untrusted state arrived meanwhile.
+    virtual void Withhold() {}
     // The sim time of the state planned and of the newest one that arrived meanwhile.
     virtual void ObserveDelay(double planned_time, double newest_time) = 0;
     virtual void FreshStateTimedOut() = 0;
@@ -103,6 +112,8 @@ class PlanSchedule {
 
   const ScheduleConfig& config() const { return config_; }
   bool has_pending() const { return has_pending_; }
+  // Whether the newest state was untrusted: nothing is planned or published until a trusted one.
+  bool holding() const { return holding_; }
   int64_t states_taken() const { return states_taken_; }
 
  private:
@@ -112,6 +123,7 @@ class PlanSchedule {
 
   ScheduleConfig config_;
   bool has_pending_ = false;
+  bool holding_ = false;
   StateStamp pending_, planned_;
   int64_t newest_seq_ = -1;   // the newest state taken this episode
   int64_t states_taken_ = 0;  // over all episodes

@@ -87,8 +87,10 @@ void MpcServer::OnState(const hbmpc_msgs::robot_state_t& msg) {
     bus_->counters().Increment("episode_joined");
     schedule_.ForgetNewest();
   }
-  switch (schedule_.Offer(
-      {.seq = msg.seq, .time = msg.time, .awaiting_plan = msg.awaiting_plan != 0})) {
+  switch (schedule_.Offer({.seq = msg.seq,
+                           .time = msg.time,
+                           .awaiting_plan = msg.awaiting_plan != 0,
+                           .trusted = msg.trusted != 0})) {
     case Offered::kTakenSuperseding:
       bus_->counters().Increment("state_superseded");  // the sim moved on without this answer
       [[fallthrough]];
@@ -96,6 +98,14 @@ void MpcServer::OnState(const hbmpc_msgs::robot_state_t& msg) {
       pending_ = msg;
       return;
     case Offered::kNotAwaited:
+      return;
+    case Offered::kUntrusted:
+      // An estimator initialising or lost: planning from it would steer the robot by a state
+      // that is not true. No plan goes out, so the sim's fallback holds.
+      bus_->counters().Increment("state_untrusted");
+      ++states_untrusted_;
+      log_.Warn("state_untrusted", "holding: state " + std::to_string(msg.seq) +
+                                       " is not trusted, no plan is published until one is");
       return;
     // Counted apart, so that a fault on the state path can be told from a loss.
     case Offered::kDuplicate:
@@ -276,6 +286,7 @@ void MpcServer::Publish(int iterations) {
   status.step_size = last.step_size;
   status.diverged_rollouts = sum.diverged_rollouts;
   status.state_prediction_ms = 1e3 * predicted_steps * model_->opt.timestep;
+  status.states_untrusted = states_untrusted_;
   cost_->GoalValues(&status.goal_names, &status.goal_values);
   status.num_goals = static_cast<int32_t>(status.goal_names.size());
   bus_->Publish(channels_.planner_status, &status);
@@ -295,6 +306,8 @@ void MpcServer::Publish(int iterations) {
   }
 }
 
+void MpcServer::Withhold() { bus_->counters().Increment("plans_withheld_untrusted"); }
+
 void MpcServer::ObserveDelay(double planned_time, double newest_time) {
   if (compensator_) compensator_->ObserveDelay(planned_time, newest_time);
 }
@@ -302,6 +315,11 @@ void MpcServer::ObserveDelay(double planned_time, double newest_time) {
 void MpcServer::FreshStateTimedOut() { bus_->counters().Increment("fresh_state_timeout"); }
 
 void MpcServer::Beat() {
+  if (schedule_.holding()) {
+    heartbeat_.Tick(hbmpc_msgs::heartbeat_t::DEGRADED,
+                    "holding: the newest state is not trusted, no plan is published");
+    return;
+  }
   heartbeat_.Tick(
       episode_id_ < 0 ? hbmpc_msgs::heartbeat_t::READY : hbmpc_msgs::heartbeat_t::RUNNING,
       planner_->name() + " on " + task_ + "/" + variant_);

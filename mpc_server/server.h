@@ -14,7 +14,10 @@
 // arrives (one planner loop) it plans with the cost's defaults. The heartbeat counter
 // cost_parameters_set counts the parameters applied. A state no newer than the newest one taken
 // (seq) is dropped and counted: state_duplicate (the same seq again), state_stale (older); a
-// command with a number the sim would refuse or that cannot be used is rejected whole.
+// command with a number the sim would refuse or that cannot be used is rejected whole. A state
+// that is not trusted (robot_state_t.trusted false) is planned from by nothing: the planner holds
+// (plan_schedule.h), counts it (state_untrusted; plans_withheld_untrusted for a plan it was making
+// when one arrived, planner_status_t.states_untrusted), and its heartbeat says DEGRADED.
 
 #include <mujoco/mujoco.h>
 
@@ -103,6 +106,7 @@ class MpcServer : private PlanSchedule::Host {
   void PrepareIteration() override;
   void FinishIteration() override;
   void Publish(int iterations) override;
+  void Withhold() override;
   void ObserveDelay(double planned_time, double newest_time) override;
   void FreshStateTimedOut() override;
   void Beat() override;
@@ -136,6 +140,7 @@ class MpcServer : private PlanSchedule::Host {
   int predicted_steps_ = 0;       // by the latency compensator, for the plan being made
   IterationStats iteration_sum_;  // over the iterations of the plan being made
   int64_t iterations_run_ = 0, derivative_knots_run_ = 0;  // for the exit log
+  int64_t states_untrusted_ = 0;                           // for planner_status_t
   std::optional<LatencyCompensator>
       compensator_;  // with compensate_latency, realtime or delayed lockstep
   std::optional<DegradationPolicy> degradation_;  // with plan_budget_ms, realtime

@@ -387,6 +387,49 @@ TEST_F(MpcServerScenario, RepeatedAndOvertakenStatesAreCountedAndNotAnswered) {
   EXPECT_EQ(plans_[1].answers_state_seq, 7);
 }
 
+// An estimator's state is read from the channel --state-channel names, and an untrusted one (the
+// estimator initialising) is planned from by nothing: no plan, no status, a count and a DEGRADED
+// heartbeat, until a trusted one comes.
+class MpcServerOnEstimates : public MpcServerScenario {
+  std::vector<std::string> ModeArgs() const override {
+    return {"--state-channel", "HBMPC_STATE_ESTIMATE"};
+  }
+};
+
+TEST_F(MpcServerOnEstimates, PlansNothingFromAnUntrustedStateAndSaysSo) {
+  lcm::LCM raw(url_);
+  robot_state_t truth = State(0);
+  raw.publish("HBMPC_STATE", &truth);  // not the channel it reads
+  testing::HandleUntil(
+      bus_, [] { return false; }, 0.5);
+  EXPECT_TRUE(plans_.empty());
+  for (int64_t seq = 1; seq <= 3; ++seq) {
+    robot_state_t untrusted = State(seq);
+    untrusted.source = robot_state_t::SOURCE_ESTIMATE;
+    untrusted.trusted = 0;
+    raw.publish("HBMPC_STATE_ESTIMATE", &untrusted);
+  }
+  testing::HandleUntil(
+      bus_, [] { return false; }, 0.5);
+  EXPECT_TRUE(plans_.empty());
+  EXPECT_TRUE(statuses_.empty());
+  ASSERT_TRUE(FreshHeartbeat());
+  EXPECT_EQ(Counter("state_untrusted"), 3);
+  EXPECT_EQ(heartbeats_.at("mpc_server").state, +heartbeat_t::DEGRADED);
+  EXPECT_NE(heartbeats_.at("mpc_server").detail.find("not trusted"), std::string::npos);
+
+  robot_state_t trusted = State(4);
+  trusted.source = robot_state_t::SOURCE_ESTIMATE;
+  raw.publish("HBMPC_STATE_ESTIMATE", &trusted);
+  ASSERT_TRUE(testing::HandleUntil(
+      bus_, [&] { return plans_.size() == 1 && statuses_.size() == 1; }, 10));
+  EXPECT_EQ(plans_[0].answers_state_seq, 4);
+  EXPECT_EQ(statuses_[0].states_untrusted, 3);  // the status after the hold says how long it was
+  ASSERT_TRUE(FreshHeartbeat());
+  EXPECT_EQ(heartbeats_.at("mpc_server").state, +heartbeat_t::RUNNING);
+  EXPECT_EQ(Counter("state_received"), 4);  // the truth on HBMPC_STATE was never received
+}
+
 // A command is checked whole before any of it is applied: a RESET the sim would refuse (its noise
 // out of [0, 1]) does not reset the planner, and a non-finite parameter value leaves the valid
 // ones before it unapplied too.

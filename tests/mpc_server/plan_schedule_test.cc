@@ -29,6 +29,8 @@ struct Arrival {
 
 StateStamp Awaited(int64_t seq, double time) { return {seq, time, true}; }
 StateStamp Streamed(int64_t seq, double time) { return {seq, time, false}; }
+// An estimator's state it does not trust yet (robot_state_t.trusted false).
+StateStamp Untrusted(int64_t seq, double time, bool awaiting) { return {seq, time, awaiting, false}; }
 
 class FakeHost : public PlanSchedule::Host {
  public:
@@ -68,6 +70,7 @@ class FakeHost : public PlanSchedule::Host {
   void Publish(int iterations) override {
     trace.push_back("publish " + std::to_string(planned_.seq) + " x" + std::to_string(iterations));
   }
+  void Withhold() override { trace.push_back("withhold " + std::to_string(planned_.seq)); }
   void ObserveDelay(double planned_time, double newest_time) override {
     delays.push_back({planned_time, newest_time});
   }
@@ -240,6 +243,53 @@ TEST(PlanSchedule, WaitsIdleWhenNoStateIsPending) {
   RunPasses(&schedule, &host, 2);
   EXPECT_TRUE(host.trace.empty());
   EXPECT_DOUBLE_EQ(host.NowS(), 0.1);
+}
+
+TEST(PlanSchedule, LockstepPlansNothingFromAnUntrustedStateNorFromOneItSupersedes) {
+  PlanSchedule schedule({.mode = Mode::kLockstep, .iterations = 1});
+  FakeHost host(&schedule);
+  host.Arrive(0.0, Awaited(1, 0.00));
+  host.Arrive(0.1, Awaited(2, 0.01));
+  host.Arrive(0.1, Untrusted(3, 0.02, true));  // before the planner took 2: 2 is not planned
+  host.Arrive(0.2, Untrusted(4, 0.03, false));  // not awaited, and untrusted: still holding
+  host.Arrive(0.3, Awaited(5, 0.04));
+  RunPasses(&schedule, &host, 10);
+  EXPECT_EQ(host.trace, (Trace{"load 1", "iterate", "publish 1 x1", "load 5", "iterate",
+                               "publish 5 x1"}));
+  EXPECT_EQ(host.offered, (std::vector<Offered>{Offered::kTaken, Offered::kTaken,
+                                                Offered::kUntrusted, Offered::kUntrusted,
+                                                Offered::kTaken}));
+  EXPECT_FALSE(schedule.holding());  // a trusted state ended the hold
+}
+
+TEST(PlanSchedule, RealtimeStopsRefiningOnAnUntrustedStateUntilATrustedOneArrives) {
+  PlanSchedule schedule({.mode = Mode::kRealtime});
+  FakeHost host(&schedule);
+  host.Arrive(0.0, Streamed(1, 0.000));
+  host.Arrive(0.015, Untrusted(2, 0.002, false));  // during the second iteration
+  host.Arrive(0.2, Streamed(3, 0.004));
+  RunPasses(&schedule, &host, 4);
+  EXPECT_TRUE(schedule.holding());
+  RunPasses(&schedule, &host, 2);
+  EXPECT_EQ(host.trace, (Trace{"load 1", "iterate", "publish 1 x1", "repeat 1",  //
+                               "load 1", "iterate", "publish 1 x1",              // 2 arrived
+                               "load 3", "iterate", "publish 3 x1", "repeat 3"}));
+  EXPECT_FALSE(schedule.holding());
+  // Stale untrusted states change nothing; a reset forgets the hold.
+  EXPECT_EQ(schedule.Offer(Untrusted(2, 0.002, false)), Offered::kStale);
+  EXPECT_EQ(schedule.Offer(Untrusted(4, 0.006, false)), Offered::kUntrusted);
+  EXPECT_FALSE(schedule.has_pending());
+  schedule.Reset();
+  EXPECT_FALSE(schedule.holding());
+}
+
+TEST(PlanSchedule, APlanMadeWhileAnUntrustedStateArrivedIsWithheld) {
+  PlanSchedule schedule({.mode = Mode::kRealtime, .split_iteration = true});
+  FakeHost host(&schedule);
+  host.Arrive(0.0, Streamed(1, 0.000));
+  host.Arrive(0.003, Untrusted(2, 0.002, false));  // during the first half
+  RunPasses(&schedule, &host, 2);
+  EXPECT_EQ(host.trace, (Trace{"load 1", "prepare", "finish", "withhold 1"}));
 }
 
 TEST(PlanSchedule, RefusesWhatItCannotRun) {
