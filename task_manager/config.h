@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "task_manager/episode.h"
@@ -26,5 +27,17 @@ struct TaskManagerConfig {
   double heartbeat_period_s = 0.5;
   std::string checkpoint_path;  // empty: no checkpoint, a restart starts a new episode
 };
+
+// Whether a --wait-for process is a planner, which the task manager re-sends the episode
+// definition (cost parameters, goals) when it comes up mid-episode. The system's other roles are
+// not: sim_server, state_estimator (an estimate is not a plan), logger, viewer and task_manager;
+// any other name is, so that a stand-in planner (scripted_planner) or a lab's own is told too.
+inline bool IsPlannerProcess(std::string_view process) {
+  for (const std::string_view other :
+       {"sim_server", "state_estimator", "logger", "viewer", "task_manager"}) {
+    if (process == other) return false;
+  }
+  return true;
+}
 
 }  // namespace hbmpc::task_manager

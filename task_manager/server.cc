@@ -98,8 +98,8 @@ void TaskManager::SaveCheckpoint() {
 }
 
 bool TaskManager::IsPlanner(const std::string& process) const {
-  return process != "sim_server" && std::find(config_.wait_for.begin(), config_.wait_for.end(),
-                                              process) != config_.wait_for.end();
+  return IsPlannerProcess(process) && std::find(config_.wait_for.begin(), config_.wait_for.end(),
+                                                process) != config_.wait_for.end();
 }
 
 void TaskManager::AnnounceEpisode() {
@@ -204,6 +204,16 @@ void TaskManager::PublishStatus(int64_t state_seq, int64_t state_utime) {
 void TaskManager::OnState(const hbmpc_msgs::robot_state_t& msg) {
   if (msg.episode_id != config_.episode_id) return;
   if (!state::AcceptState(msg, model_, fingerprint_, &bus_->counters(), &log_)) return;
+  // The benchmark scores the true state: an estimate published on the state channel (an estimator
+  // misconfigured onto the sim's channel) must neither be scored nor pass for the sim's answer to
+  // the reset.
+  if (msg.source != hbmpc_msgs::robot_state_t::SOURCE_SIM_TRUTH) {
+    bus_->counters().Increment("state_rejected_not_truth");
+    log_.Warn("state_not_truth", "rejected a state on " + channels_.state +
+                                     " that is not the sim's truth (source " +
+                                     std::to_string(msg.source) + "): the score is the true state's");
+    return;
+  }
   reset_seen_ = true;
   if (!started_ || episode_.ended()) return;
   if (msg.seq == last_state_seq_) {  // a lockstep re-send: acknowledge again

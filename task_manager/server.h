@@ -5,6 +5,12 @@
 // Every state that awaits a plan is acknowledged with an episode status (after any command it
 // causes), so a lockstep sim run with --wait-for-episode-status applies those commands at a
 // deterministic step.
+// It scores the sim's true state only: it reads the state channel (HBMPC_STATE, the sim's; never
+// the estimate's HBMPC_STATE_ESTIMATE, which `hbmpc run` gives only the planner) and rejects a
+// state whose source is not SOURCE_SIM_TRUTH (state_rejected_not_truth). Of the --wait-for
+// processes, the planners (IsPlannerProcess in config.h: all but sim_server, state_estimator,
+// logger, viewer and task_manager) are re-sent the episode definition when they come up
+// mid-episode.
 //
 // Restarting the task manager (checkpoint_path, the --checkpoint flag; `hbmpc run` passes
 // OUT/checkpoint.json). Order at each state:
