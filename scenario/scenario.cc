@@ -373,6 +373,7 @@ const std::map<std::string, Key>& Keys() {
       {"latency_compensation", Choice(&Scenario::latency_compensation, {"on", "off"})},
       {"split_iteration", Choice(&Scenario::split_iteration, {"on", "off"})},
       {"fresh_state", Choice(&Scenario::fresh_state, {"on", "off"})},
+      {"state_source", Choice(&Scenario::state_source, {"truth", "estimator"})},
       {"iterations", Ranged(&Scenario::iterations, 1, 1e4, "[1, 10000]")},
       {"plan_delay_steps",
        Ranged(&Scenario::plan_delay_steps, 0, 1e4, "[0, 10000] physics steps (lockstep)")},
@@ -559,6 +560,7 @@ std::string ToYaml(const Scenario& s) {
   out << YAML::Key << "latency_compensation" << YAML::Value << s.latency_compensation;
   out << YAML::Key << "split_iteration" << YAML::Value << s.split_iteration;
   out << YAML::Key << "fresh_state" << YAML::Value << s.fresh_state;
+  out << YAML::Key << "state_source" << YAML::Value << s.state_source;
   out << YAML::Key << "threads" << YAML::Value << s.threads;
   out << YAML::Key << "seed" << YAML::Value << s.seed;
   out << YAML::Key << "reset_noise" << YAML::Value << s.reset_noise;

@@ -27,6 +27,9 @@
 //   split_iteration: off       # realtime: on = take the newest state between an iteration's halves
 //   fresh_state: off           # realtime: on = start each iteration on a state newer than the
 //                              # last plan (waiting for it) instead of the newest one waiting
+//   state_source: truth        # what the planner plans from: truth (the sim's state) |
+//                              # estimator (state_estimator's estimate from the sim's sensor
+//                              # messages; `hbmpc run` starts it); the score is the truth's
 //   threads: 0                 # planner threads (0: all hardware threads)
 //   seed: 0
 //   reset_noise: 0.01
@@ -122,6 +125,10 @@ struct Scenario {
   std::string latency_compensation = "on";
   std::string split_iteration = "off";
   std::string fresh_state = "off";
+  // What the planner plans from: "truth", the sim's state (HBMPC_STATE); "estimator", the
+  // state_estimator's estimate (HBMPC_STATE_ESTIMATE) from the sim's sensor messages. The score is
+  // the truth's either way.
+  std::string state_source = "truth";
   int threads = 0;
   int64_t seed = 0;
   double reset_noise = 0.01;

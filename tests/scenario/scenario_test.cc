@@ -153,6 +153,20 @@ TEST(Scenario, WalkScheduleAsAListOrAsTextAndRefusedWhereItCannotApply) {
   EXPECT_NE(owned.find("goal.speed_offset"), std::string::npos) << owned;
 }
 
+TEST(Scenario, StateSourceIsTruthOrEstimatorAndWrittenBack) {
+  EXPECT_EQ(LoadScenario(Write("task: stand\n")).state_source, "truth");
+  const Scenario s = LoadScenario(Write("task: walk\nstate_source: estimator\n"));
+  EXPECT_EQ(s.state_source, "estimator");
+  EXPECT_NE(ToYaml(s).find("state_source: estimator\n"), std::string::npos) << ToYaml(s);
+  EXPECT_EQ(LoadScenario(Write(ToYaml(s))).state_source, "estimator");
+  EXPECT_EQ(LoadScenario(Write("task: walk\n"), {"state_source=estimator"}).state_source,
+            "estimator");
+  const std::string bad = ErrorOf("task: stand\nstate_source: kalman\n");
+  EXPECT_NE(bad.find("key 'state_source': 'kalman' is not one of truth | estimator"),
+            std::string::npos)
+      << bad;
+}
+
 TEST(Scenario, RealtimeRateSlowsTheClockWithinItsRange) {
   EXPECT_EQ(LoadScenario(Write("task: stand\n")).realtime_rate, 1.0);
   EXPECT_EQ(LoadScenario(Write("task: stand\n"), {"realtime_rate=0.25"}).realtime_rate, 0.25);
