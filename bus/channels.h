@@ -22,6 +22,11 @@ struct Channels {
   std::string sensors = "HBMPC_SENSORS";          // sim_server / robot driver: robot_sensors_t
 };
 
+// Where a state estimator publishes its robot_state_t (state_estimator's --state-channel): with
+// `state_source: estimator` the planner reads it instead of HBMPC_STATE; the task manager never
+// does (the score is the sim's truth).
+inline constexpr const char* kStateEstimateChannel = "HBMPC_STATE_ESTIMATE";
+
 // Adds --lcm-url and one --<name>-channel flag per channel.
 void AddBusFlags(CLI::App* app, std::string* lcm_url, Channels* channels);
 

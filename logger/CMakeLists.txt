@@ -3,7 +3,7 @@
 set(hbmpc_logger_sources
     log_file.cc message_types.cc sequence_tracker.cc decoded_log.cc run_metadata.cc
     event_queue.cc recorder.cc csv_table.cc export_csv.cc check.cc logged_scenario.cc report.cc
-    replay.cc resim.cc)
+    replay.cc resim.cc estimation_error.cc)
 list(TRANSFORM hbmpc_logger_sources PREPEND ${CMAKE_CURRENT_LIST_DIR}/)
 add_library(hbmpc_logger ${hbmpc_logger_sources})
 target_include_directories(hbmpc_logger PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "disturbances/message.h"
+#include "logger/estimation_error.h"
 #include "logger/logged_scenario.h"
 #include "model/fingerprint.h"
 #include "model/model.h"
@@ -111,6 +112,8 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
       report.AddDisturbance(*d);
     } else if (const auto* st = std::get_if<hbmpc_msgs::robot_state_t>(&e.message)) {
       if (st->episode_id != config.episode_id) continue;
+      // As the task manager: the score is the sim's truth, never an estimate logged beside it.
+      if (st->source != hbmpc_msgs::robot_state_t::SOURCE_SIM_TRUTH) continue;
       if (!state::CheckState(*st, model.get(), fingerprint).ok()) continue;
       if (!started || episode.ended()) continue;
       if (st->seq <= last_state_seq) continue;  // a lockstep re-send, or out of order
@@ -141,6 +144,13 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
   for (size_t i = 0; i < factors.names.size(); ++i)
     last_factors[factors.names[i]] = factors.values[i];
   out["last_factors"] = last_factors;
+  try {
+    if (const auto error = EstimationErrorFromLog(log, model.get())) {
+      out["estimation_error"] = ToJson(*error);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw ReportError(e.what());
+  }
   nlohmann::json undecodable = nlohmann::json::object();
   for (const auto& [channel, u] : log.undecodable) undecodable[channel] = u.count;
   out["log"] = {{"events", log.events.size()},

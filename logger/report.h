@@ -27,7 +27,8 @@ struct ReportError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The summary fields, plus "last_factors" (the last scored reward's factors), "log" (events per
+// The summary fields, plus "estimation_error" when the log has a state estimator's estimates
+// (estimation_error.h), "last_factors" (the last scored reward's factors), "log" (events per
 // channel, sequence gaps, unknown and undecodable events) and "not_recomputable".
 nlohmann::json ReportFromLog(const DecodedLog& log);
 

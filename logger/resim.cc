@@ -66,6 +66,8 @@ std::string Collect(const DecodedLog& log, LoggedEpisode* ep) {
   for (const auto& e : log.events) {
     if (const auto* s = std::get_if<robot_state_t>(&e.message)) {
       if (s->episode_id != id) continue;
+      // The sim's states are what a fresh sim reproduces; an estimator's are not the sim's.
+      if (s->source != robot_state_t::SOURCE_SIM_TRUTH) continue;
       ep->states.emplace(s->physics_step, s);
       applied.insert(s->applied_plan_seq);
       if (all_steps.empty() || all_steps.back() != s->physics_step)

@@ -30,8 +30,12 @@ void SortByUtime(std::vector<T>* v) {
 LogTimeline::LogTimeline(const logger::DecodedLog& log, const std::string& source)
     : source_(source) {
   std::map<int64_t, int> states_per_episode;
+  // The sim's states only: an estimator's, logged beside them, are drawn by nobody.
+  auto truth = [](const hbmpc_msgs::robot_state_t* s) {
+    return s && s->source == hbmpc_msgs::robot_state_t::SOURCE_SIM_TRUTH;
+  };
   for (const auto& e : log.events) {
-    if (const auto* s = std::get_if<hbmpc_msgs::robot_state_t>(&e.message)) {
+    if (const auto* s = std::get_if<hbmpc_msgs::robot_state_t>(&e.message); truth(s)) {
       ++states_per_episode[s->episode_id];
     }
   }
@@ -44,7 +48,7 @@ LogTimeline::LogTimeline(const logger::DecodedLog& log, const std::string& sourc
                     ->first;
   for (const auto& e : log.events) {
     if (const auto* s = std::get_if<hbmpc_msgs::robot_state_t>(&e.message)) {
-      if (s->episode_id == episode_id_) states_.push_back(*s);
+      if (truth(s) && s->episode_id == episode_id_) states_.push_back(*s);
     } else if (const auto* st = std::get_if<hbmpc_msgs::episode_status_t>(&e.message)) {
       if (st->episode_id == episode_id_) statuses_.push_back(*st);
     } else if (const auto* p = std::get_if<hbmpc_msgs::plan_t>(&e.message)) {

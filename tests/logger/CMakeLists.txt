@@ -4,6 +4,8 @@ set(dir ${CMAKE_CURRENT_LIST_DIR})
 hbmpc_unit_test(log_file_test SOURCES ${dir}/log_file_test.cc LIBS hbmpc_logger)
 hbmpc_unit_test(decoded_log_test SOURCES ${dir}/decoded_log_test.cc LIBS hbmpc_logger)
 hbmpc_unit_test(concatenate_logs_test SOURCES ${dir}/concatenate_logs_test.cc LIBS hbmpc_logger)
+hbmpc_unit_test(estimation_error_test SOURCES ${dir}/estimation_error_test.cc
+                LIBS hbmpc_logger hbmpc_sim)
 hbmpc_scenario_test(logger_scenario_test SOURCES ${dir}/logger_scenario_test.cc
                     LIBS hbmpc_logger hbmpc_scenario_support TIMEOUT 900)
 target_compile_definitions(logger_scenario_test PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
