@@ -9,7 +9,8 @@ hbmpc_strict(hbmpc_launcher_core)
 # (--check-config), and cmake/LinkGraph.cmake keeps it so.
 add_library(hbmpc_launcher run_commands.cc progress_line.cc run.cc)
 target_link_libraries(hbmpc_launcher PUBLIC hbmpc_scenario hbmpc_launcher_core hbmpc_bus hbmpc_model
-                      hbmpc_task_manager_core yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog)
+                      hbmpc_task_manager_core hbmpc_logger yaml-cpp nlohmann_json::nlohmann_json
+                      spdlog::spdlog)
 hbmpc_strict(hbmpc_launcher)
 
 add_executable(hbmpc main.cc)

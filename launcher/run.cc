@@ -19,6 +19,8 @@
 #include "launcher/child_process.h"
 #include "launcher/progress_line.h"
 #include "launcher/run_commands.h"
+#include "logger/decoded_log.h"
+#include "logger/estimation_error.h"
 #include "model/model.h"
 #include "plant/plant.h"
 #include "realtime_resources/realtime_resources.h"
@@ -228,6 +230,31 @@ void AddResourcesToSummary(const RunFiles& f, const EpisodeCommands& commands) {
   AddToSummary(f.summary, "realtime_resources", reports);
 }
 
+// With state_source: estimator, the estimate's error against the sim's truth, from the run's log
+// (the only place both streams are; the task manager reads the truth alone): summary.json's
+// estimation_error, and DIR/estimation_trace.json for the eval report's plot.
+void AddEstimationToSummary(const RunFiles& f, const mjModel* m) {
+  try {
+    if (!fs::exists(f.recording)) {
+      spdlog::warn("hbmpc run: no {}: summary.json has no estimation_error", f.recording);
+      return;
+    }
+    const logger::DecodedLog log = logger::LoadLog(f.recording, bus::Channels{});
+    const std::optional<logger::EstimationError> error = logger::EstimationErrorFromLog(log, m);
+    if (!error) {
+      spdlog::warn("hbmpc run: {} has no estimate on {}: summary.json has no estimation_error",
+                   f.recording, bus::kStateEstimateChannel);
+      return;
+    }
+    AddToSummary(f.summary, "estimation_error", logger::ToJson(*error));
+    std::ofstream(f.estimation_trace) << logger::ToJson(logger::EstimationTraceFromLog(log, m))
+                                      << "\n";
+  } catch (const std::exception& e) {
+    spdlog::warn("hbmpc run: the estimation error could not be measured from {}: {}", f.recording,
+                 e.what());
+  }
+}
+
 }  // namespace
 
 int RunScenario(const Scenario& s, const RunOptions& o) {
@@ -238,8 +265,14 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
   CheckFitsTheTask(s, model.get(), o);
   const Cadence cadence = ResolveCadence(s, model->opt.timestep);
   const RunFiles files(o.out_dir);
-  PrepareOutput(s, files);
   const EpisodeCommands commands = MakeEpisodeCommands(s, o, files, cadence);
+  // Before anything is created or started: a run without one of its processes cannot be carried
+  // out.
+  if (const std::string missing = MissingExecutable(commands); !missing.empty()) {
+    spdlog::error("hbmpc run: {}", missing);
+    return 1;
+  }
+  PrepareOutput(s, files);
 
   bus::Bus bus(o.lcm_url);
   Watch watch(&bus);
@@ -274,6 +307,8 @@ int RunScenario(const Scenario& s, const RunOptions& o) {
     return 1;
   }
   AddToSummary(files.summary, "recording_complete", recording_problem.empty());
+  AddToSummary(files.summary, "state_source", s.state_source);
+  if (s.state_source == "estimator") AddEstimationToSummary(files, model.get());
   if (!s.plant.IsDefault() || !s.plant_randomization.IsEmpty()) AddPlantToSummary(s, files);
   // The model the planner planned on, where it was not the shipped scene (mpc_server logs the
   // same spec as it starts).

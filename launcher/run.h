@@ -28,7 +28,8 @@ struct RunOptions {
 
 // Returns the exit code: 0 when the episode ran (a fall is a result; so is an incomplete recording,
 // which `recording_complete` reports), 1 when it could not be carried out (a process died or timed
-// out; the message says which and where its log is).
+// out, or one of its executables is missing: nothing is started; the message says which and where
+// its log or its path is).
 // Throws ScenarioError, before creating anything, for a scene that does not compile; a scene, cost
 // or cost parameter that does not fit the task; planner settings the planner refuses; a
 // publish_every or plan_delay_steps the run cannot keep.

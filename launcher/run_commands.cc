@@ -4,6 +4,7 @@
 #include <optional>
 #include <sstream>
 
+#include "bus/channels.h"
 #include "disturbances/spec_json.h"
 #include "plant/plant.h"
 #include "rewards/task_kind.h"
@@ -45,7 +46,8 @@ RunFiles::RunFiles(const std::string& dir)
       checkpoint(In(dir, "checkpoint.json")),
       sim_summary(In(dir, "sim_summary.json")),
       recording(In(dir, "run.lcmlog")),
-      recorder_stats(In(dir, "logger_stats.json")) {}
+      recorder_stats(In(dir, "logger_stats.json")),
+      estimation_trace(In(dir, "estimation_trace.json")) {}
 
 std::string FlagNumber(double v) {
   std::ostringstream out;
@@ -79,11 +81,15 @@ Cadence ResolveCadence(const Scenario& s, double physics_timestep) {
   return c;
 }
 
+bool OnEstimates(const Scenario& s) { return s.state_source == "estimator"; }
+
 ChildCommand PlannerCommand(const Scenario& s, const RunOptions& o, const RunFiles& f) {
   if (s.planner == "scripted") {
-    return {"scripted_planner",
-            {In(o.bin_dir, "scripted_planner"), "--lcm-url", o.lcm_url, "--scene", s.scene},
-            In(f.logs, "scripted_planner.log")};
+    ChildCommand c{"scripted_planner",
+                   {In(o.bin_dir, "scripted_planner"), "--lcm-url", o.lcm_url, "--scene", s.scene},
+                   In(f.logs, "scripted_planner.log")};
+    if (OnEstimates(s)) Append(&c.argv, {"--state-channel", bus::kStateEstimateChannel});
+    return c;
   }
   ChildCommand c{
       "mpc_server",
@@ -105,7 +111,17 @@ ChildCommand PlannerCommand(const Scenario& s, const RunOptions& o, const RunFil
   }
   AppendResources(&c.argv, s.realtime_resources.planner);
   if (s.plan_budget_ms > 0) Append(&c.argv, {"--plan-budget-ms", FlagNumber(s.plan_budget_ms)});
+  // No flag on the truth, so that a run on it starts the planner as it always did.
+  if (OnEstimates(s)) Append(&c.argv, {"--state-channel", bus::kStateEstimateChannel});
   return c;
+}
+
+ChildCommand EstimatorCommand(const Scenario& s, const RunOptions& o, const RunFiles& f) {
+  const bus::Channels defaults;
+  return {"state_estimator",
+          {In(o.bin_dir, "state_estimator"), "--lcm-url", o.lcm_url, "--scene", s.scene,
+           "--sensors-channel", defaults.sensors, "--state-channel", bus::kStateEstimateChannel},
+          In(f.logs, "state_estimator.log")};
 }
 
 ChildCommand SimCommand(const Scenario& s, const RunOptions& o, const RunFiles& f,
@@ -132,6 +148,7 @@ ChildCommand SimCommand(const Scenario& s, const RunOptions& o, const RunFiles& 
   if (!s.disturbances.IsEmpty()) {
     Append(&c.argv, {"--disturbances", disturbances::Describe(s.disturbances).dump()});
   }
+  if (OnEstimates(s)) c.argv.push_back("--publish-sensors");
   return c;
 }
 
@@ -207,10 +224,30 @@ ChildCommand RecorderCommand(const Scenario& s, const RunOptions& o, const RunFi
 EpisodeCommands MakeEpisodeCommands(const Scenario& s, const RunOptions& o, const RunFiles& f,
                                     const Cadence& c) {
   EpisodeCommands e;
-  e.services = {PlannerCommand(s, o, f), SimCommand(s, o, f, c)};
-  const std::string& planner = e.services.front().name;
-  e.task_manager = TaskManagerCommand(s, o, f, c, {"sim_server", planner});
+  const ChildCommand planner = PlannerCommand(s, o, f);
+  if (OnEstimates(s)) {
+    // The estimator before the sim, so that it hears the first sensor messages.
+    e.services = {planner, EstimatorCommand(s, o, f), SimCommand(s, o, f, c)};
+    e.task_manager = TaskManagerCommand(s, o, f, c, {"sim_server", "state_estimator", planner.name});
+  } else {
+    e.services = {planner, SimCommand(s, o, f, c)};
+    e.task_manager = TaskManagerCommand(s, o, f, c, {"sim_server", planner.name});
+  }
   return e;
+}
+
+std::string MissingExecutable(const EpisodeCommands& commands) {
+  std::vector<const ChildCommand*> all;
+  for (const ChildCommand& c : commands.services) all.push_back(&c);
+  all.push_back(&commands.task_manager);
+  for (const ChildCommand* c : all) {
+    const std::string& path = c->argv.front();
+    if (fs::exists(path)) continue;
+    std::string why = "the run needs " + c->name + ", and there is no " + path;
+    if (c->name == "state_estimator") why += " (state_source: estimator starts it)";
+    return why + "; build it: cmake --build build --target " + c->name;
+  }
+  return "";
 }
 
 std::vector<std::string> CheckConfigCommand(const Scenario& s, const RunOptions& o) {

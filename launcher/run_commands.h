@@ -22,6 +22,7 @@ struct RunFiles {
   std::string sim_summary;
   std::string recording;  // the logger's run.lcmlog
   std::string recorder_stats;
+  std::string estimation_trace;  // state_source: estimator: estimate against truth, for plots
 };
 
 // The physics-step cadences the scenario resolves to on its scene.
@@ -58,17 +59,27 @@ std::string ScenarioFileText(const scenario::Scenario& s);
 // the episode to those of them other than sim_server that restart: the planners).
 ChildCommand TaskManagerCommand(const scenario::Scenario& s, const RunOptions& o, const RunFiles& f,
                                 const Cadence& c, const std::vector<std::string>& wait_for);
+// With `state_source: estimator`: state_estimator, reading the sim's sensor messages
+// (HBMPC_SENSORS) and publishing its estimate on bus::kStateEstimateChannel, which the planner then
+// reads (PlannerCommand adds --state-channel) and the task manager does not.
+ChildCommand EstimatorCommand(const scenario::Scenario& s, const RunOptions& o, const RunFiles& f);
 // The logger recording the run into f.recording.
 ChildCommand RecorderCommand(const scenario::Scenario& s, const RunOptions& o, const RunFiles& f);
 
 // The episode's processes: services are started in this order before the task manager and stopped
-// in this order after it; a service that exits while the episode runs fails the run.
+// in this order after it; a service that exits while the episode runs fails the run. With
+// `state_source: estimator`: planner, state_estimator, sim (with --publish-sensors), and the task
+// manager waits for all three.
 struct EpisodeCommands {
   std::vector<ChildCommand> services;
   ChildCommand task_manager;
 };
 EpisodeCommands MakeEpisodeCommands(const scenario::Scenario& s, const RunOptions& o,
                                     const RunFiles& f, const Cadence& c);
+
+// "" when every executable the commands start is in the build; otherwise an error naming the first
+// one missing, its path, and the target to build.
+std::string MissingExecutable(const EpisodeCommands& commands);
 
 // mpc_server --check-config (mpc_server/check_config.h): the cost, its parameters and, unless the
 // planner is scripted, the planner and its settings, built on the scene by the binary that will

@@ -1,6 +1,6 @@
 hbmpc_scenario_test(run_scenario_test SOURCES run_scenario_test.cc
                     LIBS hbmpc_scenario_support nlohmann_json::nlohmann_json TIMEOUT 600)
-add_dependencies(run_scenario_test hbmpc mpc_server sim_server task_manager scripted_planner)
+add_dependencies(run_scenario_test hbmpc mpc_server sim_server task_manager scripted_planner logger)
 
 hbmpc_unit_test(campaign_test SOURCES campaign_test.cc LIBS hbmpc_campaign)
 hbmpc_unit_test(eval_report_test SOURCES eval_report_test.cc LIBS hbmpc_campaign)

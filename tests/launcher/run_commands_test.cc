@@ -6,6 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -44,6 +49,7 @@ TEST(RunFiles, AreAllInTheOutputFolder) {
   EXPECT_EQ(f.sim_summary, "/runs/a/sim_summary.json");
   EXPECT_EQ(f.recording, "/runs/a/run.lcmlog");
   EXPECT_EQ(f.recorder_stats, "/runs/a/logger_stats.json");
+  EXPECT_EQ(f.estimation_trace, "/runs/a/estimation_trace.json");
 }
 
 TEST(FlagNumber, KeepsEveryDigitOfTheDouble) {
@@ -380,6 +386,72 @@ TEST(EpisodeCommands, TheScriptedPlannerIsItsOwnProcessAndTheTaskManagerWaitsFor
   const auto wait_for = std::find(tm.begin(), tm.end(), "--wait-for");
   ASSERT_NE(wait_for, tm.end());
   EXPECT_EQ(*(wait_for + 1), "sim_server,scripted_planner");
+}
+
+TEST(EpisodeCommands, OnTheEstimatorThePlannerReadsTheEstimateAndTheTaskManagerTheTruth) {
+  scenario::Scenario s = Walk();
+  s.state_source = "estimator";
+  const EpisodeCommands e =
+      MakeEpisodeCommands(s, Options(), RunFiles("/runs/a"), ResolveCadence(s, kTimestep));
+  ASSERT_EQ(e.services.size(), 3u);
+  EXPECT_EQ(e.services[0].name, "mpc_server");
+  EXPECT_EQ(e.services[0].argv,
+            (Argv{"/bin/mpc_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--scene",
+                  "walk", "--planner", "ilqg", "--mode", "lockstep", "--iterations", "1",
+                  "--threads", "0", "--task", "walk", "--cost", "shaped", "--state-channel",
+                  "HBMPC_STATE_ESTIMATE"}));
+  EXPECT_EQ(e.services[1].name, "state_estimator");
+  EXPECT_EQ(e.services[1].log, "/runs/a/logs/state_estimator.log");
+  EXPECT_EQ(e.services[1].argv,
+            (Argv{"/bin/state_estimator", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0",
+                  "--scene", "walk", "--sensors-channel", "HBMPC_SENSORS", "--state-channel",
+                  "HBMPC_STATE_ESTIMATE"}));
+  EXPECT_EQ(e.services[2].name, "sim_server");
+  EXPECT_EQ(e.services[2].argv,
+            (Argv{"/bin/sim_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--scene",
+                  "walk", "--clock", "lockstep", "--plan-every", "10", "--publish-every", "10",
+                  "--summary-json", "/runs/a/sim_summary.json", "--wait-for-episode-status",
+                  "--publish-sensors"}));
+  const Argv& tm = e.task_manager.argv;
+  const auto wait_for = std::find(tm.begin(), tm.end(), "--wait-for");
+  ASSERT_NE(wait_for, tm.end());
+  EXPECT_EQ(*(wait_for + 1), "sim_server,state_estimator,mpc_server");
+  // The task manager scores the sim's channel, the default: it is told no other.
+  EXPECT_EQ(std::find(tm.begin(), tm.end(), "--state-channel"), tm.end());
+  // The scripted stand-in plans from the estimate too.
+  s.planner = "scripted";
+  const EpisodeCommands scripted =
+      MakeEpisodeCommands(s, Options(), RunFiles("/runs/a"), ResolveCadence(s, kTimestep));
+  EXPECT_EQ(scripted.services[0].argv,
+            (Argv{"/bin/scripted_planner", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0",
+                  "--scene", "walk", "--state-channel", "HBMPC_STATE_ESTIMATE"}));
+}
+
+TEST(MissingExecutable, NamesTheFirstProcessWhoseBinaryIsNotBuilt) {
+  scenario::Scenario s = Walk();
+  s.state_source = "estimator";
+  const std::string bin = (std::filesystem::temp_directory_path() /
+                           ("hbmpc_missing_exe_" + std::to_string(getpid())))
+                              .string();
+  std::filesystem::create_directories(bin);
+  RunOptions o = Options();
+  o.bin_dir = bin;
+  for (const char* name : {"mpc_server", "sim_server", "task_manager"}) {
+    std::ofstream(bin + "/" + name) << "";
+  }
+  const EpisodeCommands e =
+      MakeEpisodeCommands(s, o, RunFiles("/runs/a"), ResolveCadence(s, kTimestep));
+  const std::string missing = MissingExecutable(e);
+  EXPECT_NE(missing.find("state_estimator, and there is no " + bin + "/state_estimator"),
+            std::string::npos)
+      << missing;
+  EXPECT_NE(missing.find("state_source: estimator"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("--target state_estimator"), std::string::npos) << missing;
+  s.state_source = "truth";  // the same build runs on the truth
+  EXPECT_EQ(MissingExecutable(MakeEpisodeCommands(s, o, RunFiles("/runs/a"),
+                                                  ResolveCadence(s, kTimestep))),
+            "");
+  std::filesystem::remove_all(bin);
 }
 
 TEST(RecorderCommand, RecordsIntoTheRunFolderWithTheResolvedScenario) {

@@ -66,7 +66,9 @@ TEST(HbmpcRun, RunsAnEpisodeAndWritesTheSummary) {
   EXPECT_EQ(s["env_steps"], 50);  // 1 s of 0.02 s protocol steps
   EXPECT_EQ(s["terminated_by"], "time_limit");
   EXPECT_EQ(s["reward_steps_missed"], 0);
+  EXPECT_EQ(s["state_source"], "truth");
   EXPECT_TRUE(fs::exists(dir + "/out/scenario.yaml"));
+  EXPECT_NE(Slurp(dir + "/out/scenario.yaml").find("state_source: truth\n"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir + "/out/logs/sim_server.log"));
   const std::string out = Slurp(dir + "/hbmpc.log");
   EXPECT_NE(out.find("stand humanoidbench scripted/shaped: score"), std::string::npos) << out;
@@ -80,6 +82,32 @@ TEST(HbmpcRun, ABadScenarioIsAClearErrorWithExitCodeTwoAndStartsNothing) {
   const std::string out = Slurp(dir + "/hbmpc.log");
   EXPECT_NE(out.find("bad.yaml: key 'iterations'"), std::string::npos) << out;
   EXPECT_NE(out.find("[1, 10000]"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+  EXPECT_TRUE(NothingLeftBehind(dir));
+}
+
+// state_source: estimator needs the state_estimator binary: a build without it (here a folder
+// with every other executable of the run) is a clear error naming it, exit 1, and nothing starts.
+TEST(HbmpcRun, OnTheEstimatorWithoutItsBinaryIsAnErrorNamingItAndStartsNothing) {
+  const std::string dir = TempDir("no_estimator");
+  const fs::path bin = fs::path(dir) / "bin";
+  fs::create_directories(bin);
+  // A copy, not a link: hbmpc finds the others beside /proc/self/exe.
+  fs::copy_file(testing::BinPath("hbmpc"), bin / "hbmpc");
+  for (const char* name : {"mpc_server", "sim_server", "task_manager", "scripted_planner",
+                           "logger"}) {
+    fs::create_symlink(testing::BinPath(name), bin / name);
+  }
+  std::ofstream(dir + "/est.yaml")
+      << "task: stand\nplanner: scripted\nepisode_seconds: 1\nstate_source: estimator\n";
+  testing::Process p({(bin / "hbmpc").string(), "run", dir + "/est.yaml", "--out", dir + "/out"},
+                     dir + "/hbmpc.log");
+  EXPECT_EQ(p.Wait(60).value_or(-1), 1);
+  const std::string out = Slurp(dir + "/hbmpc.log");
+  EXPECT_NE(out.find("needs state_estimator, and there is no " + (bin / "state_estimator").string()),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("cmake --build build --target state_estimator"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir + "/out"));
   EXPECT_TRUE(NothingLeftBehind(dir));
 }
