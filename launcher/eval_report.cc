@@ -209,9 +209,43 @@ ReportInput ReadRuns(const Campaign& campaign, const std::vector<CampaignRun>& r
     if (!summary.is_null() && summary.value("planner", "").empty()) {
       summary["planner"] = scenario::LoadScenario(run.base, run.overrides).planner;
     }
+    const fs::path trace = fs::path(out_dir) / "runs" / run.id / "estimation_trace.json";
+    nlohmann::json estimation;
+    if (!summary.is_null() && fs::exists(trace)) {
+      std::ifstream in(trace);
+      estimation = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+      if (estimation.is_discarded()) estimation = nullptr;
+    }
     input.summaries.push_back(std::move(summary));
+    input.estimation_traces.push_back(std::move(estimation));
   }
   return input;
+}
+
+std::vector<std::vector<std::string>> EstimationRows(const ReportInput& input) {
+  std::vector<std::vector<std::string>> rows;
+  for (size_t i = 0; i < input.runs.size(); ++i) {
+    const nlohmann::json& s = input.summaries[i];
+    if (s.is_null() || !s.contains("estimation_error")) continue;
+    const nlohmann::json& e = s["estimation_error"];
+    auto figure = [&](const char* name, const char* stat, double scale, int digits) {
+      const nlohmann::json* f = e.contains(name) ? &e[name] : nullptr;
+      return f && f->contains(stat) ? Fixed(scale * (*f)[stat].get<double>(), digits) : "?";
+    };
+    rows.push_back({input.runs[i].id, s.value("task", "?"), MethodOf(input.runs[i], s),
+                    s.contains("seed") ? s["seed"].dump() : "?",
+                    e.contains("matched") ? e["matched"].dump() : "?",
+                    figure("base_position_m", "rms", 100, 2),
+                    figure("base_position_m", "max", 100, 2),
+                    figure("base_height_m", "rms", 100, 2), figure("orientation_deg", "rms", 1, 2),
+                    figure("orientation_deg", "max", 1, 2),
+                    figure("base_linear_velocity_mps", "rms", 1, 3),
+                    figure("base_linear_velocity_mps", "max", 1, 3),
+                    figure("base_angular_velocity_radps", "rms", 1, 3),
+                    figure("base_angular_velocity_radps", "max", 1, 3),
+                    figure("joint_velocity_radps", "rms", 1, 3)});
+  }
+  return rows;
 }
 
 std::vector<RobustnessTable> Robustness(const ReportInput& input) {
@@ -417,6 +451,23 @@ std::string ReportMarkdown(const ReportInput& input, const std::vector<std::stri
     }
   }
 
+  if (const auto estimation = EstimationRows(input); !estimation.empty()) {
+    md +=
+        "\n## Estimation — the planner's state estimate against the sim's truth\n\nRuns on "
+        "`state_source: estimator`: the estimator's trusted estimates matched to the sim's true "
+        "states of the same physics step (summary.json's `estimation_error`, "
+        "logger/estimation_error.h). The score is the truth's.\n\n";
+    md += MarkdownTable({"run", "task", "method", "seed", "steps", "position RMS cm",
+                         "position max cm", "height RMS cm", "orientation RMS °",
+                         "orientation max °", "velocity RMS m/s", "velocity max m/s",
+                         "angular velocity RMS rad/s", "angular velocity max rad/s",
+                         "joint velocity RMS rad/s"},
+                        estimation);
+    md += "\n";
+    md += figure("estimation.png",
+                 "estimate against truth: base height, forward velocity, roll and pitch");
+  }
+
   md +=
       "\n## Table 2 — planner time per episode\n\nWall clock, so it varies with the machine and "
       "its load: planner iterations × median ms per iteration. For scale, at the paper's fixed "
@@ -492,6 +543,20 @@ nlohmann::json ReportData(const ReportInput& input) {
     }
     data["robustness"].push_back(t);
   }
+  // The first run of each task with an estimation trace, for the estimation plot.
+  data["estimation"] = nlohmann::json::array();
+  std::set<std::string> traced;
+  for (size_t i = 0; i < input.estimation_traces.size() && i < input.runs.size(); ++i) {
+    const nlohmann::json& trace = input.estimation_traces[i];
+    const nlohmann::json& s = input.summaries[i];
+    if (trace.is_null() || s.is_null() || !trace.contains("time")) continue;
+    const std::string task = s.value("task", "?");
+    if (!traced.insert(task).second) continue;
+    data["estimation"].push_back({{"run", input.runs[i].id},
+                                  {"task", task},
+                                  {"method", MethodOf(input.runs[i], s)},
+                                  {"trace", trace}});
+  }
   return data;
 }
 
@@ -504,6 +569,7 @@ std::string WriteReport(const ReportInput& input, const std::string& out_dir,
   std::vector<std::string> figures;
   std::vector<std::string> made = {"fig1_scores.png", "fig3_walk_reward.png"};
   for (const auto& table : data["robustness"]) made.push_back(table["figure"]);
+  if (!data["estimation"].empty()) made.push_back("estimation.png");
   // Debian's matplotlib lives with the system interpreter, not with any python3 earlier on PATH.
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string command = python + " '" + plot_script + "' '" +

@@ -52,7 +52,16 @@ struct ReportInput {
   std::string campaign_name;
   std::vector<CampaignRun> runs;
   std::vector<nlohmann::json> summaries;  // one per run, null where the run is not done
+  // One per run where given: DIR/runs/<id>/estimation_trace.json (state_source: estimator), null
+  // where the run has none. May be left empty.
+  std::vector<nlohmann::json> estimation_traces;
 };
+
+// The Estimation section's rows: per done run with summary.json's estimation_error (state_source:
+// estimator), in campaign order: run, task, method, seed, matched steps, base position RMS and
+// max (cm), base height RMS (cm), orientation RMS and max (degrees), base linear velocity RMS and
+// max (m/s), base angular velocity RMS and max (rad/s), joint velocity RMS (rad/s).
+std::vector<std::vector<std::string>> EstimationRows(const ReportInput& input);
 
 ReportInput ReadRuns(const Campaign& campaign, const std::vector<CampaignRun>& runs,
                      const std::string& out_dir);

@@ -7,6 +7,8 @@ fig1_scores.png: HumanoidBench score (over its 1000-step episode) per task and m
 dot, HumanoidBench's success bar and the best published RL score as reference lines.
 fig3_walk_reward.png: per-step reward over time on Walk, median line and interquartile band over
 seeds, one line per method (shaped vs hb).
+estimation.png: runs on state_source: estimator, the first of each task: the estimate (dashed)
+against the sim's truth (solid) over time — base height, forward velocity (world x), roll and pitch.
 robustness_<perturbation>.png: per perturbation (the report's Robustness section), fall rate and
 median score against its magnitude, one line per task (dashed: realtime). Needs Debian's
 python3-matplotlib.
@@ -108,6 +110,38 @@ def robustness_figure(table, path):
     return True
 
 
+def estimation_figure(entries, path):
+    entries = [e for e in entries if e["trace"].get("time")]
+    if not entries:
+        return False
+    fig, axes = plt.subplots(3, len(entries), figsize=(5 * len(entries), 8), squeeze=False,
+                             sharex="col")
+    for col, entry in zip(range(len(entries)), entries):
+        tr = entry["trace"]
+        t = tr["time"]
+        height, vx, tilt = axes[0][col], axes[1][col], axes[2][col]
+        height.plot(t, tr["height_true"], color="C0", label="truth")
+        height.plot(t, tr["height_estimate"], color="C1", linestyle="--", label="estimate")
+        height.set_ylabel("base height (m)")
+        height.set_title("%s (%s, run %s)" % (entry["task"], entry["method"], entry["run"]))
+        vx.plot(t, tr["vx_true"], color="C0", label="truth")
+        vx.plot(t, tr["vx_estimate"], color="C1", linestyle="--", label="estimate")
+        vx.set_ylabel("base velocity x (m/s)")
+        tilt.plot(t, tr["roll_true"], color="C0", label="roll, truth")
+        tilt.plot(t, tr["roll_estimate"], color="C1", linestyle="--", label="roll, estimate")
+        tilt.plot(t, tr["pitch_true"], color="C2", label="pitch, truth")
+        tilt.plot(t, tr["pitch_estimate"], color="C3", linestyle="--", label="pitch, estimate")
+        tilt.set_ylabel("roll, pitch (degrees)")
+        tilt.set_xlabel("time (s)")
+        for ax in (height, vx, tilt):
+            ax.legend(fontsize=8)
+    fig.suptitle("State estimate against the sim's truth")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return True
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit("usage: plots.py REPORT_DATA.json OUT_DIR")
@@ -119,6 +153,7 @@ def main():
         walk_reward_figure(groups, sys.argv[2] + "/fig3_walk_reward.png")
     for table in data.get("robustness", []):
         robustness_figure(table, sys.argv[2] + "/" + table["figure"])
+    estimation_figure(data.get("estimation", []), sys.argv[2] + "/estimation.png")
 
 
 if __name__ == "__main__":
