@@ -144,6 +144,7 @@ nlohmann::json ReportFromLog(const DecodedLog& log) {
   for (size_t i = 0; i < factors.names.size(); ++i)
     last_factors[factors.names[i]] = factors.values[i];
   out["last_factors"] = last_factors;
+  out["state_source"] = scenario.state_source;  // as `hbmpc run` adds it, from the same scenario
   try {
     if (const auto error = EstimationErrorFromLog(log, model.get())) {
       out["estimation_error"] = ToJson(*error);

@@ -27,7 +27,8 @@ struct ReportError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The summary fields, plus "estimation_error" when the log has a state estimator's estimates
+// The summary fields (with the logged scenario's "state_source", which `hbmpc run` adds to
+// summary.json), plus "estimation_error" when the log has a state estimator's estimates
 // (estimation_error.h), "last_factors" (the last scored reward's factors), "log" (events per
 // channel, sequence gaps, unknown and undecodable events) and "not_recomputable".
 nlohmann::json ReportFromLog(const DecodedLog& log);

@@ -22,7 +22,9 @@
 //     episode (disturbance_tally.h: a fall within 3 s after one is in [start, start + 3]);
 //   git_commit.
 // `hbmpc run` adds recording_complete (the logger exited 0: DIR/run.lcmlog holds every message)
-// after the task manager has written the file.
+// after the task manager has written the file, state_source (truth | estimator: what the planner
+// planned from; the score is always the truth's), and on the estimator estimation_error
+// (logger/estimation_error.h, from run.lcmlog: the task manager reads the truth only).
 
 #include <nlohmann/json.hpp>
 #include <string>
