@@ -232,18 +232,17 @@ std::vector<std::vector<std::string>> EstimationRows(const ReportInput& input) {
       const nlohmann::json* f = e.contains(name) ? &e[name] : nullptr;
       return f && f->contains(stat) ? Fixed(scale * (*f)[stat].get<double>(), digits) : "?";
     };
-    rows.push_back({input.runs[i].id, s.value("task", "?"), MethodOf(input.runs[i], s),
-                    s.contains("seed") ? s["seed"].dump() : "?",
-                    e.contains("matched") ? e["matched"].dump() : "?",
-                    figure("base_position_m", "rms", 100, 2),
-                    figure("base_position_m", "max", 100, 2),
-                    figure("base_height_m", "rms", 100, 2), figure("orientation_deg", "rms", 1, 2),
-                    figure("orientation_deg", "max", 1, 2),
-                    figure("base_linear_velocity_mps", "rms", 1, 3),
-                    figure("base_linear_velocity_mps", "max", 1, 3),
-                    figure("base_angular_velocity_radps", "rms", 1, 3),
-                    figure("base_angular_velocity_radps", "max", 1, 3),
-                    figure("joint_velocity_radps", "rms", 1, 3)});
+    rows.push_back(
+        {input.runs[i].id, s.value("task", "?"), MethodOf(input.runs[i], s),
+         s.contains("seed") ? s["seed"].dump() : "?",
+         e.contains("matched") ? e["matched"].dump() : "?",
+         figure("base_position_m", "rms", 100, 2), figure("base_position_m", "max", 100, 2),
+         figure("base_height_m", "rms", 100, 2), figure("orientation_deg", "rms", 1, 2),
+         figure("orientation_deg", "max", 1, 2), figure("base_linear_velocity_mps", "rms", 1, 3),
+         figure("base_linear_velocity_mps", "max", 1, 3),
+         figure("base_angular_velocity_radps", "rms", 1, 3),
+         figure("base_angular_velocity_radps", "max", 1, 3),
+         figure("joint_velocity_radps", "rms", 1, 3)});
   }
   return rows;
 }
@@ -457,12 +456,12 @@ std::string ReportMarkdown(const ReportInput& input, const std::vector<std::stri
         "`state_source: estimator`: the estimator's trusted estimates matched to the sim's true "
         "states of the same physics step (summary.json's `estimation_error`, "
         "logger/estimation_error.h). The score is the truth's.\n\n";
-    md += MarkdownTable({"run", "task", "method", "seed", "steps", "position RMS cm",
-                         "position max cm", "height RMS cm", "orientation RMS °",
-                         "orientation max °", "velocity RMS m/s", "velocity max m/s",
-                         "angular velocity RMS rad/s", "angular velocity max rad/s",
-                         "joint velocity RMS rad/s"},
-                        estimation);
+    md +=
+        MarkdownTable({"run", "task", "method", "seed", "steps", "position RMS cm",
+                       "position max cm", "height RMS cm", "orientation RMS °", "orientation max °",
+                       "velocity RMS m/s", "velocity max m/s", "angular velocity RMS rad/s",
+                       "angular velocity max rad/s", "joint velocity RMS rad/s"},
+                      estimation);
     md += "\n";
     md += figure("estimation.png",
                  "estimate against truth: base height, forward velocity, roll and pitch");

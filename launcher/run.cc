@@ -247,8 +247,8 @@ void AddEstimationToSummary(const RunFiles& f, const mjModel* m) {
       return;
     }
     AddToSummary(f.summary, "estimation_error", logger::ToJson(*error));
-    std::ofstream(f.estimation_trace) << logger::ToJson(logger::EstimationTraceFromLog(log, m))
-                                      << "\n";
+    std::ofstream(f.estimation_trace)
+        << logger::ToJson(logger::EstimationTraceFromLog(log, m)) << "\n";
   } catch (const std::exception& e) {
     spdlog::warn("hbmpc run: the estimation error could not be measured from {}: {}", f.recording,
                  e.what());

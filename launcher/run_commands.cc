@@ -228,7 +228,8 @@ EpisodeCommands MakeEpisodeCommands(const Scenario& s, const RunOptions& o, cons
   if (OnEstimates(s)) {
     // The estimator before the sim, so that it hears the first sensor messages.
     e.services = {planner, EstimatorCommand(s, o, f), SimCommand(s, o, f, c)};
-    e.task_manager = TaskManagerCommand(s, o, f, c, {"sim_server", "state_estimator", planner.name});
+    e.task_manager =
+        TaskManagerCommand(s, o, f, c, {"sim_server", "state_estimator", planner.name});
   } else {
     e.services = {planner, SimCommand(s, o, f, c)};
     e.task_manager = TaskManagerCommand(s, o, f, c, {"sim_server", planner.name});

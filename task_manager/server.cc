@@ -209,9 +209,9 @@ void TaskManager::OnState(const hbmpc_msgs::robot_state_t& msg) {
   // the reset.
   if (msg.source != hbmpc_msgs::robot_state_t::SOURCE_SIM_TRUTH) {
     bus_->counters().Increment("state_rejected_not_truth");
-    log_.Warn("state_not_truth", "rejected a state on " + channels_.state +
-                                     " that is not the sim's truth (source " +
-                                     std::to_string(msg.source) + "): the score is the true state's");
+    log_.Warn("state_not_truth",
+              "rejected a state on " + channels_.state + " that is not the sim's truth (source " +
+                  std::to_string(msg.source) + "): the score is the true state's");
     return;
   }
   reset_seen_ = true;

@@ -346,22 +346,21 @@ TEST(EvalReport, EstimationErrorsGetATableAndTheirTracesThePlotData) {
   }
   nlohmann::json estimated = Summary("walk", "shaped", 900, false, 1, 1, 1);
   estimated["seed"] = 4;
-  estimated["estimation_error"] = {
-      {"matched", 1000},
-      {"base_position_m", {{"rms", 0.0123}, {"max", 0.05}}},
-      {"base_height_m", {{"rms", 0.004}, {"max", 0.01}}},
-      {"orientation_deg", {{"rms", 0.5}, {"max", 1.25}}},
-      {"base_linear_velocity_mps", {{"rms", 0.032}, {"max", 0.2}}},
-      {"base_angular_velocity_radps", {{"rms", 0.01}, {"max", 0.1}}},
-      {"joint_velocity_radps", {{"rms", 0.002}, {"max", 0.01}}}};
+  estimated["estimation_error"] = {{"matched", 1000},
+                                   {"base_position_m", {{"rms", 0.0123}, {"max", 0.05}}},
+                                   {"base_height_m", {{"rms", 0.004}, {"max", 0.01}}},
+                                   {"orientation_deg", {{"rms", 0.5}, {"max", 1.25}}},
+                                   {"base_linear_velocity_mps", {{"rms", 0.032}, {"max", 0.2}}},
+                                   {"base_angular_velocity_radps", {{"rms", 0.01}, {"max", 0.1}}},
+                                   {"joint_velocity_radps", {{"rms", 0.002}, {"max", 0.01}}}};
   input.summaries = {estimated, estimated, Summary("stand", "shaped", 950, false, 1, 1, 1)};
   const nlohmann::json trace = {{"time", {0.0, 0.02}}, {"height_true", {0.98, 0.97}}};
   input.estimation_traces = {trace, trace, nullptr};
   const auto rows = EstimationRows(input);
   ASSERT_EQ(rows.size(), 2u);  // the stand run is on the truth
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"walk0", "walk", "ilqg/shaped", "4", "1000",
-                                               "1.23", "5.00", "0.40", "0.50", "1.25", "0.032",
-                                               "0.200", "0.010", "0.100", "0.002"}));
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"walk0", "walk", "ilqg/shaped", "4", "1000", "1.23",
+                                               "5.00", "0.40", "0.50", "1.25", "0.032", "0.200",
+                                               "0.010", "0.100", "0.002"}));
   const std::string md = ReportMarkdown(input, {"estimation.png"});
   EXPECT_NE(md.find("## Estimation — the planner's state estimate against the sim's truth"),
             std::string::npos)

@@ -5,7 +5,6 @@
 #include "launcher/run_commands.h"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -395,23 +394,23 @@ TEST(EpisodeCommands, OnTheEstimatorThePlannerReadsTheEstimateAndTheTaskManagerT
       MakeEpisodeCommands(s, Options(), RunFiles("/runs/a"), ResolveCadence(s, kTimestep));
   ASSERT_EQ(e.services.size(), 3u);
   EXPECT_EQ(e.services[0].name, "mpc_server");
-  EXPECT_EQ(e.services[0].argv,
-            (Argv{"/bin/mpc_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--scene",
-                  "walk", "--planner", "ilqg", "--mode", "lockstep", "--iterations", "1",
-                  "--threads", "0", "--task", "walk", "--cost", "shaped", "--state-channel",
-                  "HBMPC_STATE_ESTIMATE"}));
+  EXPECT_EQ(
+      e.services[0].argv,
+      (Argv{"/bin/mpc_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--scene", "walk",
+            "--planner", "ilqg", "--mode", "lockstep", "--iterations", "1", "--threads", "0",
+            "--task", "walk", "--cost", "shaped", "--state-channel", "HBMPC_STATE_ESTIMATE"}));
   EXPECT_EQ(e.services[1].name, "state_estimator");
   EXPECT_EQ(e.services[1].log, "/runs/a/logs/state_estimator.log");
   EXPECT_EQ(e.services[1].argv,
-            (Argv{"/bin/state_estimator", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0",
-                  "--scene", "walk", "--sensors-channel", "HBMPC_SENSORS", "--state-channel",
+            (Argv{"/bin/state_estimator", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--scene",
+                  "walk", "--sensors-channel", "HBMPC_SENSORS", "--state-channel",
                   "HBMPC_STATE_ESTIMATE"}));
   EXPECT_EQ(e.services[2].name, "sim_server");
-  EXPECT_EQ(e.services[2].argv,
-            (Argv{"/bin/sim_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--scene",
-                  "walk", "--clock", "lockstep", "--plan-every", "10", "--publish-every", "10",
-                  "--summary-json", "/runs/a/sim_summary.json", "--wait-for-episode-status",
-                  "--publish-sensors"}));
+  EXPECT_EQ(
+      e.services[2].argv,
+      (Argv{"/bin/sim_server", "--lcm-url", "udpm://239.255.76.67:7701?ttl=0", "--scene", "walk",
+            "--clock", "lockstep", "--plan-every", "10", "--publish-every", "10", "--summary-json",
+            "/runs/a/sim_summary.json", "--wait-for-episode-status", "--publish-sensors"}));
   const Argv& tm = e.task_manager.argv;
   const auto wait_for = std::find(tm.begin(), tm.end(), "--wait-for");
   ASSERT_NE(wait_for, tm.end());
@@ -430,9 +429,9 @@ TEST(EpisodeCommands, OnTheEstimatorThePlannerReadsTheEstimateAndTheTaskManagerT
 TEST(MissingExecutable, NamesTheFirstProcessWhoseBinaryIsNotBuilt) {
   scenario::Scenario s = Walk();
   s.state_source = "estimator";
-  const std::string bin = (std::filesystem::temp_directory_path() /
-                           ("hbmpc_missing_exe_" + std::to_string(getpid())))
-                              .string();
+  const std::string bin =
+      (std::filesystem::temp_directory_path() / ("hbmpc_missing_exe_" + std::to_string(getpid())))
+          .string();
   std::filesystem::create_directories(bin);
   RunOptions o = Options();
   o.bin_dir = bin;
@@ -448,8 +447,8 @@ TEST(MissingExecutable, NamesTheFirstProcessWhoseBinaryIsNotBuilt) {
   EXPECT_NE(missing.find("state_source: estimator"), std::string::npos) << missing;
   EXPECT_NE(missing.find("--target state_estimator"), std::string::npos) << missing;
   s.state_source = "truth";  // the same build runs on the truth
-  EXPECT_EQ(MissingExecutable(MakeEpisodeCommands(s, o, RunFiles("/runs/a"),
-                                                  ResolveCadence(s, kTimestep))),
+  EXPECT_EQ(MissingExecutable(
+                MakeEpisodeCommands(s, o, RunFiles("/runs/a"), ResolveCadence(s, kTimestep))),
             "");
   std::filesystem::remove_all(bin);
 }

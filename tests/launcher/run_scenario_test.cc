@@ -94,8 +94,8 @@ TEST(HbmpcRun, OnTheEstimatorWithoutItsBinaryIsAnErrorNamingItAndStartsNothing) 
   fs::create_directories(bin);
   // A copy, not a link: hbmpc finds the others beside /proc/self/exe.
   fs::copy_file(testing::BinPath("hbmpc"), bin / "hbmpc");
-  for (const char* name : {"mpc_server", "sim_server", "task_manager", "scripted_planner",
-                           "logger"}) {
+  for (const char* name :
+       {"mpc_server", "sim_server", "task_manager", "scripted_planner", "logger"}) {
     fs::create_symlink(testing::BinPath(name), bin / name);
   }
   std::ofstream(dir + "/est.yaml")
@@ -104,8 +104,9 @@ TEST(HbmpcRun, OnTheEstimatorWithoutItsBinaryIsAnErrorNamingItAndStartsNothing) 
                      dir + "/hbmpc.log");
   EXPECT_EQ(p.Wait(60).value_or(-1), 1);
   const std::string out = Slurp(dir + "/hbmpc.log");
-  EXPECT_NE(out.find("needs state_estimator, and there is no " + (bin / "state_estimator").string()),
-            std::string::npos)
+  EXPECT_NE(
+      out.find("needs state_estimator, and there is no " + (bin / "state_estimator").string()),
+      std::string::npos)
       << out;
   EXPECT_NE(out.find("cmake --build build --target state_estimator"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir + "/out"));

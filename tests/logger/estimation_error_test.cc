@@ -58,11 +58,10 @@ class EstimationErrorTest : public ::testing::Test {
     for (const auto& [channel, s] : states) {
       events.push_back(Event(channel, s, static_cast<int64_t>(events.size())));
     }
-    const std::string path =
-        (std::filesystem::temp_directory_path() /
-         ("estimation_error_test_" + std::to_string(getpid()) + "_" +
-          std::to_string(paths_.size()) + ".lcmlog"))
-            .string();
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("estimation_error_test_" + std::to_string(getpid()) + "_" +
+                               std::to_string(paths_.size()) + ".lcmlog"))
+                                 .string();
     paths_.push_back(path);
     testing::WriteLcmLog(path, events);
     return LoadLog(path, bus::Channels{});
@@ -82,11 +81,11 @@ TEST_F(EstimationErrorTest, FiguresAreTheRmsAndMaximumOverTheMatchedSteps) {
   e10.qpos[1] += 0.04;
   e10.qpos[3] = std::cos(1 * kDeg);  // 2° about z (yaw)
   e10.qpos[6] = std::sin(1 * kDeg);
-  e10.qvel[0] += 0.1;  // 0.1 m/s
-  e10.qvel[5] += 0.2;  // 0.2 rad/s
+  e10.qvel[0] += 0.1;                              // 0.1 m/s
+  e10.qvel[5] += 0.2;                              // 0.2 rad/s
   for (int j = 6; j < 25; ++j) e10.qvel[j] = 0.1;  // every one of the 19 joints 0.1 rad/s off
   robot_state_t e20 = Estimate(t20);
-  e20.qpos[2] -= 0.02;  // 0.02 m, all of it height
+  e20.qpos[2] -= 0.02;                 // 0.02 m, all of it height
   e20.qpos[3] = std::cos(1.5 * kDeg);  // 3° about x (roll)
   e20.qpos[4] = std::sin(1.5 * kDeg);
   e20.qvel[1] += 0.3;  // (0, 0.3, 0.4): 0.5 m/s

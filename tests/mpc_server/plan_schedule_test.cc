@@ -30,7 +30,9 @@ struct Arrival {
 StateStamp Awaited(int64_t seq, double time) { return {seq, time, true}; }
 StateStamp Streamed(int64_t seq, double time) { return {seq, time, false}; }
 // An estimator's state it does not trust yet (robot_state_t.trusted false).
-StateStamp Untrusted(int64_t seq, double time, bool awaiting) { return {seq, time, awaiting, false}; }
+StateStamp Untrusted(int64_t seq, double time, bool awaiting) {
+  return {seq, time, awaiting, false};
+}
 
 class FakeHost : public PlanSchedule::Host {
  public:
@@ -250,15 +252,15 @@ TEST(PlanSchedule, LockstepPlansNothingFromAnUntrustedStateNorFromOneItSupersede
   FakeHost host(&schedule);
   host.Arrive(0.0, Awaited(1, 0.00));
   host.Arrive(0.1, Awaited(2, 0.01));
-  host.Arrive(0.1, Untrusted(3, 0.02, true));  // before the planner took 2: 2 is not planned
+  host.Arrive(0.1, Untrusted(3, 0.02, true));   // before the planner took 2: 2 is not planned
   host.Arrive(0.2, Untrusted(4, 0.03, false));  // not awaited, and untrusted: still holding
   host.Arrive(0.3, Awaited(5, 0.04));
   RunPasses(&schedule, &host, 10);
-  EXPECT_EQ(host.trace, (Trace{"load 1", "iterate", "publish 1 x1", "load 5", "iterate",
-                               "publish 5 x1"}));
-  EXPECT_EQ(host.offered, (std::vector<Offered>{Offered::kTaken, Offered::kTaken,
-                                                Offered::kUntrusted, Offered::kUntrusted,
-                                                Offered::kTaken}));
+  EXPECT_EQ(host.trace,
+            (Trace{"load 1", "iterate", "publish 1 x1", "load 5", "iterate", "publish 5 x1"}));
+  EXPECT_EQ(host.offered,
+            (std::vector<Offered>{Offered::kTaken, Offered::kTaken, Offered::kUntrusted,
+                                  Offered::kUntrusted, Offered::kTaken}));
   EXPECT_FALSE(schedule.holding());  // a trusted state ended the hold
 }
 

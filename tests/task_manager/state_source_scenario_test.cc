@@ -34,7 +34,8 @@ class TaskManagerStateSource : public ::testing::Test {
  protected:
   TaskManagerStateSource()
       : url_(testing::TestBusUrl(7731)),
-        dir_(std::filesystem::temp_directory_path() / ("tm_state_source_" + std::to_string(getpid()))),
+        dir_(std::filesystem::temp_directory_path() /
+             ("tm_state_source_" + std::to_string(getpid()))),
         bus_(url_),
         raw_(url_),
         sim_(model::LoadModel(model::ResolveScene("stand"))) {
