@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "hbmpc_msgs/episode_command_t.hpp"
+#include "hbmpc_msgs/run_metadata_t.hpp"
+#include "logger/report.h"
 #include "model/model.h"
 #include "sim_server/simulation.h"
 #include "tests/logger/raw_event.h"
@@ -156,6 +159,66 @@ TEST_F(EstimationErrorTest, ALogWithoutEstimatesHasNoFiguresAndAnExactOneHasZero
   EXPECT_EQ(e->base_position_m.max, 0);
   EXPECT_EQ(e->orientation_deg.max, 0);
   EXPECT_EQ(e->joint_velocity_radps.rms, 0);
+}
+
+// `logger report` on a recorded run with an estimator: the score is the truth's (estimates of a
+// fallen robot beside it change nothing), and the estimation error is in the report.
+TEST_F(EstimationErrorTest, TheReportScoresTheTruthAndGivesTheEstimationError) {
+  hbmpc_msgs::run_metadata_t metadata{};
+  metadata.config_yaml =
+      "task: stand\nprotocol: paper\nepisode_seconds: 0.02\nstate_source: estimator\n";
+  hbmpc_msgs::episode_command_t reset{};
+  reset.command = hbmpc_msgs::episode_command_t::RESET;
+  reset.episode_id = 3;
+  reset.task = "stand";
+  reset.cost = "shaped";
+  reset.keyframe = "home";
+  reset.seed = 1;
+  reset.walk_speed = 1;  // as the task manager sends it, whatever the task
+  hbmpc_msgs::episode_command_t start = reset;
+  start.command = hbmpc_msgs::episode_command_t::START;
+  std::vector<std::pair<std::string, robot_state_t>> truth_only, with_estimates;
+  for (int step = 1; step <= 10; ++step) {
+    sim_.Step();
+    robot_state_t truth{};
+    sim_.FillState(&truth);
+    truth.seq = step;
+    robot_state_t fallen = Estimate(truth);
+    fallen.qpos[2] = 0.1;  // below the fall line: scored, it would end the episode
+    truth_only.push_back({"HBMPC_STATE", truth});
+    // The estimate first: it carries the truth's seq, so whichever comes first of the two would
+    // be scored were the report not to tell them apart.
+    with_estimates.push_back({"HBMPC_STATE_ESTIMATE", fallen});
+    with_estimates.push_back({"HBMPC_STATE", truth});
+  }
+  auto report = [&](const std::vector<std::pair<std::string, robot_state_t>>& states) {
+    std::vector<RawEvent> events = {Event("HBMPC_RUN_METADATA", metadata, 0),
+                                    Event("HBMPC_EPISODE_COMMAND", reset, 1),
+                                    Event("HBMPC_EPISODE_COMMAND", start, 2)};
+    for (const auto& [channel, s] : states) {
+      events.push_back(Event(channel, s, static_cast<int64_t>(events.size())));
+    }
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("estimation_report_test_" + std::to_string(getpid()) + "_" +
+                               std::to_string(paths_.size()) + ".lcmlog"))
+                                 .string();
+    paths_.push_back(path);
+    testing::WriteLcmLog(path, events);
+    return ReportFromLog(LoadLog(path, bus::Channels{}));
+  };
+  const nlohmann::json truth = report(truth_only), both = report(with_estimates);
+  EXPECT_EQ(both["env_steps"], 10);
+  EXPECT_EQ(both["fell"], false);
+  EXPECT_EQ(both["score"].dump(), truth["score"].dump());
+  EXPECT_EQ(both["messages"]["state"], 10);
+  EXPECT_EQ(both["state_source"], "estimator");
+  EXPECT_FALSE(truth.contains("estimation_error"));
+  ASSERT_TRUE(both.contains("estimation_error")) << both.dump(1);
+  EXPECT_EQ(both["estimation_error"]["matched"], 10);
+  // The robot stands at about its keyframe height throughout: every estimate is that less 0.1 m.
+  const double last_height = truth_only.back().second.qpos[2];
+  EXPECT_NEAR(both["estimation_error"]["base_height_m"]["max"].get<double>(), last_height - 0.1,
+              0.01);
 }
 
 TEST(EstimationError, TheRobotsJointsAreItsTreesNotThePushBoxs) {
