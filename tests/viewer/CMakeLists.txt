@@ -5,6 +5,7 @@ set(dir ${CMAKE_CURRENT_LIST_DIR})
 hbmpc_unit_test(viewer_image_test SOURCES ${dir}/image_test.cc ${dir}/overlay_test.cc
                 ${dir}/disturbance_arrows_test.cc
                 LIBS hbmpc_viewer)
+hbmpc_unit_test(viewer_log_timeline_test SOURCES ${dir}/log_timeline_test.cc LIBS hbmpc_viewer)
 hbmpc_scenario_test(viewer_scenario_test SOURCES ${dir}/viewer_scenario_test.cc
                     LIBS hbmpc_viewer hbmpc_scenario_support TIMEOUT 600)
 target_compile_definitions(viewer_scenario_test PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
