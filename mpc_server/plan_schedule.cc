@@ -20,8 +20,12 @@ PlanSchedule::PlanSchedule(ScheduleConfig config) : config_(std::move(config)) {
 
 Offered PlanSchedule::Offer(const StateStamp& state) {
   const bool lockstep = config_.mode == Mode::kLockstep;
-  // An untrusted state holds the planner whether or not the sim awaits a plan for it.
-  if (lockstep && !state.awaiting_plan && state.trusted) return Offered::kNotAwaited;
+  // An untrusted state holds the planner whether or not the sim awaits a plan for it; a newer
+  // trusted one ends the hold, awaited or not.
+  if (lockstep && !state.awaiting_plan && state.trusted) {
+    if (state.seq > newest_seq_) holding_ = false;
+    return Offered::kNotAwaited;
+  }
   // Against the newest state taken, not the last one planned: the realtime planner takes states
   // mid-iteration, and a state overtaken on the bus must not replace a newer one.
   if (state.seq <= newest_seq_) {

@@ -262,6 +262,12 @@ TEST(PlanSchedule, LockstepPlansNothingFromAnUntrustedStateNorFromOneItSupersede
             (std::vector<Offered>{Offered::kTaken, Offered::kTaken, Offered::kUntrusted,
                                   Offered::kUntrusted, Offered::kTaken}));
   EXPECT_FALSE(schedule.holding());  // a trusted state ended the hold
+  // So does one the sim awaits no plan for, if newer than the untrusted one.
+  EXPECT_EQ(schedule.Offer(Untrusted(7, 0.06, false)), Offered::kUntrusted);
+  EXPECT_EQ(schedule.Offer(Streamed(6, 0.05)), Offered::kNotAwaited);
+  EXPECT_TRUE(schedule.holding());
+  EXPECT_EQ(schedule.Offer(Streamed(8, 0.07)), Offered::kNotAwaited);
+  EXPECT_FALSE(schedule.holding());
 }
 
 TEST(PlanSchedule, RealtimeStopsRefiningOnAnUntrustedStateUntilATrustedOneArrives) {
