@@ -5,7 +5,15 @@ memory growth per process, messages lost, planner timing drift and the log's che
 not a CI test: the default is 30 minutes of wall time at full speed.
 
     bench/soak.py [--minutes 30] [--rate 1.0] [--bin build/bin] [--out out/soak]
-                  [--realtime-resources]
+                  [--realtime-resources] [--plant-randomization JSON] [--disturbances JSON]
+
+With --plant-randomization (plant/README.md's ranges as JSON) the sim draws its plant from each
+episode's seed; with --disturbances (disturbances/README.md's keys as JSON) it pushes the robot.
+Issue 19's lab soak, for example:
+
+    bench/soak.py --minutes 10 --realtime-resources \
+        --plant-randomization '{"friction": [0.6, 1.0], "payload": {"body": "torso_link", "mass": [0, 5]}}' \
+        --disturbances '{"random_pushes": {"every": [10, 20], "impulse": 10, "duration": 0.1, "body": "pelvis"}}'
 
 The processes are started here, as `hbmpc run` would start them, inside a private network
 namespace (the script re-runs itself under scripts/private-bus). The episode is one task manager:
@@ -84,6 +92,10 @@ def main():
     p.add_argument("--realtime-resources", action="store_true",
                    help="SCHED_FIFO sim 60 > planner 50 > task manager 40 and locked memory "
                         "(realtime_resources/README.md), as a lab would run it")
+    p.add_argument("--plant-randomization", default="",
+                   help="sim_server --plant-randomization: the plant drawn per episode (JSON)")
+    p.add_argument("--disturbances", default="",
+                   help="sim_server --disturbances: pushes and kicks (JSON)")
     p.add_argument("--sample-seconds", type=float, default=10.0, help="memory sampling period")
     a = p.parse_args()
     if os.environ.get("HBMPC_PRIVATE_BUS") != "1":
@@ -123,7 +135,9 @@ def main():
     procs["sim_server"] = start(
         [binary("sim_server"), "--lcm-url", URL, "--scene", "walk", "--clock", "realtime",
          "--realtime-rate", str(a.rate), "--publish-every", "1", "--summary-json",
-         os.path.join(out, "sim_summary.json")] + resources("fifo:60"),
+         os.path.join(out, "sim_summary.json")] + resources("fifo:60") +
+        (["--plant-randomization", a.plant_randomization] if a.plant_randomization else []) +
+        (["--disturbances", a.disturbances] if a.disturbances else []),
         os.path.join(logs, "sim_server.log"))
 
     samples = []  # (wall s, {process: MB})
@@ -161,7 +175,7 @@ def main():
             for key in ("sim_seconds", "env_steps", "score_per_1000", "fell", "fall_time",
                         "terminated_by", "realtime_factor", "planner_ms_median", "planner_ms_p95",
                         "planner_ms_median_first_tenth", "planner_ms_median_last_tenth",
-                        "state_gaps", "reward_steps_missed"):
+                        "state_gaps", "reward_steps_missed", "disturbances"):
                 episode[key] = s.get(key)
         episodes.append(episode)
         print(json.dumps(episode), file=sys.stderr, flush=True)
@@ -180,6 +194,8 @@ def main():
 
     report = {"benchmark": "soak", "minutes": a.minutes, "realtime_rate": a.rate,
               "planner_flags": planner_flags,
+              "plant_randomization": json.loads(a.plant_randomization or "null"),
+              "disturbances": json.loads(a.disturbances or "null"),
               "wall_seconds": wall, "alive_at_end": alive_at_end,
               "exit_codes": {name: procs[name].returncode for name in LONG_LIVED}}
     report["episodes"] = episodes
@@ -189,6 +205,17 @@ def main():
     report["score_per_1000_overall"] = (
         sum((e.get("score_per_1000") or 0) * (e.get("env_steps") or 0) for e in episodes) / steps
         if steps else None)
+    report["disturbances_applied"] = sum((e.get("disturbances") or {}).get("applied", 0)
+                                         for e in episodes)
+    report["falls_within_3s_of_a_disturbance"] = sum(
+        (e.get("disturbances") or {}).get("falls_within_3s", 0) for e in episodes)
+    sim_summary = os.path.join(out, "sim_summary.json")
+    if os.path.exists(sim_summary):
+        with open(sim_summary) as f:
+            sim = json.load(f)
+        for key in ("plant", "plants", "disturbances"):
+            if key in sim:
+                report["sim_" + key] = sim[key]
     report["state_gaps"] = sum(e.get("state_gaps") or 0 for e in episodes)
     report["reward_steps_missed"] = sum(e.get("reward_steps_missed") or 0 for e in episodes)
     memory = {}
