@@ -1,0 +1,157 @@
+#include "state_estimator/estimator.h"
+
+#include <cmath>
+#include <limits>
+
+namespace hbmpc::state_estimator {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+Mat3 Rz(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(); }
+
+}  // namespace
+
+Estimator::Estimator(const mjModel* m, const EstimatorConfig& config, const RobotNames& names)
+    : m_(m),
+      config_(config),
+      layout_(MakeRobotLayout(m, names)),
+      kinematics_(m, layout_),
+      filter_(config.noise, Vec3(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2])),
+      contacts_(config.contact) {
+  estimate_.qpos.assign(m->qpos0, m->qpos0 + m->nq);
+  estimate_.qvel.assign(m->nv, 0.0);
+}
+
+// The base (pelvis, B) and the IMU site (S) on torso_link: R_S = R_B R_BS, p_S = p_B + R_B p_BS,
+// with R_BS, p_BS from the encoders (the torso joint among them).
+Mat3 Estimator::BaseRotation() const {
+  return filter_.rotation() * kin_.imu_rotation.transpose();
+}
+Vec3 Estimator::BasePosition() const {
+  return filter_.position() - BaseRotation() * kin_.imu_position;
+}
+
+void Estimator::Initialize(const SensorReading& s, const BaseGuess& guess) {
+  kin_ = kinematics_.Compute(s.joint_pos, s.joint_vel);
+  Mat3 imu_rotation;
+  if (s.has_orientation) {
+    imu_rotation = s.orientation.normalized().toRotationMatrix();
+  } else {
+    // At rest the specific force is gravity's reaction, "up" in the IMU frame: the smallest
+    // rotation taking it to world z gives roll and pitch; the yaw is then set on the pelvis.
+    const Mat3 tilt =
+        Eigen::Quaterniond::FromTwoVectors(s.accel.normalized(), Vec3::UnitZ()).toRotationMatrix();
+    const Mat3 base = tilt * kin_.imu_rotation.transpose();
+    const double yaw = std::atan2(base(1, 0), base(0, 0));
+    imu_rotation = Rz(guess.yaw - yaw) * tilt;
+  }
+  const Mat3 base_rotation = imu_rotation * kin_.imu_rotation.transpose();
+  double lowest = std::numeric_limits<double>::infinity();
+  int lowest_foot = 0;
+  for (int f = 0; f < 2; ++f) {
+    for (const Vec3& c : kin_.sole_corners_in_imu[f]) {
+      const double z = (base_rotation * kin_.imu_position + imu_rotation * (kin_.foot_in_imu[f] + c)).z();
+      if (z < lowest) {
+        lowest = z;
+        lowest_foot = f;
+      }
+    }
+  }
+  const Vec3 base_position(guess.x, guess.y, config_.floor_z - lowest);
+  // The lowest foot stands still: 0 = v_B + R_B (w_B x p_Bf + J_f qdot), w_B in the base frame.
+  const Vec3 omega_base = kin_.imu_rotation * s.gyro - kin_.imu_joint_angular;
+  const Vec3 base_velocity =
+      -base_rotation * (omega_base.cross(kin_.foot_in_base[lowest_foot]) +
+                        kin_.foot_joint_linear[lowest_foot]);
+  const Vec3 imu_velocity =
+      base_velocity + base_rotation * (omega_base.cross(kin_.imu_position) + kin_.imu_joint_linear);
+  filter_.Reset(imu_rotation, base_position + base_rotation * kin_.imu_position, imu_velocity);
+  contacts_.Reset();
+  Correct(s);
+  Output(s);
+}
+
+void Estimator::Update(const SensorReading& s, double dt) {
+  filter_.Propagate(s.gyro, s.accel, dt);
+  kin_ = kinematics_.Compute(s.joint_pos, s.joint_vel);
+  Correct(s);
+  Output(s);
+}
+
+Vec3 Estimator::LowestCorner(int foot) const {
+  const auto& corners = kin_.sole_corners_in_imu[foot];
+  int best = 0;
+  double best_z = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < 8; ++c) {
+    const double z = (filter_.rotation() * corners[c]).z();
+    if (z < best_z) {
+      best_z = z;
+      best = c;
+    }
+  }
+  return corners[best];
+}
+
+double Estimator::SoleHeight(int foot) const {
+  return (filter_.position() +
+          filter_.rotation() * (kin_.foot_in_imu[foot] + LowestCorner(foot)))
+             .z() -
+         config_.floor_z;
+}
+
+void Estimator::Correct(const SensorReading& /*s*/) {
+  const std::array<bool, 2>& contact = contacts_.Update({SoleHeight(0), SoleHeight(1)});
+  for (int f = 0; f < 2; ++f) {
+    if (!contact[f]) {
+      filter_.ReleaseFoot(f);
+      continue;
+    }
+    filter_.CorrectFoot(f, kin_.foot_in_imu[f]);
+    if (config_.use_floor) filter_.CorrectFloor(f, LowestCorner(f), config_.floor_z);
+  }
+}
+
+void Estimator::Output(const SensorReading& s) {
+  const Mat3 rb = BaseRotation();
+  const Vec3 pb = BasePosition();
+  double* qpos = estimate_.qpos.data();
+  double* qvel = estimate_.qvel.data();
+  const int bq = layout_.base_qpos, bv = layout_.base_dof;
+  for (int k = 0; k < 3; ++k) qpos[bq + k] = pb[k];
+  const Eigen::Quaterniond q(rb);
+  qpos[bq + 3] = q.w();
+  qpos[bq + 4] = q.x();
+  qpos[bq + 5] = q.y();
+  qpos[bq + 6] = q.z();
+  // The IMU's angular velocity is the pelvis's plus what the joints between them add (the torso
+  // joint): w_B = R_BS w_S - J_S,ang qdot (base frame); the pelvis origin's velocity is the IMU's
+  // less the rotation and joint motion that separate them.
+  const Vec3 omega_imu = s.gyro - filter_.gyro_bias();
+  const Vec3 omega_base = kin_.imu_rotation * omega_imu - kin_.imu_joint_angular;
+  const Vec3 vb = filter_.velocity() -
+                  rb * (omega_base.cross(kin_.imu_position) + kin_.imu_joint_linear);
+  for (int k = 0; k < 3; ++k) {
+    qvel[bv + k] = vb[k];
+    qvel[bv + 3 + k] = omega_base[k];
+  }
+  for (size_t i = 0; i < layout_.joint_qpos.size(); ++i) {
+    qpos[layout_.joint_qpos[i]] = s.joint_pos[i];
+    qvel[layout_.joint_dof[i]] = s.joint_vel[i];
+  }
+  size_t at = 0;
+  for (const auto& span : layout_.object_qpos) {
+    for (int k = 0; k < span.size; ++k) qpos[span.adr + k] = s.object_qpos[at++];
+  }
+  at = 0;
+  for (const auto& span : layout_.object_dof) {
+    for (int k = 0; k < span.size; ++k) qvel[span.adr + k] = s.object_qvel[at++];
+  }
+  estimate_.contact = contacts_.contact();
+  estimate_.position_sigma = filter_.Sigma(ImuFilter::kPos);
+  estimate_.orientation_sigma = filter_.Sigma(ImuFilter::kTheta);
+  estimate_.velocity_sigma = filter_.Sigma(ImuFilter::kVel);
+}
+
+}  // namespace hbmpc::state_estimator

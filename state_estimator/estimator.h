@@ -1,0 +1,92 @@
+#pragma once
+// The state estimator: the floating-base filter (imu_filter.h) fed by the leg kinematics of the
+// encoders (leg_kinematics.h) and a contact detector, and its output as a whole MuJoCo state —
+// the pelvis pose and velocity mapped from the IMU through the torso joint, the joints from the
+// encoders, the rest of the scene copied from the sensors. Pure: no LCM, no clock; the process
+// (state_estimator/main.cc) feeds it messages.
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "state_estimator/contact_detector.h"
+#include "state_estimator/imu_filter.h"
+#include "state_estimator/leg_kinematics.h"
+#include "state_estimator/robot_layout.h"
+
+namespace hbmpc::state_estimator {
+
+// What one sensor message gives the estimator (robot_sensors_t's fields, in SI units and frames).
+struct SensorReading {
+  std::vector<double> joint_pos, joint_vel;  // encoder (actuator) order
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   // IMU frame, rad/s
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  // IMU frame, specific force, m/s^2
+  bool has_orientation = false;
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // IMU frame in world
+  std::vector<double> object_qpos, object_qvel;  // the non-robot joints, exact
+};
+
+struct EstimatorConfig {
+  FilterNoise noise;
+  ContactConfig contact;
+  double floor_z = 0;     // the scenes' floor plane
+  bool use_floor = true;  // correct the stance feet's height against the floor
+};
+
+// The base's pose where sensors cannot tell it: position x, y and (without an IMU orientation)
+// yaw of the pelvis, world frame.
+struct BaseGuess {
+  double x = 0, y = 0, yaw = 0;
+};
+
+struct Estimate {
+  std::vector<double> qpos, qvel;  // the whole model's
+  std::array<bool, 2> contact{false, false};
+  // One-sigma figures of the filter (root of the covariance block's trace): IMU position (m),
+  // orientation (rad), velocity (m/s).
+  double position_sigma = 0, orientation_sigma = 0, velocity_sigma = 0;
+};
+
+class Estimator {
+ public:
+  // Throws std::runtime_error (MakeRobotLayout's) if the model lacks a part the estimator needs.
+  Estimator(const mjModel* m, const EstimatorConfig& config = {}, const RobotNames& names = {});
+
+  // Starts over from one reading: roll and pitch from the IMU's orientation if it has one (yaw
+  // too), else from the accelerometer as gravity (the robot at rest); height from the lowest sole
+  // corner on the floor; velocity from the lowest foot standing still; x, y (and yaw without an
+  // IMU orientation) from guess.
+  void Initialize(const SensorReading& s, const BaseGuess& guess);
+  // dt: simulated seconds since the last reading (several physics steps after a lost message).
+  void Update(const SensorReading& s, double dt);
+
+  const Estimate& estimate() const { return estimate_; }
+  const ImuFilter& filter() const { return filter_; }
+  const RobotLayout& layout() const { return layout_; }
+  // The base pose of the current estimate: pelvis frame in world.
+  Eigen::Matrix3d BaseRotation() const;
+  Eigen::Vector3d BasePosition() const;
+
+ private:
+  void Correct(const SensorReading& s);
+  void Output(const SensorReading& s);
+  // The lowest of a foot's sole corners under the current orientation, IMU frame, from the foot
+  // site; and that corner's height above the floor.
+  Eigen::Vector3d LowestCorner(int foot) const;
+  double SoleHeight(int foot) const;
+
+  const mjModel* m_;
+  EstimatorConfig config_;
+  RobotLayout layout_;
+  LegKinematics kinematics_;
+  LegKinematicsResult kin_;
+  ImuFilter filter_;
+  ContactDetector contacts_;
+  Estimate estimate_;
+};
+
+}  // namespace hbmpc::state_estimator

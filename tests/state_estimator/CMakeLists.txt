@@ -1,0 +1,2 @@
+# Tests for state_estimator/.
+hbmpc_unit_test(imu_filter_test SOURCES imu_filter_test.cc LIBS hbmpc_state_estimator)
