@@ -69,6 +69,7 @@ void Estimator::Initialize(const SensorReading& s, const BaseGuess& guess) {
       base_velocity + base_rotation * (omega_base.cross(kin_.imu_position) + kin_.imu_joint_linear);
   filter_.Reset(imu_rotation, base_position + base_rotation * kin_.imu_position, imu_velocity);
   contacts_.Reset();
+  tracked_.fill(-1);
   Correct(s);
   Output(s);
 }
@@ -80,36 +81,54 @@ void Estimator::Update(const SensorReading& s, double dt) {
   Output(s);
 }
 
-Vec3 Estimator::LowestCorner(int foot) const {
-  const auto& corners = kin_.sole_corners_in_imu[foot];
-  int best = 0;
-  double best_z = std::numeric_limits<double>::infinity();
-  for (int c = 0; c < 8; ++c) {
-    const double z = (filter_.rotation() * corners[c]).z();
-    if (z < best_z) {
-      best_z = z;
-      best = c;
-    }
-  }
-  return corners[best];
-}
-
-double Estimator::SoleHeight(int foot) const {
+double Estimator::CornerHeight(int foot, int corner) const {
   return (filter_.position() +
-          filter_.rotation() * (kin_.foot_in_imu[foot] + LowestCorner(foot)))
+          filter_.rotation() * (kin_.foot_in_imu[foot] + kin_.sole_corners_in_imu[foot][corner]))
              .z() -
          config_.floor_z;
 }
 
 void Estimator::Correct(const SensorReading& /*s*/) {
-  const std::array<bool, 2>& contact = contacts_.Update({SoleHeight(0), SoleHeight(1)});
+  std::array<std::array<double, 8>, 2> heights;
+  std::array<double, 2> lowest{};
+  for (int f = 0; f < 2; ++f) {
+    lowest[f] = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 8; ++c) {
+      heights[f][c] = CornerHeight(f, c);
+      lowest[f] = std::min(lowest[f], heights[f][c]);
+    }
+  }
+  const std::array<bool, 2>& contact = contacts_.Update(lowest);
   for (int f = 0; f < 2; ++f) {
     if (!contact[f]) {
       filter_.ReleaseFoot(f);
+      tracked_[f] = -1;
       continue;
     }
-    filter_.CorrectFoot(f, kin_.foot_in_imu[f]);
-    if (config_.use_floor) filter_.CorrectFloor(f, LowestCorner(f), config_.floor_z);
+    // The corners on the floor: a flat sole has four, a sole rolling over an edge or a corner
+    // fewer. A flat foot is held still at its site; a rolling one only at the corner it pivots on
+    // (the site moves), so the tracked point changes and the foot is placed anew.
+    int on_floor = 0, pivot = 0;
+    for (int c = 0; c < 8; ++c) {
+      if (heights[f][c] < lowest[f] + config_.flat_tolerance) ++on_floor;
+      if (heights[f][c] == lowest[f]) pivot = c;
+    }
+    const int point = on_floor >= 3 ? kSite : pivot;
+    if (point != tracked_[f]) {
+      filter_.ReleaseFoot(f);
+      tracked_[f] = point;
+    }
+    const Vec3 point_in_imu =
+        kin_.foot_in_imu[f] + (point == kSite ? Vec3::Zero() : kin_.sole_corners_in_imu[f][point]);
+    filter_.CorrectFoot(f, point_in_imu);
+    if (!config_.use_floor) continue;
+    // Each corner on the floor is at floor height: several of them fix the sole's tilt, which
+    // separates the IMU's tilt from an accelerometer bias (gravity alone cannot).
+    for (int c = 0; c < 8; ++c) {
+      if (heights[f][c] >= lowest[f] + config_.flat_tolerance) continue;
+      filter_.CorrectFloor(f, kin_.foot_in_imu[f] + kin_.sole_corners_in_imu[f][c] - point_in_imu,
+                           config_.floor_z);
+    }
   }
 }
 

@@ -35,6 +35,8 @@ struct EstimatorConfig {
   ContactConfig contact;
   double floor_z = 0;     // the scenes' floor plane
   bool use_floor = true;  // correct the stance feet's height against the floor
+  // m: sole corners this close to the lowest one are on the floor too (three or more: flat)
+  double flat_tolerance = 0.003;
 };
 
 // The base's pose where sensors cannot tell it: position x, y and (without an IMU orientation)
@@ -74,10 +76,9 @@ class Estimator {
  private:
   void Correct(const SensorReading& s);
   void Output(const SensorReading& s);
-  // The lowest of a foot's sole corners under the current orientation, IMU frame, from the foot
-  // site; and that corner's height above the floor.
-  Eigen::Vector3d LowestCorner(int foot) const;
-  double SoleHeight(int foot) const;
+  // A sole corner's height above the floor in the current estimate.
+  double CornerHeight(int foot, int corner) const;
+  static constexpr int kSite = 8;  // tracked_: the foot site (0-7: that sole corner)
 
   const mjModel* m_;
   EstimatorConfig config_;
@@ -87,6 +88,7 @@ class Estimator {
   ImuFilter filter_;
   ContactDetector contacts_;
   Estimate estimate_;
+  std::array<int, 2> tracked_{-1, -1};  // the point of each stance foot the filter holds still
 };
 
 }  // namespace hbmpc::state_estimator
