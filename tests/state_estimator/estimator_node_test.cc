@@ -1,0 +1,171 @@
+// The state_estimator process's per-message work without the bus: what it rejects and counts,
+// when it starts over, and the state it publishes.
+
+#include "state_estimator/estimator_node.h"
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <limits>
+
+#include "model/fingerprint.h"
+#include "model/model.h"
+#include "tests/state_estimator/mujoco_sensors.h"
+
+namespace hbmpc::state_estimator {
+namespace {
+
+using hbmpc_msgs::robot_sensors_t;
+
+// The sensors of a Stand episode holding the home pose, one message per physics step; every
+// `state_every` steps the sim "published a state" (state_seq counts them).
+class Episode {
+ public:
+  explicit Episode(const mjModel* m, int64_t episode_id = 7) : m_(m), d_(model::MakeData(m)) {
+    mj_resetDataKeyframe(m, d_.get(), mj_name2id(m, mjOBJ_KEY, "home"));
+    layout_ = MakeRobotLayout(m);
+    episode_id_ = episode_id;
+  }
+  robot_sensors_t Next(bool awaiting = false) {
+    SensorReading r;
+    if (step_ == 0) {
+      r = testing::Now(m_, d_.get(), layout_);
+    } else {
+      mju_copy(d_->ctrl, m_->key_ctrl, m_->nu);
+      r = testing::Step(m_, d_.get(), layout_);
+    }
+    robot_sensors_t msg;
+    msg.utime = std::llround(d_->time * 1e6);
+    msg.seq = step_;
+    msg.publish_wall_utime = 0;
+    msg.model_fingerprint = model::InterfaceFingerprint(m_);
+    msg.episode_id = episode_id_;
+    msg.physics_step = step_;
+    msg.state_seq = step_ % 10 == 0 ? step_ / 10 : -1;
+    msg.awaiting_plan = awaiting;
+    msg.num_joints = static_cast<int32_t>(r.joint_pos.size());
+    msg.joint_pos = r.joint_pos;
+    msg.joint_vel = r.joint_vel;
+    for (int k = 0; k < 3; ++k) {
+      msg.gyro[k] = r.gyro[k];
+      msg.accelerometer[k] = r.accel[k];
+    }
+    msg.has_orientation = true;
+    msg.orientation[0] = r.orientation.w();
+    msg.orientation[1] = r.orientation.x();
+    msg.orientation[2] = r.orientation.y();
+    msg.orientation[3] = r.orientation.z();
+    msg.nu = m_->nu;
+    msg.ctrl.assign(d_->ctrl, d_->ctrl + m_->nu);
+    msg.num_object_qpos = 0;
+    msg.num_object_qvel = 0;
+    msg.nmocap = 0;
+    msg.noise = robot_sensors_t::NOISE_OFF;
+    ++step_;
+    return msg;
+  }
+  const mjData* data() const { return d_.get(); }
+
+ private:
+  const mjModel* m_;
+  model::DataPtr d_;
+  RobotLayout layout_;
+  int64_t episode_id_ = 0;
+  int64_t step_ = 0;
+};
+
+class EstimatorNodeTest : public ::testing::Test {
+ protected:
+  model::ModelPtr m_ = model::LoadModel(model::AssetsDir() + "/scenes/stand.xml");
+  bus::Counters counters_;
+  EstimatorNode node_{m_.get(), NodeConfig{}, &counters_};
+};
+
+TEST_F(EstimatorNodeTest, PublishesTheSimsStateSeqAndHandshakeOnly) {
+  Episode episode(m_.get());
+  const hbmpc_msgs::robot_state_t* s = node_.Process(episode.Next(/*awaiting=*/true));
+  ASSERT_NE(s, nullptr);  // step 0: state 0
+  EXPECT_EQ(s->seq, 0);
+  EXPECT_TRUE(s->awaiting_plan);
+  EXPECT_EQ(s->episode_id, 7);
+  EXPECT_EQ(counters_.Get("estimator_reinitialised_start"), 1);
+  for (int i = 1; i < 10; ++i) EXPECT_EQ(node_.Process(episode.Next()), nullptr) << i;
+  s = node_.Process(episode.Next(true));
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->seq, 1);
+  EXPECT_EQ(s->physics_step, 10);
+  EXPECT_EQ(s->utime, 20000);
+  EXPECT_DOUBLE_EQ(s->time, 0.02);
+  EXPECT_EQ(s->nq, m_->nq);
+  EXPECT_EQ(s->nsensordata, m_->nsensordata);
+  // sensordata is of the estimate: pelvis_pos reads the estimated base position.
+  const int pelvis_pos = mj_name2id(m_.get(), mjOBJ_SENSOR, "pelvis_pos");
+  const int adr = m_->sensor_adr[pelvis_pos];
+  for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(s->sensordata[adr + k], s->qpos[k]);
+  // The joints are the encoders', exactly.
+  for (int k = 7; k < m_->nq; ++k) EXPECT_EQ(s->qpos[k], episode.data()->qpos[k]);
+  EXPECT_NEAR(s->qpos[2], episode.data()->qpos[2], 3e-3);
+  EXPECT_EQ(counters_.Get("estimates_published"), 2);
+}
+
+TEST_F(EstimatorNodeTest, RejectsAndCountsBadMessages) {
+  Episode episode(m_.get());
+  robot_sensors_t good = episode.Next();
+  robot_sensors_t wrong_model = good, wrong_size = good, nan = good, bad_quat = good;
+  wrong_model.model_fingerprint ^= 1;
+  wrong_size.num_joints = 18;
+  wrong_size.joint_pos.pop_back();
+  wrong_size.joint_vel.pop_back();
+  nan.gyro[1] = std::numeric_limits<double>::quiet_NaN();
+  bad_quat.orientation[0] = 2;
+  EXPECT_EQ(node_.Process(wrong_model), nullptr);
+  EXPECT_EQ(node_.Process(wrong_size), nullptr);
+  EXPECT_EQ(node_.Process(nan), nullptr);
+  EXPECT_EQ(node_.Process(bad_quat), nullptr);
+  EXPECT_EQ(counters_.Get("sensors_rejected_wrong_model"), 1);
+  EXPECT_EQ(counters_.Get("sensors_rejected_wrong_size"), 1);
+  EXPECT_EQ(counters_.Get("sensors_rejected_non_finite"), 1);
+  EXPECT_EQ(counters_.Get("sensors_rejected_bad_orientation"), 1);
+  EXPECT_NE(node_.last_rejection_detail().find("unit quaternion"), std::string::npos);
+  EXPECT_FALSE(node_.initialized());  // nothing bad reached the filter
+  EXPECT_NE(node_.Process(good), nullptr);
+  EXPECT_EQ(node_.Process(good), nullptr);  // the same step again
+  EXPECT_EQ(counters_.Get("sensors_rejected_stale"), 1);
+}
+
+TEST_F(EstimatorNodeTest, StartsOverOnANewEpisodeAndAfterAGap) {
+  Episode first(m_.get(), 1);
+  for (int i = 0; i < 5; ++i) node_.Process(first.Next());
+  EXPECT_EQ(counters_.Get("estimator_reinitialised"), 1);
+  // physics_step 4 -> 29 (24 messages lost, a step of 25) is integrated over; 29 -> 55 starts over.
+  for (int i = 0; i < 24; ++i) first.Next();
+  node_.Process(first.Next());
+  EXPECT_EQ(counters_.Get("estimator_reinitialised"), 1);
+  for (int i = 0; i < 25; ++i) first.Next();
+  node_.Process(first.Next());
+  EXPECT_EQ(counters_.Get("estimator_reinitialised_gap"), 1);
+  Episode second(m_.get(), 2);
+  node_.Process(second.Next());
+  EXPECT_EQ(counters_.Get("estimator_reinitialised_new_episode"), 1);
+  EXPECT_EQ(counters_.Get("estimator_reinitialised"), 3);
+}
+
+TEST_F(EstimatorNodeTest, TheSameMessagesGiveTheSameStatesBitForBit) {
+  bus::Counters other_counters;
+  EstimatorNode other(m_.get(), NodeConfig{}, &other_counters);
+  Episode episode(m_.get());
+  for (int i = 0; i < 300; ++i) {
+    const robot_sensors_t msg = episode.Next();
+    const hbmpc_msgs::robot_state_t* a = node_.Process(msg);
+    const hbmpc_msgs::robot_state_t* b = other.Process(msg);
+    ASSERT_EQ(a == nullptr, b == nullptr);
+    if (!a) continue;
+    EXPECT_EQ(a->qpos, b->qpos);
+    EXPECT_EQ(a->qvel, b->qvel);
+    EXPECT_EQ(a->sensordata, b->sensordata);
+  }
+}
+
+}  // namespace
+}  // namespace hbmpc::state_estimator
