@@ -19,3 +19,10 @@ target_link_libraries(logger_bench PRIVATE hbmpc_logger hbmpc_bus hbmpc_scenario
 target_compile_definitions(logger_bench PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(logger_bench logger hbmpc sim_server task_manager scripted_planner)
 hbmpc_strict(logger_bench)
+
+# build/bin/estimator_bench [--out FILE]: the state estimator's cost per update (no bus).
+add_executable(estimator_bench estimator_bench.cc)
+target_link_libraries(estimator_bench PRIVATE hbmpc_state_estimator_node hbmpc_model
+                                              nlohmann_json::nlohmann_json CLI11::CLI11)
+target_include_directories(estimator_bench PRIVATE ${PROJECT_SOURCE_DIR})
+hbmpc_strict(estimator_bench)
