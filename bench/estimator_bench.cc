@@ -19,7 +19,6 @@
 
 #include "bus/clock.h"
 #include "bus/counters.h"
-#include "model/fingerprint.h"
 #include "model/model.h"
 #include "state_estimator/estimator_node.h"
 #include "state_estimator/sensors_message.h"
@@ -86,35 +85,8 @@ std::vector<hbmpc_msgs::robot_sensors_t> MakeMessages(const mjModel* m, int step
       d->ctrl[id("torso")] += 0.3 * std::sin(2 * M_PI * 0.8 * t);
       r = testing::Step(m, d.get(), l);
     }
-    hbmpc_msgs::robot_sensors_t msg{};
-    msg.utime = std::llround(d->time * 1e6);
-    msg.seq = i;
-    msg.model_fingerprint = model::InterfaceFingerprint(m);
-    msg.episode_id = 1;
-    msg.physics_step = i;
-    msg.state_seq = i;
-    msg.num_joints = static_cast<int32_t>(r.joint_pos.size());
-    msg.joint_pos = r.joint_pos;
-    msg.joint_vel = r.joint_vel;
-    for (int k = 0; k < 3; ++k) {
-      msg.gyro[k] = r.gyro[k];
-      msg.accelerometer[k] = r.accel[k];
-    }
-    msg.has_orientation = true;
-    msg.orientation[0] = r.orientation.w();
-    msg.orientation[1] = r.orientation.x();
-    msg.orientation[2] = r.orientation.y();
-    msg.orientation[3] = r.orientation.z();
-    msg.nu = m->nu;
-    msg.ctrl.assign(d->ctrl, d->ctrl + m->nu);
-    msg.num_object_qpos = l.num_object_qpos;
-    msg.object_qpos.assign(l.num_object_qpos, 0.0);
-    msg.num_object_qvel = l.num_object_dof;
-    msg.object_qvel.assign(l.num_object_dof, 0.0);
-    msg.nmocap = m->nmocap;
-    msg.mocap_pos.assign(m->nmocap, std::vector<double>(3, 0.0));
-    msg.mocap_quat.assign(m->nmocap, std::vector<double>{1, 0, 0, 0});
-    out.push_back(std::move(msg));
+    out.push_back(testing::ToMessage(m, d.get(), l, r, /*episode_id=*/1, i, /*state_seq=*/i,
+                                     /*awaiting_plan=*/false));
   }
   return out;
 }

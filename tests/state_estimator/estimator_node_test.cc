@@ -35,33 +35,9 @@ class Episode {
       mju_copy(d_->ctrl, m_->key_ctrl, m_->nu);
       r = testing::Step(m_, d_.get(), layout_);
     }
-    robot_sensors_t msg;
-    msg.utime = std::llround(d_->time * 1e6);
-    msg.seq = step_;
-    msg.publish_wall_utime = 0;
-    msg.model_fingerprint = model::InterfaceFingerprint(m_);
-    msg.episode_id = episode_id_;
-    msg.physics_step = step_;
-    msg.state_seq = step_ % 10 == 0 ? step_ / 10 : -1;
-    msg.awaiting_plan = awaiting;
-    msg.num_joints = static_cast<int32_t>(r.joint_pos.size());
-    msg.joint_pos = r.joint_pos;
-    msg.joint_vel = r.joint_vel;
-    for (int k = 0; k < 3; ++k) {
-      msg.gyro[k] = r.gyro[k];
-      msg.accelerometer[k] = r.accel[k];
-    }
-    msg.has_orientation = true;
-    msg.orientation[0] = r.orientation.w();
-    msg.orientation[1] = r.orientation.x();
-    msg.orientation[2] = r.orientation.y();
-    msg.orientation[3] = r.orientation.z();
-    msg.nu = m_->nu;
-    msg.ctrl.assign(d_->ctrl, d_->ctrl + m_->nu);
-    msg.num_object_qpos = 0;
-    msg.num_object_qvel = 0;
-    msg.nmocap = 0;
-    msg.noise = robot_sensors_t::NOISE_OFF;
+    const robot_sensors_t msg =
+        testing::ToMessage(m_, d_.get(), layout_, r, episode_id_, step_,
+                           step_ % 10 == 0 ? step_ / 10 : -1, awaiting);
     ++step_;
     return msg;
   }

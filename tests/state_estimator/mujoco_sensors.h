@@ -6,8 +6,12 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
+#include "hbmpc_msgs/robot_sensors_t.hpp"
+#include "model/fingerprint.h"
 #include "state_estimator/estimator.h"
 #include "state_estimator/robot_layout.h"
 
@@ -75,6 +79,48 @@ inline bool SoleOnFloor(const mjModel* m, const mjData* d, int sole, int floor) 
   }
   (void)m;
   return false;
+}
+
+// A reading as the sensors message that carries it (noise off; no objects, no mocap unless the
+// model has them: zeros then).
+inline hbmpc_msgs::robot_sensors_t ToMessage(const mjModel* m, const mjData* d,
+                                             const RobotLayout& l, const SensorReading& r,
+                                             int64_t episode_id, int64_t physics_step,
+                                             int64_t state_seq, bool awaiting_plan) {
+  hbmpc_msgs::robot_sensors_t msg{};
+  msg.utime = std::llround(d->time * 1e6);
+  msg.seq = physics_step;
+  msg.model_fingerprint = model::InterfaceFingerprint(m);
+  msg.episode_id = episode_id;
+  msg.physics_step = physics_step;
+  msg.state_seq = state_seq;
+  msg.awaiting_plan = awaiting_plan;
+  msg.num_joints = static_cast<int32_t>(r.joint_pos.size());
+  msg.joint_pos = r.joint_pos;
+  msg.joint_vel = r.joint_vel;
+  for (int k = 0; k < 3; ++k) {
+    msg.gyro[k] = r.gyro[k];
+    msg.accelerometer[k] = r.accel[k];
+  }
+  msg.has_orientation = true;
+  msg.orientation[0] = r.orientation.w();
+  msg.orientation[1] = r.orientation.x();
+  msg.orientation[2] = r.orientation.y();
+  msg.orientation[3] = r.orientation.z();
+  msg.nu = m->nu;
+  msg.ctrl.assign(d->ctrl, d->ctrl + m->nu);
+  msg.num_object_qpos = static_cast<int32_t>(r.object_qpos.size());
+  msg.object_qpos = r.object_qpos;
+  msg.num_object_qvel = static_cast<int32_t>(r.object_qvel.size());
+  msg.object_qvel = r.object_qvel;
+  msg.nmocap = m->nmocap;
+  for (int i = 0; i < m->nmocap; ++i) {
+    msg.mocap_pos.emplace_back(d->mocap_pos + 3 * i, d->mocap_pos + 3 * i + 3);
+    msg.mocap_quat.emplace_back(d->mocap_quat + 4 * i, d->mocap_quat + 4 * i + 4);
+  }
+  msg.noise = hbmpc_msgs::robot_sensors_t::NOISE_OFF;
+  (void)l;
+  return msg;
 }
 
 }  // namespace hbmpc::state_estimator::testing
