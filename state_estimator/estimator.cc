@@ -18,6 +18,7 @@ Estimator::Estimator(const mjModel* m, const EstimatorConfig& config, const Robo
       config_(config),
       layout_(MakeRobotLayout(m, names)),
       kinematics_(m, layout_),
+      load_(m, layout_),
       filter_(config.noise, Vec3(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2])),
       contacts_(config.contact) {
   estimate_.qpos.assign(m->qpos0, m->qpos0 + m->nq);
@@ -31,6 +32,20 @@ Mat3 Estimator::BaseRotation() const {
 }
 Vec3 Estimator::BasePosition() const {
   return filter_.position() - BaseRotation() * kin_.imu_position;
+}
+
+void Estimator::BaseVelocity(const SensorReading& s, Vec3* linear, Vec3* angular) const {
+  // The IMU's angular velocity is the pelvis's plus what the joints between them add (the torso
+  // joint): w_B = R_BS w_S - J_S,ang qdot (base frame); the pelvis origin's velocity is the IMU's
+  // less the rotation and joint motion that separate them.
+  *angular = kin_.imu_rotation * (s.gyro - filter_.gyro_bias()) - kin_.imu_joint_angular;
+  *linear = filter_.velocity() -
+            BaseRotation() * (angular->cross(kin_.imu_position) + kin_.imu_joint_linear);
+}
+
+Vec3 Estimator::FootVelocity(int foot, const Vec3& base_linear, const Vec3& base_angular) const {
+  return base_linear +
+         BaseRotation() * (base_angular.cross(kin_.foot_in_base[foot]) + kin_.foot_joint_linear[foot]);
 }
 
 void Estimator::Initialize(const SensorReading& s, const BaseGuess& guess) {
@@ -88,7 +103,7 @@ double Estimator::CornerHeight(int foot, int corner) const {
          config_.floor_z;
 }
 
-void Estimator::Correct(const SensorReading& /*s*/) {
+void Estimator::Correct(const SensorReading& s) {
   std::array<std::array<double, 8>, 2> heights;
   std::array<double, 2> lowest{};
   for (int f = 0; f < 2; ++f) {
@@ -98,29 +113,63 @@ void Estimator::Correct(const SensorReading& /*s*/) {
       lowest[f] = std::min(lowest[f], heights[f][c]);
     }
   }
-  const std::array<bool, 2>& contact = contacts_.Update(lowest);
+  const std::array<Eigen::Vector3d, 2> forces =
+      load_.Forces(s.joint_pos, s.joint_vel, s.ctrl, BaseRotation());
+  for (int f = 0; f < 2; ++f) estimate_.load[f] = forces[f].z() / load_.weight();
+  Vec3 base_linear, base_angular;
+  BaseVelocity(s, &base_linear, &base_angular);
+  std::array<double, 2> speeds;
+  for (int f = 0; f < 2; ++f) {
+    speeds[f] = FootVelocity(f, base_linear, base_angular).norm();
+    estimate_.foot_speed[f] = speeds[f];
+  }
+  const std::array<bool, 2>& contact = contacts_.Update(lowest, estimate_.load, speeds);
+  if (config_.odometry == EstimatorConfig::Odometry::kVelocity) {
+    for (int f = 0; f < 2; ++f) {
+      if (!contact[f]) continue;
+      // The corners on the floor stand still whether the sole is flat or rolls over an edge or
+      // a corner; so does their centroid. Each of them is at floor height.
+      Vec3 centroid = Vec3::Zero();
+      int on_floor = 0;
+      for (int c = 0; c < 8; ++c) {
+        if (heights[f][c] >= lowest[f] + config_.flat_tolerance) continue;
+        centroid += kin_.sole_corners_in_imu[f][c];
+        ++on_floor;
+        if (config_.use_floor) {
+          filter_.CorrectOnFloor(kin_.foot_in_imu[f] + kin_.sole_corners_in_imu[f][c],
+                                 config_.floor_z);
+        }
+      }
+      Vec3 point, point_velocity;
+      kin_.PointOnFoot(f, centroid / on_floor, &point, &point_velocity);
+      filter_.CorrectStill(point, point_velocity, s.gyro);
+    }
+    return;
+  }
   for (int f = 0; f < 2; ++f) {
     if (!contact[f]) {
       filter_.ReleaseFoot(f);
       tracked_[f] = -1;
       continue;
     }
-    // The corners on the floor: a flat sole has four, a sole rolling over an edge or a corner
-    // fewer. A flat foot is held still at its site; a rolling one only at the corner it pivots on
-    // (the site moves), so the tracked point changes and the foot is placed anew.
-    int on_floor = 0, pivot = 0;
+    // The corners on the floor: a flat sole has four, a sole rolling over an edge two, over a
+    // corner one. Their centroid stands still while the set lasts (the foot site does not: it
+    // swings over the edge a rolling sole turns about), so the filter holds that point, and a
+    // new set places the foot anew.
+    int set = 0, on_floor = 0;
+    Vec3 centroid = Vec3::Zero();
     for (int c = 0; c < 8; ++c) {
-      if (heights[f][c] < lowest[f] + config_.flat_tolerance) ++on_floor;
-      if (heights[f][c] == lowest[f]) pivot = c;
+      if (heights[f][c] >= lowest[f] + config_.flat_tolerance) continue;
+      set |= 1 << c;
+      centroid += kin_.sole_corners_in_imu[f][c];
+      ++on_floor;
     }
-    const int point = on_floor >= 3 ? kSite : pivot;
-    if (point != tracked_[f]) {
+    if (set != tracked_[f]) {
       filter_.ReleaseFoot(f);
-      tracked_[f] = point;
+      tracked_[f] = set;
     }
-    const Vec3 point_in_imu =
-        kin_.foot_in_imu[f] + (point == kSite ? Vec3::Zero() : kin_.sole_corners_in_imu[f][point]);
-    filter_.CorrectFoot(f, point_in_imu);
+    const Vec3 point_in_imu = kin_.foot_in_imu[f] + centroid / on_floor;
+    if (!filter_.CorrectFoot(f, point_in_imu)) ++estimate_.foot_outliers;
     if (!config_.use_floor) continue;
     // Each corner on the floor is at floor height: several of them fix the sole's tilt, which
     // separates the IMU's tilt from an accelerometer bias (gravity alone cannot).
@@ -144,13 +193,8 @@ void Estimator::Output(const SensorReading& s) {
   qpos[bq + 4] = q.x();
   qpos[bq + 5] = q.y();
   qpos[bq + 6] = q.z();
-  // The IMU's angular velocity is the pelvis's plus what the joints between them add (the torso
-  // joint): w_B = R_BS w_S - J_S,ang qdot (base frame); the pelvis origin's velocity is the IMU's
-  // less the rotation and joint motion that separate them.
-  const Vec3 omega_imu = s.gyro - filter_.gyro_bias();
-  const Vec3 omega_base = kin_.imu_rotation * omega_imu - kin_.imu_joint_angular;
-  const Vec3 vb = filter_.velocity() -
-                  rb * (omega_base.cross(kin_.imu_position) + kin_.imu_joint_linear);
+  Vec3 vb, omega_base;
+  BaseVelocity(s, &vb, &omega_base);
   for (int k = 0; k < 3; ++k) {
     qvel[bv + k] = vb[k];
     qvel[bv + 3 + k] = omega_base[k];

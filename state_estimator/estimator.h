@@ -16,6 +16,7 @@
 #include "state_estimator/contact_detector.h"
 #include "state_estimator/imu_filter.h"
 #include "state_estimator/leg_kinematics.h"
+#include "state_estimator/leg_load.h"
 #include "state_estimator/robot_layout.h"
 
 namespace hbmpc::state_estimator {
@@ -28,9 +29,15 @@ struct SensorReading {
   bool has_orientation = false;
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // IMU frame in world
   std::vector<double> object_qpos, object_qvel;  // the non-robot joints, exact
+  std::vector<double> ctrl;  // the controls of the step that led here (actuator order)
 };
 
 struct EstimatorConfig {
+  // Leg odometry: a stance foot's contact point is a filter state the kinematics measure
+  // (position, the default), or stands still (velocity). Measured on a recorded MPC Walk
+  // (state_estimator/README.md): position 0.044 m/s base velocity RMS, velocity 0.85 m/s.
+  enum class Odometry { kPosition, kVelocity };
+  Odometry odometry = Odometry::kPosition;
   FilterNoise noise;
   ContactConfig contact;
   double floor_z = 0;     // the scenes' floor plane
@@ -48,6 +55,9 @@ struct BaseGuess {
 struct Estimate {
   std::vector<double> qpos, qvel;  // the whole model's
   std::array<bool, 2> contact{false, false};
+  std::array<double, 2> load{0, 0};  // each foot's vertical ground force / the robot's weight
+  std::array<double, 2> foot_speed{0, 0};  // each foot site's estimated world speed (m/s)
+  int64_t foot_outliers = 0;  // stance-foot measurements the filter refused (since the start)
   // One-sigma figures of the filter (root of the covariance block's trace): IMU position (m),
   // orientation (rad), velocity (m/s).
   double position_sigma = 0, orientation_sigma = 0, velocity_sigma = 0;
@@ -76,19 +86,25 @@ class Estimator {
  private:
   void Correct(const SensorReading& s);
   void Output(const SensorReading& s);
+  // The pelvis's velocity (linear in world, angular in the pelvis frame) in the current estimate,
+  // and a foot site's world velocity from it.
+  void BaseVelocity(const SensorReading& s, Eigen::Vector3d* linear, Eigen::Vector3d* angular) const;
+  Eigen::Vector3d FootVelocity(int foot, const Eigen::Vector3d& base_linear,
+                               const Eigen::Vector3d& base_angular) const;
   // A sole corner's height above the floor in the current estimate.
   double CornerHeight(int foot, int corner) const;
-  static constexpr int kSite = 8;  // tracked_: the foot site (0-7: that sole corner)
 
   const mjModel* m_;
   EstimatorConfig config_;
   RobotLayout layout_;
   LegKinematics kinematics_;
   LegKinematicsResult kin_;
+  LegLoad load_;
   ImuFilter filter_;
   ContactDetector contacts_;
   Estimate estimate_;
-  std::array<int, 2> tracked_{-1, -1};  // the point of each stance foot the filter holds still
+  // Per stance foot, the sole corners on the floor (a bit set) whose centroid the filter holds.
+  std::array<int, 2> tracked_{-1, -1};
 };
 
 }  // namespace hbmpc::state_estimator

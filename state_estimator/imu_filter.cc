@@ -83,9 +83,9 @@ void ImuFilter::Propagate(const Vec3& gyro, const Vec3& accel, double dt) {
   }
 }
 
-void ImuFilter::CorrectFoot(int foot, const Vec3& foot_in_imu) {
+void ImuFilter::PlaceFoot(int foot, const Vec3& foot_in_imu) {
   const int k = kFoot + 3 * foot;
-  if (!in_contact_[foot]) {
+  {
     // Touch-down: the foot's world position is p + R s, with the covariance that carries (its
     // errors are the base's, through dp - R [s]x dtheta, plus the kinematics' own).
     feet_[foot] = position_ + rotation_ * foot_in_imu;
@@ -100,7 +100,14 @@ void ImuFilter::CorrectFoot(int foot, const Vec3& foot_in_imu) {
     cov_.block<3, 3>(k, k) =
         jp * j.transpose() + noise_.kinematics * noise_.kinematics * Mat3::Identity();
     in_contact_[foot] = true;
-    return;
+  }
+}
+
+bool ImuFilter::CorrectFoot(int foot, const Vec3& foot_in_imu) {
+  const int k = kFoot + 3 * foot;
+  if (!in_contact_[foot]) {
+    PlaceFoot(foot, foot_in_imu);
+    return true;
   }
   const Mat3 rt = rotation_.transpose();
   const Vec3 predicted = rt * (feet_[foot] - position_);
@@ -109,7 +116,14 @@ void ImuFilter::CorrectFoot(int foot, const Vec3& foot_in_imu) {
   h.block<3, 3>(0, kPos) = -rt;
   h.block<3, 3>(0, k) = rt;
   const Eigen::Matrix3d r = noise_.kinematics * noise_.kinematics * Mat3::Identity();
-  Update<3>(foot_in_imu - predicted, h, r);
+  const Vec3 residual = foot_in_imu - predicted;
+  const Mat3 s = h * cov_ * h.transpose() + r;
+  if (residual.dot(s.ldlt().solve(residual)) > noise_.foot_gate) {
+    PlaceFoot(foot, foot_in_imu);
+    return false;
+  }
+  Update<3>(residual, h, r);
+  return true;
 }
 
 void ImuFilter::CorrectFloor(int foot, const Vec3& lowest_in_imu, double floor_z) {
@@ -119,6 +133,37 @@ void ImuFilter::CorrectFloor(int foot, const Vec3& lowest_in_imu, double floor_z
   Eigen::Matrix<double, 1, kN> h = Eigen::Matrix<double, 1, kN>::Zero();
   h.block<1, 3>(0, kTheta) = -(rotation_ * Skew(lowest_in_imu)).row(2);
   h(0, k + 2) = 1;
+  Eigen::Matrix<double, 1, 1> residual, r;
+  residual(0) = floor_z - predicted;
+  r(0) = noise_.floor * noise_.floor;
+  Update<1>(residual, h, r);
+}
+
+bool ImuFilter::CorrectStill(const Vec3& point_in_imu, const Vec3& point_velocity_in_imu,
+                             const Vec3& gyro) {
+  const Vec3 omega = gyro - gyro_bias_;
+  const Vec3 u = omega.cross(point_in_imu) + point_velocity_in_imu;
+  const Vec3 predicted = velocity_ + rotation_ * u;
+  Eigen::Matrix<double, 3, kN> h = Eigen::Matrix<double, 3, kN>::Zero();
+  h.block<3, 3>(0, kVel) = Mat3::Identity();
+  h.block<3, 3>(0, kTheta) = -rotation_ * Skew(u);
+  // The gyro bias enters through w x r, with a lever of a leg's length: let a foot that is not
+  // quite still move the bias and it turns a metre-long lever's error into rad/s. The bias is left
+  // to the orientation corrections; its uncertainty goes into the measurement's instead.
+  const double lever = noise_.gyro * point_in_imu.norm();
+  const Mat3 r = (noise_.still_velocity * noise_.still_velocity + lever * lever) * Mat3::Identity();
+  const Vec3 residual = -predicted;
+  const Mat3 s = h * cov_ * h.transpose() + r;
+  if (residual.dot(s.ldlt().solve(residual)) > noise_.velocity_gate) return false;
+  Update<3>(residual, h, r);
+  return true;
+}
+
+void ImuFilter::CorrectOnFloor(const Vec3& point_in_imu, double floor_z) {
+  const double predicted = position_.z() + (rotation_ * point_in_imu).z();
+  Eigen::Matrix<double, 1, kN> h = Eigen::Matrix<double, 1, kN>::Zero();
+  h.block<1, 3>(0, kTheta) = -(rotation_ * Skew(point_in_imu)).row(2);
+  h(0, kPos + 2) = 1;
   Eigen::Matrix<double, 1, 1> residual, r;
   residual(0) = floor_z - predicted;
   r(0) = noise_.floor * noise_.floor;

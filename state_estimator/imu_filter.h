@@ -21,8 +21,11 @@ struct FilterNoise {
   double gyro_bias_walk = 1e-4;   // rad/s^2/sqrt(Hz)
   double accel_bias_walk = 1e-3;  // m/s^3/sqrt(Hz)
   double stance_foot_walk = 2e-3;  // m/sqrt(s): how much a stance foot may slip or roll
-  double kinematics = 2e-3;   // m: foot position from the encoders (model error, compliance)
+  double kinematics = 1e-2;   // m: foot position from the encoders (model error, compliance)
   double floor = 3e-3;        // m: the lowest sole point against the floor (penetration, edges)
+  double foot_gate = 16.3;    // chi-square, 3 degrees of freedom, 99.9 %
+  double still_velocity = 0.05;  // m/s: a stance point's velocity (rolling, slip, compliance)
+  double velocity_gate = 16.3;   // chi-square, 3 degrees of freedom, 99.9 %
   double initial_tilt = 0.02;        // rad, roll and pitch at initialisation
   double initial_yaw = 1e-3;         // rad
   double initial_velocity = 0.05;    // m/s
@@ -53,12 +56,21 @@ class ImuFilter {
   void Propagate(const Vec3& gyro, const Vec3& accel, double dt);
 
   // Foot `foot` is in contact with its point at `foot_in_imu` (IMU frame, from the encoders). A foot
-  // that was not in contact is added at that point; one that was is corrected against it.
-  void CorrectFoot(int foot, const Vec3& foot_in_imu);
+  // that was not in contact is added at that point; one that was is corrected against it, unless
+  // the measurement is an outlier (its squared Mahalanobis distance over FilterNoise's
+  // foot_gate: the foot slid or was never down) — then the foot is placed anew and false returned.
+  bool CorrectFoot(int foot, const Vec3& foot_in_imu);
   // The foot's lowest sole point is on the floor at height floor_z: world z of (foot point +
   // R * lowest_in_imu) = floor_z, where lowest_in_imu is the offset from the foot point to the lowest
   // point, in the IMU frame. Only for a foot in contact (CorrectFoot first).
   void CorrectFloor(int foot, const Vec3& lowest_in_imu, double floor_z);
+  // Leg odometry by velocity: a point of a foot in contact stands still. point_in_imu and
+  // point_velocity_in_imu are its position and its velocity relative to the IMU frame (from the
+  // encoders, IMU frame); gyro the raw rate. v + R (w x r + rdot) = 0, w = gyro - b_g. An outlier
+  // (FilterNoise's velocity_gate) is not applied: false returned.
+  bool CorrectStill(const Vec3& point_in_imu, const Vec3& point_velocity_in_imu, const Vec3& gyro);
+  // A point in the IMU frame is on the floor at floor_z: p_z + (R point).z = floor_z.
+  void CorrectOnFloor(const Vec3& point_in_imu, double floor_z);
   // The foot left the floor: its state is dropped until it touches down again.
   void ReleaseFoot(int foot) { in_contact_[foot] = false; }
 
@@ -74,6 +86,7 @@ class ImuFilter {
   double Sigma(int block) const;
 
  private:
+  void PlaceFoot(int foot, const Vec3& foot_in_imu);
   template <int M>
   void Update(const Eigen::Matrix<double, M, 1>& residual, const Eigen::Matrix<double, M, kN>& h,
               const Eigen::Matrix<double, M, M>& r);

@@ -1,5 +1,7 @@
 #include "state_estimator/leg_kinematics.h"
 
+#include <Eigen/Geometry>
+
 namespace hbmpc::state_estimator {
 namespace {
 
@@ -11,6 +13,18 @@ Vec3 V(const double* p) { return Vec3(p[0], p[1], p[2]); }
 Mat3 M(const double* p) { return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p); }
 
 }  // namespace
+
+void LegKinematicsResult::PointOnFoot(int f, const Vec3& offset, Vec3* position,
+                                      Vec3* velocity) const {
+  const Vec3 offset_base = imu_rotation * offset;
+  const Vec3 point_base = foot_in_base[f] + offset_base;
+  const Vec3 point_velocity_base = foot_joint_linear[f] + foot_joint_angular[f].cross(offset_base);
+  *position = foot_in_imu[f] + offset;
+  // Relative to the IMU frame, which the joints move and turn too (the torso joint).
+  *velocity = imu_rotation.transpose() *
+              (point_velocity_base - imu_joint_linear -
+               imu_joint_angular.cross(point_base - imu_position));
+}
 
 LegKinematics::LegKinematics(const mjModel* m, const RobotLayout& layout)
     : m_(m), layout_(layout), d_(model::MakeData(m)), jacp_(3 * m->nv), jacr_(3 * m->nv) {
@@ -55,7 +69,7 @@ LegKinematicsResult LegKinematics::Compute(const std::vector<double>& joint_pos,
     const Vec3 foot = V(d_->site_xpos + 3 * site);
     r.foot_in_base[f] = foot;
     r.foot_in_imu[f] = base_to_imu * (foot - r.imu_position);
-    joint_velocity(site, &r.foot_joint_linear[f], nullptr);
+    joint_velocity(site, &r.foot_joint_linear[f], &r.foot_joint_angular[f]);
     const int g = layout_.sole_geoms[f];
     const Vec3 centre = V(d_->geom_xpos + 3 * g);
     const Mat3 rot = M(d_->geom_xmat + 9 * g);

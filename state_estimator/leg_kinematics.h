@@ -25,9 +25,14 @@ struct LegKinematicsResult {
   // Point velocities the joints alone give, in the base frame (the base held still): the IMU
   // site's linear and angular velocity and each foot site's linear velocity.
   Eigen::Vector3d imu_joint_linear, imu_joint_angular;
-  std::array<Eigen::Vector3d, 2> foot_joint_linear;
+  std::array<Eigen::Vector3d, 2> foot_joint_linear, foot_joint_angular;
   // Each foot site in the base frame.
   std::array<Eigen::Vector3d, 2> foot_in_base;
+
+  // A point fixed on foot f, `offset` from its site (IMU frame): where it is in the IMU frame and
+  // how fast the joints move it there (IMU frame, the IMU's own rotation left out).
+  void PointOnFoot(int f, const Eigen::Vector3d& offset, Eigen::Vector3d* position,
+                   Eigen::Vector3d* velocity) const;
 };
 
 class LegKinematics {

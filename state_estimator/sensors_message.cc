@@ -108,6 +108,7 @@ void ToReading(const hbmpc_msgs::robot_sensors_t& msg, SensorReading* r) {
                                       msg.orientation[3]);
   r->object_qpos.assign(msg.object_qpos.begin(), msg.object_qpos.end());
   r->object_qvel.assign(msg.object_qvel.begin(), msg.object_qvel.end());
+  r->ctrl.assign(msg.ctrl.begin(), msg.ctrl.end());
 }
 
 }  // namespace hbmpc::state_estimator

@@ -144,8 +144,8 @@ TEST(EstimatorMuJoCoTest, StandingInTheHomePoseIsEstimatedToNumericalLevel) {
   e.Print("stand, home pose");
   // Not zero: the home keyframe is not at rest (it drops 2.5 cm and rocks on its heels in the
   // first 0.2 s), and MuJoCo turns the pelvis with the step's new velocity where the gyro reads
-  // the old one. Measured: height 0.8 mm, orientation 0.10 deg RMS (0.55 max, in the first
-  // 0.2 s), velocity 9 mm/s, angular velocity 9e-3 rad/s.
+  // the old one. Measured: height 0.8 mm, orientation 0.11 deg RMS (0.55 max, in the first
+  // 0.2 s), velocity 7 mm/s, angular velocity 9e-3 rad/s.
   EXPECT_LT(e.height_rms, 2e-3);
   EXPECT_LT(e.position_rms, 0.01);
   EXPECT_LT(e.orientation_max, 1 * kDeg);

@@ -30,7 +30,7 @@ inline void ReadImu(const mjModel* m, const mjData* d, const RobotLayout& l, Sen
   r->orientation = Eigen::Quaterniond(rot);
 }
 
-inline void ReadEncoders(const mjModel* /*m*/, const mjData* d, const RobotLayout& l,
+inline void ReadEncoders(const mjModel* m, const mjData* d, const RobotLayout& l,
                          SensorReading* r) {
   r->joint_pos.clear();
   r->joint_vel.clear();
@@ -38,6 +38,7 @@ inline void ReadEncoders(const mjModel* /*m*/, const mjData* d, const RobotLayou
     r->joint_pos.push_back(d->qpos[l.joint_qpos[i]]);
     r->joint_vel.push_back(d->qvel[l.joint_dof[i]]);
   }
+  r->ctrl.assign(d->ctrl, d->ctrl + m->nu);
   r->object_qpos.clear();
   r->object_qvel.clear();
   for (const auto& s : l.object_qpos) {
