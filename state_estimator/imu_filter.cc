@@ -43,7 +43,8 @@ void ImuFilter::Reset(const Mat3& rotation, const Vec3& position, const Vec3& ve
                                      sq(noise_.initial_yaw) * up * up.transpose();
   cov_.block<3, 3>(kVel, kVel) = sq(noise_.initial_velocity) * Mat3::Identity();
   cov_.block<3, 3>(kPos, kPos) = sq(noise_.initial_position) * Mat3::Identity();
-  cov_.block<3, 3>(kGyroBias, kGyroBias) = sq(noise_.initial_gyro_bias) * Mat3::Identity();
+  cov_.block<3, 3>(kGyroBias, kGyroBias).diagonal() << sq(noise_.initial_gyro_bias),
+      sq(noise_.initial_gyro_bias), sq(noise_.initial_gyro_bias_z);
   cov_.block<3, 3>(kAccelBias, kAccelBias) = sq(noise_.initial_accel_bias) * Mat3::Identity();
 }
 
@@ -73,7 +74,9 @@ void ImuFilter::Propagate(const Vec3& gyro, const Vec3& accel, double dt) {
   const auto sq = [](double x) { return x * x; };
   cov_.block<3, 3>(kTheta, kTheta).diagonal().array() += sq(noise_.gyro) * dt;
   cov_.block<3, 3>(kVel, kVel).diagonal().array() += sq(noise_.accel) * dt;
-  cov_.block<3, 3>(kGyroBias, kGyroBias).diagonal().array() += sq(noise_.gyro_bias_walk) * dt;
+  cov_(kGyroBias, kGyroBias) += sq(noise_.gyro_bias_walk) * dt;
+  cov_(kGyroBias + 1, kGyroBias + 1) += sq(noise_.gyro_bias_walk) * dt;
+  cov_(kGyroBias + 2, kGyroBias + 2) += sq(noise_.gyro_bias_walk_z) * dt;
   cov_.block<3, 3>(kAccelBias, kAccelBias).diagonal().array() += sq(noise_.accel_bias_walk) * dt;
   for (int i = 0; i < kFeet; ++i) {
     if (in_contact_[i]) {

@@ -19,6 +19,11 @@ struct FilterNoise {
   double gyro = 1e-3;         // rad/s/sqrt(Hz): BMI088's 0.014 deg/s/sqrt(Hz) is 2.4e-4
   double accel = 2e-2;        // m/s^2/sqrt(Hz)
   double gyro_bias_walk = 1e-4;   // rad/s^2/sqrt(Hz)
+  // The gyro's z (the IMU's up, the torso's yaw axis): its bias is seen only through the stance
+  // feet's yaw, which a walking robot's re-placed feet barely hold; estimated freely it soaked up
+  // kinematic errors (2.0 deg yaw RMS on a recorded 15 s Walk, 0.5 with these; README).
+  double initial_gyro_bias_z = 3e-3;  // rad/s: a gyro whose offset was calibrated at rest
+  double gyro_bias_walk_z = 1e-5;     // rad/s^2/sqrt(Hz)
   double accel_bias_walk = 1e-3;  // m/s^3/sqrt(Hz)
   double stance_foot_walk = 2e-3;  // m/sqrt(s): how much a stance foot may slip or roll
   double kinematics = 1e-2;   // m: foot position from the encoders (model error, compliance)

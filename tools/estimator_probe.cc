@@ -58,11 +58,15 @@ int main(int argc, char** argv) {
   app.add_flag("--pin-accel-bias", pin_accel, "no accelerometer bias state");
   app.add_flag("--pin-bias", pin_bias, "no bias states (zero, certain)");
   app.add_flag("--no-floor", no_floor, "no floor measurements");
-  std::string detector = "still", odometry = "velocity";
+  std::string detector = "still", odometry = "position";
   app.add_option("--odometry", odometry, "leg odometry: velocity | position")
       ->check(CLI::IsMember({"velocity", "position"}))
       ->capture_default_str();
   app.add_option("--still-velocity", config.noise.still_velocity, "m/s")->capture_default_str();
+  app.add_option("--gyro-bias-z", config.noise.initial_gyro_bias_z, "rad/s, initial sigma")
+      ->capture_default_str();
+  app.add_option("--gyro-bias-walk-z", config.noise.gyro_bias_walk_z, "rad/s^2/sqrt(Hz)")
+      ->capture_default_str();
   app.add_option("--flat-tolerance", config.flat_tolerance, "m")->capture_default_str();
   app.add_option("--foot-gate", config.noise.foot_gate, "chi-square")->capture_default_str();
   app.add_option("--still-on", config.contact.still_on, "m/s")->capture_default_str();
@@ -90,7 +94,10 @@ int main(int argc, char** argv) {
     config.noise.initial_gyro_bias = config.noise.gyro_bias_walk = 0;
     config.noise.initial_accel_bias = config.noise.accel_bias_walk = 0;
   }
-  if (pin_gyro) config.noise.initial_gyro_bias = config.noise.gyro_bias_walk = 0;
+  if (pin_gyro) {
+    config.noise.initial_gyro_bias = config.noise.gyro_bias_walk = 0;
+    config.noise.initial_gyro_bias_z = config.noise.gyro_bias_walk_z = 0;
+  }
   if (pin_accel) config.noise.initial_accel_bias = config.noise.accel_bias_walk = 0;
   config.use_floor = !no_floor;
   const model::ModelPtr m = model::LoadModel(model::ResolveScene(scene));
