@@ -113,9 +113,12 @@ void Estimator::Correct(const SensorReading& s) {
       lowest[f] = std::min(lowest[f], heights[f][c]);
     }
   }
-  const std::array<Eigen::Vector3d, 2> forces =
-      load_.Forces(s.joint_pos, s.joint_vel, s.ctrl, BaseRotation());
-  for (int f = 0; f < 2; ++f) estimate_.load[f] = forces[f].z() / load_.weight();
+  // The servo-torque load costs a second pass of kinematics and dynamics: only for its detector.
+  if (config_.contact.detector == ContactConfig::Detector::kLoad) {
+    const std::array<Eigen::Vector3d, 2> forces =
+        load_.Forces(s.joint_pos, s.joint_vel, s.ctrl, BaseRotation());
+    for (int f = 0; f < 2; ++f) estimate_.load[f] = forces[f].z() / load_.weight();
+  }
   Vec3 base_linear, base_angular;
   BaseVelocity(s, &base_linear, &base_angular);
   std::array<double, 2> speeds;

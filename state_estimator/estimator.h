@@ -55,7 +55,8 @@ struct BaseGuess {
 struct Estimate {
   std::vector<double> qpos, qvel;  // the whole model's
   std::array<bool, 2> contact{false, false};
-  std::array<double, 2> load{0, 0};  // each foot's vertical ground force / the robot's weight
+  // Each foot's vertical ground force / the robot's weight (the load detector's only: 0 else).
+  std::array<double, 2> load{0, 0};
   std::array<double, 2> foot_speed{0, 0};  // each foot site's estimated world speed (m/s)
   int64_t foot_outliers = 0;  // stance-foot measurements the filter refused (since the start)
   // One-sigma figures of the filter (root of the covariance block's trace): IMU position (m),
