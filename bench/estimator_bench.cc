@@ -63,7 +63,8 @@ std::vector<hbmpc_msgs::robot_sensors_t> MakeMessages(const mjModel* m, int step
   model::DataPtr d = model::MakeData(m);
   mj_resetDataKeyframe(m, d.get(), mj_name2id(m, mjOBJ_KEY, "home"));
   const RobotLayout l = MakeRobotLayout(m);
-  const int lf = mj_name2id(m, mjOBJ_SITE, "left_foot"), rf = mj_name2id(m, mjOBJ_SITE, "right_foot");
+  const int lf = mj_name2id(m, mjOBJ_SITE, "left_foot"),
+            rf = mj_name2id(m, mjOBJ_SITE, "right_foot");
   const auto id = [&](const char* name) { return mj_name2id(m, mjOBJ_ACTUATOR, name); };
   std::vector<hbmpc_msgs::robot_sensors_t> out;
   for (int i = 0; i <= steps; ++i) {
@@ -92,9 +93,9 @@ std::vector<hbmpc_msgs::robot_sensors_t> MakeMessages(const mjModel* m, int step
 }
 
 nlohmann::json Stats(const std::vector<double>& wall_us, const std::vector<double>& cpu_us) {
-  return {{"median_us", Quantile(wall_us, 0.5)},     {"p99_us", Quantile(wall_us, 0.99)},
-          {"max_us", Quantile(wall_us, 1.0)},        {"cpu_median_us", Quantile(cpu_us, 0.5)},
-          {"cpu_p99_us", Quantile(cpu_us, 0.99)},    {"samples", wall_us.size()}};
+  return {{"median_us", Quantile(wall_us, 0.5)},  {"p99_us", Quantile(wall_us, 0.99)},
+          {"max_us", Quantile(wall_us, 1.0)},     {"cpu_median_us", Quantile(cpu_us, 0.5)},
+          {"cpu_p99_us", Quantile(cpu_us, 0.99)}, {"samples", wall_us.size()}};
 }
 
 nlohmann::json BenchScene(const std::string& scene, int steps) {

@@ -22,12 +22,12 @@ struct ContactConfig {
   double still_max_height = 0.02;  // m
   double still_on = 0.2;           // m/s
   double still_off = 0.4;          // m/s
-  double load_on = 0.2;           // fraction of the robot's weight
-  double load_off = 0.1;          // fraction of the robot's weight
-  double load_max_height = 0.03;  // m
-  double on = 0.008;              // m
-  double off = 0.015;             // m
-  double lowest_slack = 0.04;     // m
+  double load_on = 0.2;            // fraction of the robot's weight
+  double load_off = 0.1;           // fraction of the robot's weight
+  double load_max_height = 0.03;   // m
+  double on = 0.008;               // m
+  double off = 0.015;              // m
+  double lowest_slack = 0.04;      // m
 };
 
 class ContactDetector {

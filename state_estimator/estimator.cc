@@ -27,9 +27,7 @@ Estimator::Estimator(const mjModel* m, const EstimatorConfig& config, const Robo
 
 // The base (pelvis, B) and the IMU site (S) on torso_link: R_S = R_B R_BS, p_S = p_B + R_B p_BS,
 // with R_BS, p_BS from the encoders (the torso joint among them).
-Mat3 Estimator::BaseRotation() const {
-  return filter_.rotation() * kin_.imu_rotation.transpose();
-}
+Mat3 Estimator::BaseRotation() const { return filter_.rotation() * kin_.imu_rotation.transpose(); }
 Vec3 Estimator::BasePosition() const {
   return filter_.position() - BaseRotation() * kin_.imu_position;
 }
@@ -44,8 +42,8 @@ void Estimator::BaseVelocity(const SensorReading& s, Vec3* linear, Vec3* angular
 }
 
 Vec3 Estimator::FootVelocity(int foot, const Vec3& base_linear, const Vec3& base_angular) const {
-  return base_linear +
-         BaseRotation() * (base_angular.cross(kin_.foot_in_base[foot]) + kin_.foot_joint_linear[foot]);
+  return base_linear + BaseRotation() * (base_angular.cross(kin_.foot_in_base[foot]) +
+                                         kin_.foot_joint_linear[foot]);
 }
 
 void Estimator::Initialize(const SensorReading& s, const BaseGuess& guess) {
@@ -67,7 +65,8 @@ void Estimator::Initialize(const SensorReading& s, const BaseGuess& guess) {
   int lowest_foot = 0;
   for (int f = 0; f < 2; ++f) {
     for (const Vec3& c : kin_.sole_corners_in_imu[f]) {
-      const double z = (base_rotation * kin_.imu_position + imu_rotation * (kin_.foot_in_imu[f] + c)).z();
+      const double z =
+          (base_rotation * kin_.imu_position + imu_rotation * (kin_.foot_in_imu[f] + c)).z();
       if (z < lowest) {
         lowest = z;
         lowest_foot = f;
@@ -77,9 +76,8 @@ void Estimator::Initialize(const SensorReading& s, const BaseGuess& guess) {
   const Vec3 base_position(guess.x, guess.y, config_.floor_z - lowest);
   // The lowest foot stands still: 0 = v_B + R_B (w_B x p_Bf + J_f qdot), w_B in the base frame.
   const Vec3 omega_base = kin_.imu_rotation * s.gyro - kin_.imu_joint_angular;
-  const Vec3 base_velocity =
-      -base_rotation * (omega_base.cross(kin_.foot_in_base[lowest_foot]) +
-                        kin_.foot_joint_linear[lowest_foot]);
+  const Vec3 base_velocity = -base_rotation * (omega_base.cross(kin_.foot_in_base[lowest_foot]) +
+                                               kin_.foot_joint_linear[lowest_foot]);
   const Vec3 imu_velocity =
       base_velocity + base_rotation * (omega_base.cross(kin_.imu_position) + kin_.imu_joint_linear);
   filter_.Reset(imu_rotation, base_position + base_rotation * kin_.imu_position, imu_velocity);

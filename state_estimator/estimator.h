@@ -23,12 +23,12 @@ namespace hbmpc::state_estimator {
 
 // What one sensor message gives the estimator (robot_sensors_t's fields, in SI units and frames).
 struct SensorReading {
-  std::vector<double> joint_pos, joint_vel;  // encoder (actuator) order
+  std::vector<double> joint_pos, joint_vel;         // encoder (actuator) order
   Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   // IMU frame, rad/s
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();  // IMU frame, specific force, m/s^2
   bool has_orientation = false;
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // IMU frame in world
-  std::vector<double> object_qpos, object_qvel;  // the non-robot joints, exact
+  std::vector<double> object_qpos, object_qvel;                     // the non-robot joints, exact
   std::vector<double> ctrl;  // the controls of the step that led here (actuator order)
 };
 
@@ -89,7 +89,8 @@ class Estimator {
   void Output(const SensorReading& s);
   // The pelvis's velocity (linear in world, angular in the pelvis frame) in the current estimate,
   // and a foot site's world velocity from it.
-  void BaseVelocity(const SensorReading& s, Eigen::Vector3d* linear, Eigen::Vector3d* angular) const;
+  void BaseVelocity(const SensorReading& s, Eigen::Vector3d* linear,
+                    Eigen::Vector3d* angular) const;
   Eigen::Vector3d FootVelocity(int foot, const Eigen::Vector3d& base_linear,
                                const Eigen::Vector3d& base_angular) const;
   // A sole corner's height above the floor in the current estimate.

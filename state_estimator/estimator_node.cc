@@ -27,10 +27,10 @@ EstimatorNode::EstimatorNode(const mjModel* m, const NodeConfig& config, bus::Co
   const int key = mj_name2id(m, mjOBJ_KEY, config.keyframe.c_str());
   const double* qpos = key >= 0 ? m->key_qpos + key * m->nq : m->qpos0;
   keyframe_guess_ = GuessFrom(qpos, estimator_.layout().base_qpos);
-  for (const char* why : {"sensors_rejected_wrong_model", "sensors_rejected_wrong_size",
-                          "sensors_rejected_non_finite", "sensors_rejected_bad_orientation",
-                          "sensors_rejected_stale", "estimator_reinitialised",
-                          "estimates_published"}) {
+  for (const char* why :
+       {"sensors_rejected_wrong_model", "sensors_rejected_wrong_size",
+        "sensors_rejected_non_finite", "sensors_rejected_bad_orientation", "sensors_rejected_stale",
+        "estimator_reinitialised", "estimates_published"}) {
     counters_->Increment(why, 0);  // listed from the first heartbeat on
   }
 }
@@ -55,8 +55,8 @@ hbmpc_msgs::robot_state_t* EstimatorNode::Process(const hbmpc_msgs::robot_sensor
   // A step already seen (a duplicate, a late arrival) in the episode running says nothing new.
   if (same_episode && msg.physics_step <= physics_step_) {
     last_rejection_ = "sensors_rejected_stale";
-    last_rejection_detail_ = "physics_step " + std::to_string(msg.physics_step) +
-                             " is not after " + std::to_string(physics_step_);
+    last_rejection_detail_ = "physics_step " + std::to_string(msg.physics_step) + " is not after " +
+                             std::to_string(physics_step_);
     counters_->Increment(last_rejection_);
     return nullptr;
   }
@@ -67,10 +67,11 @@ hbmpc_msgs::robot_state_t* EstimatorNode::Process(const hbmpc_msgs::robot_sensor
     Reinitialise("new_episode", keyframe_guess_);
   } else if (msg.physics_step - physics_step_ > config_.max_gap_steps) {
     // The same episode: where the robot was is a better guess for x, y and yaw than the keyframe.
-    Reinitialise("gap", GuessFrom(estimator_.estimate().qpos.data(), estimator_.layout().base_qpos));
+    Reinitialise("gap",
+                 GuessFrom(estimator_.estimate().qpos.data(), estimator_.layout().base_qpos));
   } else {
-    estimator_.Update(reading_, static_cast<double>(msg.physics_step - physics_step_) *
-                                    m_->opt.timestep);
+    estimator_.Update(reading_,
+                      static_cast<double>(msg.physics_step - physics_step_) * m_->opt.timestep);
   }
   episode_id_ = msg.episode_id;
   physics_step_ = msg.physics_step;

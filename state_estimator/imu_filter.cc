@@ -39,8 +39,9 @@ void ImuFilter::Reset(const Mat3& rotation, const Vec3& position, const Vec3& ve
   // rotation error is in the IMU frame, so the yaw axis is the IMU's z seen from world.
   const Mat3 world_to_imu = rotation.transpose();
   const Vec3 up = world_to_imu * Vec3::UnitZ();
-  cov_.block<3, 3>(kTheta, kTheta) = sq(noise_.initial_tilt) * (Mat3::Identity() - up * up.transpose()) +
-                                     sq(noise_.initial_yaw) * up * up.transpose();
+  cov_.block<3, 3>(kTheta, kTheta) =
+      sq(noise_.initial_tilt) * (Mat3::Identity() - up * up.transpose()) +
+      sq(noise_.initial_yaw) * up * up.transpose();
   cov_.block<3, 3>(kVel, kVel) = sq(noise_.initial_velocity) * Mat3::Identity();
   cov_.block<3, 3>(kPos, kPos) = sq(noise_.initial_position) * Mat3::Identity();
   cov_.block<3, 3>(kGyroBias, kGyroBias).diagonal() << sq(noise_.initial_gyro_bias),
@@ -175,7 +176,8 @@ void ImuFilter::CorrectOnFloor(const Vec3& point_in_imu, double floor_z) {
 
 template <int M>
 void ImuFilter::Update(const Eigen::Matrix<double, M, 1>& residual,
-                       const Eigen::Matrix<double, M, kN>& h, const Eigen::Matrix<double, M, M>& r) {
+                       const Eigen::Matrix<double, M, kN>& h,
+                       const Eigen::Matrix<double, M, M>& r) {
   const Eigen::Matrix<double, kN, M> ph = cov_ * h.transpose();
   const Eigen::Matrix<double, M, M> s = h * ph + r;
   const Eigen::Matrix<double, kN, M> gain = s.ldlt().solve(ph.transpose()).transpose();

@@ -16,23 +16,23 @@ namespace hbmpc::state_estimator {
 
 // Noise densities and initial uncertainties (SI units; densities per sqrt(Hz)).
 struct FilterNoise {
-  double gyro = 1e-3;         // rad/s/sqrt(Hz): BMI088's 0.014 deg/s/sqrt(Hz) is 2.4e-4
-  double accel = 2e-2;        // m/s^2/sqrt(Hz)
-  double gyro_bias_walk = 1e-4;   // rad/s^2/sqrt(Hz)
+  double gyro = 1e-3;            // rad/s/sqrt(Hz): BMI088's 0.014 deg/s/sqrt(Hz) is 2.4e-4
+  double accel = 2e-2;           // m/s^2/sqrt(Hz)
+  double gyro_bias_walk = 1e-4;  // rad/s^2/sqrt(Hz)
   // The gyro's z (the IMU's up, the torso's yaw axis): its bias is seen only through the stance
   // feet's yaw, which a walking robot's re-placed feet barely hold; estimated freely it soaked up
   // kinematic errors (2.0 deg yaw RMS on a recorded 15 s Walk, 0.5 with these; README).
   double initial_gyro_bias_z = 3e-3;  // rad/s: a gyro whose offset was calibrated at rest
   double gyro_bias_walk_z = 1e-5;     // rad/s^2/sqrt(Hz)
-  double accel_bias_walk = 1e-3;  // m/s^3/sqrt(Hz)
-  double stance_foot_walk = 2e-3;  // m/sqrt(s): how much a stance foot may slip or roll
-  double kinematics = 1e-2;   // m: foot position from the encoders (model error, compliance)
-  double floor = 3e-3;        // m: the lowest sole point against the floor (penetration, edges)
-  double foot_gate = 16.3;    // chi-square, 3 degrees of freedom, 99.9 %
+  double accel_bias_walk = 1e-3;      // m/s^3/sqrt(Hz)
+  double stance_foot_walk = 2e-3;     // m/sqrt(s): how much a stance foot may slip or roll
+  double kinematics = 1e-2;      // m: foot position from the encoders (model error, compliance)
+  double floor = 3e-3;           // m: the lowest sole point against the floor (penetration, edges)
+  double foot_gate = 16.3;       // chi-square, 3 degrees of freedom, 99.9 %
   double still_velocity = 0.05;  // m/s: a stance point's velocity (rolling, slip, compliance)
   double velocity_gate = 16.3;   // chi-square, 3 degrees of freedom, 99.9 %
-  double initial_tilt = 0.02;        // rad, roll and pitch at initialisation
-  double initial_yaw = 1e-3;         // rad
+  double initial_tilt = 0.02;    // rad, roll and pitch at initialisation
+  double initial_yaw = 1e-3;     // rad
   double initial_velocity = 0.05;    // m/s
   double initial_position = 5e-3;    // m
   double initial_gyro_bias = 0.01;   // rad/s
@@ -60,14 +60,14 @@ class ImuFilter {
   // taken as constant over the interval (semi-implicit Euler, as MuJoCo's integrator).
   void Propagate(const Vec3& gyro, const Vec3& accel, double dt);
 
-  // Foot `foot` is in contact with its point at `foot_in_imu` (IMU frame, from the encoders). A foot
-  // that was not in contact is added at that point; one that was is corrected against it, unless
-  // the measurement is an outlier (its squared Mahalanobis distance over FilterNoise's
+  // Foot `foot` is in contact with its point at `foot_in_imu` (IMU frame, from the encoders). A
+  // foot that was not in contact is added at that point; one that was is corrected against it,
+  // unless the measurement is an outlier (its squared Mahalanobis distance over FilterNoise's
   // foot_gate: the foot slid or was never down) — then the foot is placed anew and false returned.
   bool CorrectFoot(int foot, const Vec3& foot_in_imu);
   // The foot's lowest sole point is on the floor at height floor_z: world z of (foot point +
-  // R * lowest_in_imu) = floor_z, where lowest_in_imu is the offset from the foot point to the lowest
-  // point, in the IMU frame. Only for a foot in contact (CorrectFoot first).
+  // R * lowest_in_imu) = floor_z, where lowest_in_imu is the offset from the foot point to the
+  // lowest point, in the IMU frame. Only for a foot in contact (CorrectFoot first).
   void CorrectFloor(int foot, const Vec3& lowest_in_imu, double floor_z);
   // Leg odometry by velocity: a point of a foot in contact stands still. point_in_imu and
   // point_velocity_in_imu are its position and its velocity relative to the IMU frame (from the

@@ -10,7 +10,9 @@ using Mat3 = Eigen::Matrix3d;
 
 Vec3 V(const double* p) { return Vec3(p[0], p[1], p[2]); }
 // MuJoCo's xmat is row-major.
-Mat3 M(const double* p) { return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p); }
+Mat3 M(const double* p) {
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p);
+}
 
 }  // namespace
 
@@ -21,9 +23,8 @@ void LegKinematicsResult::PointOnFoot(int f, const Vec3& offset, Vec3* position,
   const Vec3 point_velocity_base = foot_joint_linear[f] + foot_joint_angular[f].cross(offset_base);
   *position = foot_in_imu[f] + offset;
   // Relative to the IMU frame, which the joints move and turn too (the torso joint).
-  *velocity = imu_rotation.transpose() *
-              (point_velocity_base - imu_joint_linear -
-               imu_joint_angular.cross(point_base - imu_position));
+  *velocity = imu_rotation.transpose() * (point_velocity_base - imu_joint_linear -
+                                          imu_joint_angular.cross(point_base - imu_position));
 }
 
 LegKinematics::LegKinematics(const mjModel* m, const RobotLayout& layout)

@@ -65,8 +65,8 @@ int main(int argc, char** argv) {
           if (!state) {
             const std::string& why = node.last_rejection();
             if (!why.empty() && !node.last_rejection_detail().empty()) {
-              log.Warn(why, "state_estimator: rejected a sensors message (" + why + "): " +
-                                node.last_rejection_detail());
+              log.Warn(why, "state_estimator: rejected a sensors message (" + why +
+                                "): " + node.last_rejection_detail());
             }
             return;
           }

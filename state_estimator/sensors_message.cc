@@ -63,8 +63,10 @@ SensorsCheck CheckSensors(const hbmpc_msgs::robot_sensors_t& msg, const mjModel*
     return Reject(SensorsRejection::kNonFinite, "utime and physics_step must be >= 0");
   }
   const std::pair<const char*, const std::vector<double>*> arrays[] = {
-      {"joint_pos", &msg.joint_pos}, {"joint_vel", &msg.joint_vel},
-      {"ctrl", &msg.ctrl},           {"object_qpos", &msg.object_qpos},
+      {"joint_pos", &msg.joint_pos},
+      {"joint_vel", &msg.joint_vel},
+      {"ctrl", &msg.ctrl},
+      {"object_qpos", &msg.object_qpos},
       {"object_qvel", &msg.object_qvel}};
   for (const auto& [name, values] : arrays) {
     if (!AllFinite(*values)) {
@@ -90,9 +92,9 @@ SensorsCheck CheckSensors(const hbmpc_msgs::robot_sensors_t& msg, const mjModel*
     for (double x : msg.orientation) norm2 += x * x;
     // A filter's quaternion is unit to its arithmetic; 1e-3 leaves room for float32 on-board.
     if (std::abs(std::sqrt(norm2) - 1) > 1e-3) {
-      return Reject(SensorsRejection::kBadOrientation,
-                    "orientation must be a unit quaternion (norm " +
-                        std::to_string(std::sqrt(norm2)) + ")");
+      return Reject(
+          SensorsRejection::kBadOrientation,
+          "orientation must be a unit quaternion (norm " + std::to_string(std::sqrt(norm2)) + ")");
     }
   }
   return {};

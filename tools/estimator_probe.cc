@@ -147,7 +147,8 @@ int main(int argc, char** argv) {
     load(states[k], states[k + 1].ctrl);
     SensorReading r = testing::Now(m.get(), d.get(), l);
     std::array<bool, 2> truth_contact{};
-    for (int f = 0; f < 2; ++f) truth_contact[f] = testing::SoleOnFloor(m.get(), d.get(), l.sole_geoms[f], floor);
+    for (int f = 0; f < 2; ++f)
+      truth_contact[f] = testing::SoleOnFloor(m.get(), d.get(), l.sole_geoms[f], floor);
     if (k == 0) {
       r.has_orientation = true;
       estimator.Initialize(r, BaseGuess{states[0].qpos[0], states[0].qpos[1], 0.0});
@@ -176,28 +177,31 @@ int main(int argc, char** argv) {
                                      .eulerAngles(2, 1, 0);
       std::fprintf(stderr,
                    "t %.3f ypr %.3f %.3f %.3f est %.3f %.3f %.3f | z %.3f est %.3f | v %.2f %.2f "
-                   "%.2f est %.2f %.2f %.2f | contact %d%d est %d%d load %.2f %.2f speed %.2f %.2f true %.2f %.2f | bg %.3f %.3f %.3f ba %.2f "
+                   "%.2f est %.2f %.2f %.2f | contact %d%d est %d%d load %.2f %.2f speed %.2f %.2f "
+                   "true %.2f %.2f | bg %.3f %.3f %.3f ba %.2f "
                    "%.2f %.2f\n",
-                   t.time, te[0], te[1], te[2], ee[0], ee[1], ee[2], t.qpos[2], e.qpos[2], t.qvel[0],
-                   t.qvel[1], t.qvel[2], e.qvel[0], e.qvel[1], e.qvel[2], truth_contact[0],
-                   truth_contact[1], e.contact[0], e.contact[1], e.load[0], e.load[1],
-                   e.foot_speed[0], e.foot_speed[1], true_speed[0], true_speed[1],
+                   t.time, te[0], te[1], te[2], ee[0], ee[1], ee[2], t.qpos[2], e.qpos[2],
+                   t.qvel[0], t.qvel[1], t.qvel[2], e.qvel[0], e.qvel[1], e.qvel[2],
+                   truth_contact[0], truth_contact[1], e.contact[0], e.contact[1], e.load[0],
+                   e.load[1], e.foot_speed[0], e.foot_speed[1], true_speed[0], true_speed[1],
                    estimator.filter().gyro_bias().x(), estimator.filter().gyro_bias().y(),
                    estimator.filter().gyro_bias().z(), estimator.filter().accel_bias().x(),
                    estimator.filter().accel_bias().y(), estimator.filter().accel_bias().z());
     }
     if (t.time < skip_s) continue;
     height.Add(e.qpos[2] - t.qpos[2]);
-    position.Add((Vec3(e.qpos[0], e.qpos[1], e.qpos[2]) - Vec3(t.qpos[0], t.qpos[1], t.qpos[2])).norm());
+    position.Add(
+        (Vec3(e.qpos[0], e.qpos[1], e.qpos[2]) - Vec3(t.qpos[0], t.qpos[1], t.qpos[2])).norm());
     const Eigen::Quaterniond q(t.qpos[3], t.qpos[4], t.qpos[5], t.qpos[6]);
     const Eigen::Quaterniond qe(e.qpos[3], e.qpos[4], e.qpos[5], e.qpos[6]);
     orientation.Add(q.angularDistance(qe));
     const Eigen::Matrix3d rt = q.toRotationMatrix(), re = qe.toRotationMatrix();
     tilt.Add(std::acos(std::clamp(rt.col(2).dot(re.col(2)), -1.0, 1.0)));
-    yaw.Add(std::remainder(std::atan2(re(1, 0), re(0, 0)) - std::atan2(rt(1, 0), rt(0, 0)),
-                           2 * M_PI));
+    yaw.Add(
+        std::remainder(std::atan2(re(1, 0), re(0, 0)) - std::atan2(rt(1, 0), rt(0, 0)), 2 * M_PI));
     for (int i = 6; i < m->nv; ++i) joint_velocity.Add(e.qvel[i] - t.qvel[i]);
-    velocity.Add((Vec3(e.qvel[0], e.qvel[1], e.qvel[2]) - Vec3(t.qvel[0], t.qvel[1], t.qvel[2])).norm());
+    velocity.Add(
+        (Vec3(e.qvel[0], e.qvel[1], e.qvel[2]) - Vec3(t.qvel[0], t.qvel[1], t.qvel[2])).norm());
     angular_velocity.Add(
         (Vec3(e.qvel[3], e.qvel[4], e.qvel[5]) - Vec3(t.qvel[3], t.qvel[4], t.qvel[5])).norm());
     // Truth is the contacts at state k (the step's start), one step before the estimate's.
@@ -214,18 +218,17 @@ int main(int argc, char** argv) {
     for (int c : confusion[f]) total += c;
   }
   contacts["agreement"] = static_cast<double>(agree) / std::max(1, total);
-  const nlohmann::json report = {
-      {"log", log_path},
-      {"steps", height.n},
-      {"base_height_m", height.Json()},
-      {"base_position_m", position.Json()},
-      {"orientation_deg", orientation.Json(180 / M_PI)},
-      {"tilt_deg", tilt.Json(180 / M_PI)},
-      {"yaw_deg", yaw.Json(180 / M_PI)},
-      {"joint_velocity_rad_s", joint_velocity.Json()},
-      {"base_linear_velocity_m_s", velocity.Json()},
-      {"base_angular_velocity_rad_s", angular_velocity.Json()},
-      {"contacts", contacts}};
+  const nlohmann::json report = {{"log", log_path},
+                                 {"steps", height.n},
+                                 {"base_height_m", height.Json()},
+                                 {"base_position_m", position.Json()},
+                                 {"orientation_deg", orientation.Json(180 / M_PI)},
+                                 {"tilt_deg", tilt.Json(180 / M_PI)},
+                                 {"yaw_deg", yaw.Json(180 / M_PI)},
+                                 {"joint_velocity_rad_s", joint_velocity.Json()},
+                                 {"base_linear_velocity_m_s", velocity.Json()},
+                                 {"base_angular_velocity_rad_s", angular_velocity.Json()},
+                                 {"contacts", contacts}};
   std::cout << report.dump(2) << std::endl;
   return 0;
 }

@@ -33,7 +33,8 @@ struct Errors {
   void Print(const char* what) const {
     std::printf(
         "%s over %d steps: height RMS %.2e m, position RMS %.2e m, orientation RMS %.3f deg (max "
-        "%.3f), velocity RMS %.2e m/s, angular velocity RMS %.2e rad/s, contacts agree %.4f, lowest pelvis %.3f m\n",
+        "%.3f), velocity RMS %.2e m/s, angular velocity RMS %.2e rad/s, contacts agree %.4f, "
+        "lowest pelvis %.3f m\n",
         what, steps, height_rms, position_rms, orientation_rms / kDeg, orientation_max / kDeg,
         velocity_rms, angular_velocity_rms, contact_agreement, lowest_base);
   }
@@ -113,7 +114,8 @@ struct SimRun {
 void HomePlus(const mjModel* m, mjData* d, double t, double squat, double twist, double swing) {
   const int key = mj_name2id(m, mjOBJ_KEY, "home");
   mju_copy(d->ctrl, m->key_ctrl + key * m->nu, m->nu);
-  const int lf = mj_name2id(m, mjOBJ_SITE, "left_foot"), rf = mj_name2id(m, mjOBJ_SITE, "right_foot");
+  const int lf = mj_name2id(m, mjOBJ_SITE, "left_foot"),
+            rf = mj_name2id(m, mjOBJ_SITE, "right_foot");
   // subtree_com and site_xpos are of the last step's state: one step late is fine for balance.
   const double ahead =
       d->subtree_com[0] - (0.5 * (d->site_xpos[3 * lf] + d->site_xpos[3 * rf]) + 0.05);

@@ -35,9 +35,8 @@ class Episode {
       mju_copy(d_->ctrl, m_->key_ctrl, m_->nu);
       r = testing::Step(m_, d_.get(), layout_);
     }
-    const robot_sensors_t msg =
-        testing::ToMessage(m_, d_.get(), layout_, r, episode_id_, step_,
-                           step_ % 10 == 0 ? step_ / 10 : -1, awaiting);
+    const robot_sensors_t msg = testing::ToMessage(m_, d_.get(), layout_, r, episode_id_, step_,
+                                                   step_ % 10 == 0 ? step_ / 10 : -1, awaiting);
     ++step_;
     return msg;
   }

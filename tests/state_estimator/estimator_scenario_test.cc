@@ -26,24 +26,25 @@ TEST(EstimatorScenarioTest, EstimatesSensorsAndCountsWhatItRejects) {
   const std::string url = hbmpc::testing::TestBusUrl(7961);
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hbmpc_estimator_test";
   std::filesystem::create_directories(dir);
-  hbmpc::testing::Process estimator(
-      {hbmpc::testing::BinPath("state_estimator"), "--lcm-url", url, "--scene", "stand",
-       "--heartbeat-period", "0.1"},
-      (dir / "state_estimator.log").string());
+  hbmpc::testing::Process estimator({hbmpc::testing::BinPath("state_estimator"), "--lcm-url", url,
+                                     "--scene", "stand", "--heartbeat-period", "0.1"},
+                                    (dir / "state_estimator.log").string());
 
   bus::Bus bus(url);
   std::vector<hbmpc_msgs::robot_state_t> states;
   hbmpc_msgs::heartbeat_t last_heartbeat;
   bool heard = false;
   bus.Subscribe<hbmpc_msgs::robot_state_t>(
-      "HBMPC_STATE_ESTIMATE", "state", [&](const hbmpc_msgs::robot_state_t& s) { states.push_back(s); });
+      "HBMPC_STATE_ESTIMATE", "state",
+      [&](const hbmpc_msgs::robot_state_t& s) { states.push_back(s); });
   bus.Subscribe<hbmpc_msgs::heartbeat_t>("HBMPC_HEARTBEAT", "heartbeat",
                                          [&](const hbmpc_msgs::heartbeat_t& h) {
                                            if (h.process != "state_estimator") return;
                                            last_heartbeat = h;
                                            heard = true;
                                          });
-  ASSERT_TRUE(hbmpc::testing::HandleUntil(bus, [&] { return heard; }, 20.0))
+  ASSERT_TRUE(hbmpc::testing::HandleUntil(
+      bus, [&] { return heard; }, 20.0))
       << "no heartbeat; see " << (dir / "state_estimator.log");
 
   lcm::LCM raw(url);

@@ -67,7 +67,8 @@ struct Standing {
         filter->CorrectFoot(f, feet[f] - imu);  // truth is unrotated: IMU frame = world
         filter->CorrectFloor(f, lowest, 0.0);
       }
-      if (i * kDt > 1.0) worst = std::max(worst, AngleBetween(filter->rotation(), Mat3::Identity()));
+      if (i * kDt > 1.0)
+        worst = std::max(worst, AngleBetween(filter->rotation(), Mat3::Identity()));
     }
     return worst;
   }
