@@ -130,12 +130,12 @@ bool ImuFilter::CorrectFoot(int foot, const Vec3& foot_in_imu) {
   return true;
 }
 
-void ImuFilter::CorrectFloor(int foot, const Vec3& lowest_in_imu, double floor_z) {
+void ImuFilter::CorrectFloor(int foot, const Vec3& offset_in_imu, double floor_z) {
   if (!in_contact_[foot]) return;
   const int k = kFoot + 3 * foot;
-  const double predicted = feet_[foot].z() + (rotation_ * lowest_in_imu).z();
+  const double predicted = feet_[foot].z() + (rotation_ * offset_in_imu).z();
   Eigen::Matrix<double, 1, kN> h = Eigen::Matrix<double, 1, kN>::Zero();
-  h.block<1, 3>(0, kTheta) = -(rotation_ * Skew(lowest_in_imu)).row(2);
+  h.block<1, 3>(0, kTheta) = -(rotation_ * Skew(offset_in_imu)).row(2);
   h(0, k + 2) = 1;
   Eigen::Matrix<double, 1, 1> residual, r;
   residual(0) = floor_z - predicted;

@@ -65,10 +65,10 @@ class ImuFilter {
   // unless the measurement is an outlier (its squared Mahalanobis distance over FilterNoise's
   // foot_gate: the foot slid or was never down) — then the foot is placed anew and false returned.
   bool CorrectFoot(int foot, const Vec3& foot_in_imu);
-  // The foot's lowest sole point is on the floor at height floor_z: world z of (foot point +
-  // R * lowest_in_imu) = floor_z, where lowest_in_imu is the offset from the foot point to the
-  // lowest point, in the IMU frame. Only for a foot in contact (CorrectFoot first).
-  void CorrectFloor(int foot, const Vec3& lowest_in_imu, double floor_z);
+  // A point of a stance foot is on the floor at height floor_z: world z of (the foot's point +
+  // R * offset_in_imu) = floor_z, offset_in_imu being the point's offset from the foot's point
+  // (IMU frame). Only for a foot in contact (CorrectFoot first).
+  void CorrectFloor(int foot, const Vec3& offset_in_imu, double floor_z);
   // Leg odometry by velocity: a point of a foot in contact stands still. point_in_imu and
   // point_velocity_in_imu are its position and its velocity relative to the IMU frame (from the
   // encoders, IMU frame); gyro the raw rate. v + R (w x r + rdot) = 0, w = gyro - b_g. An outlier

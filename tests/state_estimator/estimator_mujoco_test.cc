@@ -12,6 +12,7 @@
 
 #include "model/model.h"
 #include "state_estimator/estimator.h"
+#include "state_estimator/leg_load.h"
 #include "tests/state_estimator/mujoco_sensors.h"
 
 namespace hbmpc::state_estimator {
@@ -138,7 +139,7 @@ void HomePlus(const mjModel* m, mjData* d, double t, double squat, double twist,
   add("right_shoulder_pitch", -swing * s);
 }
 
-TEST(EstimatorMuJoCoTest, StandingInTheHomePoseIsEstimatedToNumericalLevel) {
+TEST(EstimatorMuJoCoTest, StandingInTheHomePoseIsEstimatedClosely) {
   const model::ModelPtr m = Scene("stand");
   SimRun run(m.get());
   run.control = [&](double t, mjData* d) { HomePlus(m.get(), d, t, 0, 0, 0); };
@@ -191,6 +192,64 @@ TEST(EstimatorMuJoCoTest, StandingRobotWithAKnownGyroBias) {
   std::printf("bias found: %.5f %.5f %.5f\n", found.x(), found.y(), found.z());
   EXPECT_LT((found - run.gyro_bias).norm(), 1e-3);
   EXPECT_LT(e.orientation_max, 1 * kDeg);
+}
+
+TEST(EstimatorMuJoCoTest, AtRestGravityAloneGivesRollAndPitch) {
+  const model::ModelPtr m = Scene("stand");
+  SimRun run(m.get());
+  run.control = [&](double t, mjData* d) { HomePlus(m.get(), d, t, 0, 0, 0); };
+  run.Go(3.0);  // settled, balanced
+  mjData* d = run.d.get();
+  // Read at rest without the IMU's own orientation: tilt from the accelerometer, yaw and x, y
+  // from the guess (the first corrections move x by well under a millimetre).
+  Estimator fresh(m.get());
+  SensorReading r = testing::Now(m.get(), d, fresh.layout());
+  ASSERT_LT(r.accel.norm() - 9.81, 0.05);  // at rest
+  const Eigen::Quaterniond truth(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
+  const Eigen::Matrix3d rt = truth.toRotationMatrix();
+  const double yaw = std::atan2(rt(1, 0), rt(0, 0));
+  fresh.Initialize(r, BaseGuess{d->qpos[0], d->qpos[1], yaw});
+  const Eigen::Quaterniond estimate(fresh.BaseRotation());
+  EXPECT_LT(truth.angularDistance(estimate), 0.2 * kDeg);
+  EXPECT_NEAR(fresh.BasePosition().z(), d->qpos[2], 3e-3);  // the soles on the floor
+  EXPECT_NEAR(fresh.BasePosition().x(), d->qpos[0], 1e-3);
+  // A wrong yaw guess shows as that yaw, nothing else.
+  Estimator turned(m.get());
+  turned.Initialize(r, BaseGuess{d->qpos[0], d->qpos[1], yaw + 0.3});
+  EXPECT_NEAR(Eigen::Quaterniond(turned.BaseRotation()).angularDistance(truth), 0.3, 0.01);
+}
+
+TEST(EstimatorMuJoCoTest, ServoTorquesTellEachFootsLoadStanding) {
+  const model::ModelPtr m = Scene("stand");
+  SimRun run(m.get());
+  run.control = [&](double t, mjData* d) { HomePlus(m.get(), d, t, 0, 0, 0); };
+  run.Go(2.0);
+  mjData* d = run.d.get();
+  const RobotLayout& l = run.estimator.layout();
+  const SensorReading r = testing::Now(m.get(), d, l);  // mj_forward: d's contacts are current
+  LegLoad load(m.get(), l);
+  const double* x = d->xmat + 9 * l.base_body;
+  Eigen::Matrix3d base;
+  base << x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8];
+  const std::array<Vec3, 2> forces = load.Forces(r.joint_pos, r.joint_vel, r.ctrl, base);
+  // MuJoCo's contact forces on each sole, world z.
+  std::array<double, 2> truth{0, 0};
+  for (int c = 0; c < d->ncon; ++c) {
+    double local[6], world[3];
+    mj_contactForce(m.get(), d, c, local);
+    mju_mulMatTVec(world, d->contact[c].frame, local, 3, 3);
+    for (int f = 0; f < 2; ++f) {
+      if (d->contact[c].geom1 == l.sole_geoms[f] || d->contact[c].geom2 == l.sole_geoms[f]) {
+        truth[f] += std::abs(world[2]);
+      }
+    }
+  }
+  std::printf(
+      "standing loads: estimated %.1f %.1f N, MuJoCo's contacts %.1f %.1f N, weight %.1f N\n",
+      forces[0].z(), forces[1].z(), truth[0], truth[1], load.weight());
+  // Quasi-static (the legs' own dynamics left out): measured 15 % under, standing.
+  for (int f = 0; f < 2; ++f) EXPECT_NEAR(forces[f].z(), truth[f], 0.25 * truth[f]);
+  EXPECT_GT(truth[0] + truth[1], 0.9 * load.weight());
 }
 
 TEST(EstimatorMuJoCoTest, AModelWithoutTheImuSiteIsRefusedByName) {
