@@ -52,13 +52,26 @@ hbmpc_msgs::robot_state_t* EstimatorNode::Process(const hbmpc_msgs::robot_sensor
     return nullptr;
   }
   const bool same_episode = initialized_ && msg.episode_id == episode_id_;
-  // A step already seen (a duplicate, a late arrival) in the episode running says nothing new.
-  if (same_episode && msg.physics_step <= physics_step_) {
+  // An earlier step (a late arrival) says nothing new.
+  if (same_episode && msg.physics_step < physics_step_) {
     last_rejection_ = "sensors_rejected_stale";
-    last_rejection_detail_ = "physics_step " + std::to_string(msg.physics_step) + " is not after " +
+    last_rejection_detail_ = "physics_step " + std::to_string(msg.physics_step) + " is before " +
                              std::to_string(physics_step_);
     counters_->Increment(last_rejection_);
     return nullptr;
+  }
+  // The same step again: the sim republishes the state it waits on (after a reset, and each
+  // heartbeat period until a plan answers it), and the sensors with it. The filter has seen the
+  // step; the estimate goes out again under this message's state seq and handshake.
+  if (same_episode && msg.physics_step == physics_step_) {
+    counters_->Increment("sensors_repeated");
+    if (msg.state_seq < 0) return nullptr;
+    if (!published_step_) FillState(msg);
+    state_.seq = msg.state_seq;
+    state_.awaiting_plan = msg.awaiting_plan;
+    published_step_ = true;
+    counters_->Increment("estimates_published");
+    return &state_;
   }
   ToReading(msg, &reading_);
   if (!initialized_) {
@@ -75,8 +88,10 @@ hbmpc_msgs::robot_state_t* EstimatorNode::Process(const hbmpc_msgs::robot_sensor
   }
   episode_id_ = msg.episode_id;
   physics_step_ = msg.physics_step;
+  published_step_ = false;
   if (msg.state_seq < 0) return nullptr;
   FillState(msg);
+  published_step_ = true;
   counters_->Increment("estimates_published");
   return &state_;
 }

@@ -30,6 +30,7 @@ struct NodeConfig {
 class EstimatorNode {
  public:
   // counters: the process's (heartbeat) counters; the node adds "sensors_rejected_<reason>",
+  // "sensors_repeated" (a step again: its estimate is sent again under the new state seq),
   // "estimator_reinitialised" and "estimator_reinitialised_<why>", "estimates_published".
   EstimatorNode(const mjModel* m, const NodeConfig& config, bus::Counters* counters);
 
@@ -62,6 +63,7 @@ class EstimatorNode {
   SensorReading reading_;
   hbmpc_msgs::robot_state_t state_;
   bool initialized_ = false;
+  bool published_step_ = false;  // state_ holds the estimate of physics_step_
   int64_t episode_id_ = 0, physics_step_ = 0;
   std::string last_reinit_, last_rejection_, last_rejection_detail_;
 };

@@ -105,8 +105,34 @@ TEST_F(EstimatorNodeTest, RejectsAndCountsBadMessages) {
   EXPECT_NE(node_.last_rejection_detail().find("unit quaternion"), std::string::npos);
   EXPECT_FALSE(node_.initialized());  // nothing bad reached the filter
   EXPECT_NE(node_.Process(good), nullptr);
-  EXPECT_EQ(node_.Process(good), nullptr);  // the same step again
+  const robot_sensors_t next = episode.Next();
+  EXPECT_EQ(node_.Process(next), nullptr);  // step 1: the sim published no state
+  EXPECT_EQ(node_.Process(good), nullptr);  // step 0 again, late
   EXPECT_EQ(counters_.Get("sensors_rejected_stale"), 1);
+}
+
+TEST_F(EstimatorNodeTest, TheSameStepAgainIsAnsweredUnderItsNewStateSeq) {
+  // After a reset the sim publishes the reset state, then the same step as the state it waits
+  // on, and again each heartbeat period until a plan answers: each must reach the planner.
+  Episode episode(m_.get());
+  robot_sensors_t reset = episode.Next();
+  reset.awaiting_plan = false;
+  const hbmpc_msgs::robot_state_t* first = node_.Process(reset);
+  ASSERT_NE(first, nullptr);
+  const std::vector<double> qpos = first->qpos;
+  robot_sensors_t awaited = reset;
+  awaited.state_seq = 1;
+  awaited.awaiting_plan = true;
+  const hbmpc_msgs::robot_state_t* again = node_.Process(awaited);
+  ASSERT_NE(again, nullptr);
+  EXPECT_EQ(again->seq, 1);
+  EXPECT_TRUE(again->awaiting_plan);
+  EXPECT_EQ(again->qpos, qpos);  // the filter ran once for the step
+  awaited.state_seq = -1;
+  EXPECT_EQ(node_.Process(awaited), nullptr);
+  EXPECT_EQ(counters_.Get("sensors_repeated"), 2);
+  EXPECT_EQ(counters_.Get("sensors_rejected_stale"), 0);
+  EXPECT_EQ(counters_.Get("estimator_reinitialised"), 1);
 }
 
 TEST_F(EstimatorNodeTest, StartsOverOnANewEpisodeAndAfterAGap) {
