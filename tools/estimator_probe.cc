@@ -141,6 +141,10 @@ int main(int argc, char** argv) {
     d->time = s.time;
   };
   Series height, position, orientation, tilt, yaw, velocity, angular_velocity, joint_velocity;
+  // Step-to-step change of the velocity error: the jitter a planner's feedback gains amplify.
+  Series velocity_jitter;
+  Vec3 last_velocity_error = Vec3::Zero();
+  bool have_last = false;
   std::array<std::array<int, 4>, 2> confusion{};  // per foot: [truth*2 + estimate]
   for (size_t k = 0; k + 1 < states.size(); ++k) {
     // State k under the controls of the step k -> k+1 (state k+1's ctrl): the IMU of that step.
@@ -200,8 +204,12 @@ int main(int argc, char** argv) {
     yaw.Add(
         std::remainder(std::atan2(re(1, 0), re(0, 0)) - std::atan2(rt(1, 0), rt(0, 0)), 2 * M_PI));
     for (int i = 6; i < m->nv; ++i) joint_velocity.Add(e.qvel[i] - t.qvel[i]);
-    velocity.Add(
-        (Vec3(e.qvel[0], e.qvel[1], e.qvel[2]) - Vec3(t.qvel[0], t.qvel[1], t.qvel[2])).norm());
+    const Vec3 velocity_error =
+        Vec3(e.qvel[0], e.qvel[1], e.qvel[2]) - Vec3(t.qvel[0], t.qvel[1], t.qvel[2]);
+    velocity.Add(velocity_error.norm());
+    if (have_last) velocity_jitter.Add((velocity_error - last_velocity_error).norm());
+    last_velocity_error = velocity_error;
+    have_last = true;
     angular_velocity.Add(
         (Vec3(e.qvel[3], e.qvel[4], e.qvel[5]) - Vec3(t.qvel[3], t.qvel[4], t.qvel[5])).norm());
     // Truth is the contacts at state k (the step's start), one step before the estimate's.
@@ -227,6 +235,7 @@ int main(int argc, char** argv) {
                                  {"yaw_deg", yaw.Json(180 / M_PI)},
                                  {"joint_velocity_rad_s", joint_velocity.Json()},
                                  {"base_linear_velocity_m_s", velocity.Json()},
+                                 {"base_linear_velocity_jitter_m_s", velocity_jitter.Json()},
                                  {"base_angular_velocity_rad_s", angular_velocity.Json()},
                                  {"contacts", contacts}};
   std::cout << report.dump(2) << std::endl;
