@@ -83,14 +83,15 @@ void Estimator::Initialize(const SensorReading& s, const BaseGuess& guess) {
   filter_.Reset(imu_rotation, base_position + base_rotation * kin_.imu_position, imu_velocity);
   contacts_.Reset();
   tracked_.fill(-1);
-  Correct(s);
+  standing_time_ = 0;
+  Correct(s, 0.0);
   Output(s);
 }
 
 void Estimator::Update(const SensorReading& s, double dt) {
   filter_.Propagate(s.gyro, s.accel, dt);
   kin_ = kinematics_.Compute(s.joint_pos, s.joint_vel);
-  Correct(s);
+  Correct(s, dt);
   Output(s);
 }
 
@@ -101,7 +102,7 @@ double Estimator::CornerHeight(int foot, int corner) const {
          config_.floor_z;
 }
 
-void Estimator::Correct(const SensorReading& s) {
+void Estimator::Correct(const SensorReading& s, double dt) {
   std::array<std::array<double, 8>, 2> heights;
   std::array<double, 2> lowest{};
   for (int f = 0; f < 2; ++f) {
@@ -125,6 +126,14 @@ void Estimator::Correct(const SensorReading& s) {
     estimate_.foot_speed[f] = speeds[f];
   }
   const std::array<bool, 2>& contact = contacts_.Update(lowest, estimate_.load, speeds);
+  // Both feet down and still for a while: the yaw against the planted feet is seen well enough to
+  // learn the gyro's yaw-rate bias. Walking, the re-placed feet would teach it their kinematic
+  // errors — and a double support's moment of still feet must not re-arm it (a Walk on the
+  // estimate fell when it did).
+  const bool standing = contact[0] && contact[1] && speeds[0] < config_.standing_speed &&
+                        speeds[1] < config_.standing_speed;
+  standing_time_ = standing ? standing_time_ + dt : 0.0;
+  filter_.LearnYawBias(standing_time_ >= config_.standing_time);
   if (config_.odometry == EstimatorConfig::Odometry::kVelocity) {
     for (int f = 0; f < 2; ++f) {
       if (!contact[f]) continue;

@@ -44,6 +44,10 @@ struct EstimatorConfig {
   bool use_floor = true;  // correct the stance feet's height against the floor
   // m: sole corners this close to the lowest one are on the floor too (three or more: flat)
   double flat_tolerance = 0.003;
+  // Both feet in contact and slower than standing_speed (m/s) for standing_time (s) is standing:
+  // the yaw-rate bias is learnt.
+  double standing_speed = 0.05;
+  double standing_time = 0.5;
 };
 
 // The base's pose where sensors cannot tell it: position x, y and (without an IMU orientation)
@@ -85,7 +89,7 @@ class Estimator {
   Eigen::Vector3d BasePosition() const;
 
  private:
-  void Correct(const SensorReading& s);
+  void Correct(const SensorReading& s, double dt);
   void Output(const SensorReading& s);
   // The pelvis's velocity (linear in world, angular in the pelvis frame) in the current estimate,
   // and a foot site's world velocity from it.
@@ -107,6 +111,7 @@ class Estimator {
   Estimate estimate_;
   // Per stance foot, the sole corners on the floor (a bit set) whose centroid the filter holds.
   std::array<int, 2> tracked_{-1, -1};
+  double standing_time_ = 0;  // s both feet have stood still
 };
 
 }  // namespace hbmpc::state_estimator

@@ -33,6 +33,7 @@ void ImuFilter::Reset(const Mat3& rotation, const Vec3& position, const Vec3& ve
   gyro_bias_ = gyro_bias;
   accel_bias_ = accel_bias;
   in_contact_.fill(false);
+  learn_yaw_bias_ = true;
   cov_.setZero();
   const auto sq = [](double x) { return x * x; };
   // Tilt and yaw are uncertain differently: gravity gives roll and pitch, nothing gives yaw. The
@@ -77,7 +78,7 @@ void ImuFilter::Propagate(const Vec3& gyro, const Vec3& accel, double dt) {
   cov_.block<3, 3>(kVel, kVel).diagonal().array() += sq(noise_.accel) * dt;
   cov_(kGyroBias, kGyroBias) += sq(noise_.gyro_bias_walk) * dt;
   cov_(kGyroBias + 1, kGyroBias + 1) += sq(noise_.gyro_bias_walk) * dt;
-  cov_(kGyroBias + 2, kGyroBias + 2) += sq(noise_.gyro_bias_walk_z) * dt;
+  if (learn_yaw_bias_) cov_(kGyroBias + 2, kGyroBias + 2) += sq(noise_.gyro_bias_walk_z) * dt;
   cov_.block<3, 3>(kAccelBias, kAccelBias).diagonal().array() += sq(noise_.accel_bias_walk) * dt;
   for (int i = 0; i < kFeet; ++i) {
     if (in_contact_[i]) {
@@ -141,6 +142,23 @@ void ImuFilter::CorrectFloor(int foot, const Vec3& offset_in_imu, double floor_z
   residual(0) = floor_z - predicted;
   r(0) = noise_.floor * noise_.floor;
   Update<1>(residual, h, r);
+}
+
+void ImuFilter::LearnYawBias(bool learn) {
+  const int z = kGyroBias + 2;
+  if (learn && !learn_yaw_bias_) {
+    // Standing again: the bias may move by its prior's width from the value it has.
+    cov_.row(z).setZero();
+    cov_.col(z).setZero();
+    cov_(z, z) = noise_.initial_gyro_bias_z * noise_.initial_gyro_bias_z;
+  }
+  if (!learn) {
+    // Walking: the value is held as known (no variance, no correlation), so no correction moves
+    // it and none is made less certain by it.
+    cov_.row(z).setZero();
+    cov_.col(z).setZero();
+  }
+  learn_yaw_bias_ = learn;
 }
 
 bool ImuFilter::CorrectStill(const Vec3& point_in_imu, const Vec3& point_velocity_in_imu,

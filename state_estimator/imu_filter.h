@@ -20,9 +20,10 @@ struct FilterNoise {
   double accel = 2e-2;           // m/s^2/sqrt(Hz)
   double gyro_bias_walk = 1e-4;  // rad/s^2/sqrt(Hz)
   // The gyro's z (the IMU's up, the torso's yaw axis): its bias is seen only through the stance
-  // feet's yaw, which a walking robot's re-placed feet barely hold; estimated freely it soaked up
-  // kinematic errors (2.0 deg yaw RMS on a recorded 15 s Walk, 0.5 with these; README).
-  double initial_gyro_bias_z = 3e-3;  // rad/s: a gyro whose offset was calibrated at rest
+  // feet's yaw, which a walking robot's re-placed feet barely hold; learnt while walking it soaked
+  // up kinematic errors (2.0 deg yaw RMS on a recorded 15 s Walk; README). It is learnt only
+  // while the robot stands still (ImuFilter::LearnYawBias).
+  double initial_gyro_bias_z = 0.01;  // rad/s
   double gyro_bias_walk_z = 1e-5;     // rad/s^2/sqrt(Hz)
   double accel_bias_walk = 1e-3;      // m/s^3/sqrt(Hz)
   double stance_foot_walk = 2e-3;     // m/sqrt(s): how much a stance foot may slip or roll
@@ -76,6 +77,10 @@ class ImuFilter {
   bool CorrectStill(const Vec3& point_in_imu, const Vec3& point_velocity_in_imu, const Vec3& gyro);
   // A point in the IMU frame is on the floor at floor_z: p_z + (R point).z = floor_z.
   void CorrectOnFloor(const Vec3& point_in_imu, double floor_z);
+  // Whether corrections may move the gyro's z bias. Not learning, the bias is held as known; on
+  // learning again its variance starts from FilterNoise's initial_gyro_bias_z. The estimator
+  // allows it while both feet stand still.
+  void LearnYawBias(bool learn);
   // The foot left the floor: its state is dropped until it touches down again.
   void ReleaseFoot(int foot) { in_contact_[foot] = false; }
 
@@ -104,6 +109,7 @@ class ImuFilter {
   std::array<Vec3, kFeet> feet_{Vec3::Zero(), Vec3::Zero()};
   std::array<bool, kFeet> in_contact_{false, false};
   Cov cov_ = Cov::Identity();
+  bool learn_yaw_bias_ = true;
 };
 
 // SO(3) helpers: the skew matrix of w, and Exp(w) (Rodrigues).

@@ -181,13 +181,14 @@ TEST(EstimatorMuJoCoTest, SquattingTwistingAndPushedRobotMeetsTheWalkTargets) {
   EXPECT_GT(e.contact_agreement, 0.95);
 }
 
+// Both feet stand still: the yaw-rate bias is learnt too (walking, it is held: Estimator).
 TEST(EstimatorMuJoCoTest, StandingRobotWithAKnownGyroBias) {
   const model::ModelPtr m = Scene("stand");
   SimRun run(m.get());
   run.control = [&](double t, mjData* d) { HomePlus(m.get(), d, t, 0, 0, 0); };
-  run.gyro_bias = Vec3(0.01, -0.02, 0.002);
+  run.gyro_bias = Vec3(0.01, -0.02, 0.005);
   const Errors e = run.Go(20.0, /*skip=*/1.0);
-  e.Print("stand, gyro bias (0.01, -0.02, 0.002) rad/s");
+  e.Print("stand, gyro bias (0.01, -0.02, 0.005) rad/s");
   const Vec3 found = run.estimator.filter().gyro_bias();
   std::printf("bias found: %.5f %.5f %.5f\n", found.x(), found.y(), found.z());
   EXPECT_LT((found - run.gyro_bias).norm(), 1e-3);

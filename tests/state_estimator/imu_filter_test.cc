@@ -76,12 +76,7 @@ struct Standing {
 
 TEST(ImuFilterTest, StandingRobotFindsAKnownGyroBias) {
   const Vec3 bias(0.01, -0.02, 0.005);  // rad/s: 0.4 rad of drift in 20 s uncorrected
-  // Standing still, the yaw-rate bias may be learnt as freely as the others (a walking robot's
-  // default keeps it near its calibration: FilterNoise).
-  FilterNoise calibrating;
-  calibrating.initial_gyro_bias_z = calibrating.initial_gyro_bias;
-  calibrating.gyro_bias_walk_z = calibrating.gyro_bias_walk;
-  ImuFilter filter(calibrating);
+  ImuFilter filter;  // learning the yaw-rate bias, as the estimator lets it while standing
   filter.Reset(Mat3::Identity(), Vec3(0, 0, 1), Vec3::Zero());
   const double worst = Standing().Run(&filter, bias, 20.0);
   // Roll and pitch rates are seen against the feet and gravity, yaw against the two feet.
