@@ -11,3 +11,17 @@ target_link_libraries(walk_probe PRIVATE hbmpc_sim hbmpc_mpc_server hbmpc_costs 
 hbmpc_strict(walk_probe)
 
 add_subdirectory(push_trace)
+
+# The state estimator on a recorded episode's true states (issue 20): errors and contact detection.
+add_executable(estimator_probe estimator_probe.cc)
+target_link_libraries(estimator_probe PRIVATE hbmpc_state_estimator hbmpc_model hbmpc_msgs lcm_lib
+                                              nlohmann_json::nlohmann_json CLI11::CLI11)
+target_include_directories(estimator_probe PRIVATE ${PROJECT_SOURCE_DIR})
+hbmpc_strict(estimator_probe)
+
+# Exact robot_sensors_t from the sim's true states, until sim_server publishes them (issue 20).
+add_executable(sensors_from_truth sensors_from_truth.cc)
+target_link_libraries(sensors_from_truth PRIVATE hbmpc_state_estimator hbmpc_state hbmpc_bus
+                                                 hbmpc_model CLI11::CLI11 spdlog::spdlog)
+target_include_directories(sensors_from_truth PRIVATE ${PROJECT_SOURCE_DIR})
+hbmpc_strict(sensors_from_truth)
