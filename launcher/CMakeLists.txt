@@ -17,7 +17,7 @@ add_executable(hbmpc main.cc)
 target_link_libraries(hbmpc PRIVATE hbmpc_launcher CLI11::CLI11)
 target_compile_definitions(hbmpc PRIVATE HBMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hbmpc_strict(hbmpc)
-add_dependencies(hbmpc sim_server mpc_server task_manager logger scripted_planner)
+add_dependencies(hbmpc sim_server mpc_server task_manager logger scripted_planner state_estimator)
 
 # Evaluation campaigns: hbmpc_campaign is the library, hbmpc_eval the program that `hbmpc eval`
 # hands its arguments to.

@@ -10,7 +10,7 @@ hbmpc_strict(hbmpc_state_estimator)
 add_library(hbmpc_state_estimator_node sensors_message.cc estimator_node.cc)
 target_include_directories(hbmpc_state_estimator_node PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hbmpc_state_estimator_node PUBLIC hbmpc_state_estimator hbmpc_msgs hbmpc_bus
-                                                        hbmpc_model)
+                                                        hbmpc_model hbmpc_state hbmpc_sensors)
 hbmpc_strict(hbmpc_state_estimator_node)
 
 add_executable(state_estimator main.cc)

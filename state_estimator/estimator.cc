@@ -225,6 +225,15 @@ void Estimator::Output(const SensorReading& s) {
   estimate_.position_sigma = filter_.Sigma(ImuFilter::kPos);
   estimate_.orientation_sigma = filter_.Sigma(ImuFilter::kTheta);
   estimate_.velocity_sigma = filter_.Sigma(ImuFilter::kVel);
+  const ImuFilter::Cov& cov = filter_.covariance();
+  const Eigen::Matrix3d theta_world = filter_.rotation() *
+                                      cov.block<3, 3>(ImuFilter::kTheta, ImuFilter::kTheta) *
+                                      filter_.rotation().transpose();
+  for (int i = 0; i < 3; ++i) {
+    estimate_.position_std[i] = std::sqrt(cov(ImuFilter::kPos + i, ImuFilter::kPos + i));
+    estimate_.velocity_std[i] = std::sqrt(cov(ImuFilter::kVel + i, ImuFilter::kVel + i));
+    estimate_.orientation_std[i] = std::sqrt(theta_world(i, i));
+  }
 }
 
 }  // namespace hbmpc::state_estimator

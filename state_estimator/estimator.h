@@ -66,6 +66,11 @@ struct Estimate {
   // One-sigma figures of the filter (root of the covariance block's trace): IMU position (m),
   // orientation (rad), velocity (m/s).
   double position_sigma = 0, orientation_sigma = 0, velocity_sigma = 0;
+  // The same per axis, as robot_state_t carries them: the IMU frame's position and velocity error
+  // in world x y z (m, m/s), its orientation error as a small rotation about the world axes (rad;
+  // the filter's body-frame error rotated into the world). The base follows the IMU through the
+  // torso joint's encoder.
+  std::array<double, 3> position_std{0, 0, 0}, orientation_std{0, 0, 0}, velocity_std{0, 0, 0};
 };
 
 class Estimator {

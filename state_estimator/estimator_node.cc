@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "model/fingerprint.h"
+#include "state/sensors_check.h"
 #include "state_estimator/sensors_message.h"
 
 namespace hbmpc::state_estimator {
@@ -23,30 +24,33 @@ EstimatorNode::EstimatorNode(const mjModel* m, const NodeConfig& config, bus::Co
       counters_(counters),
       fingerprint_(model::InterfaceFingerprint(m)),
       estimator_(m, config.estimator),
+      sensor_layout_(sensors::MakeLayout(m)),
       d_(model::MakeData(m)) {
   const int key = mj_name2id(m, mjOBJ_KEY, config.keyframe.c_str());
   const double* qpos = key >= 0 ? m->key_qpos + key * m->nq : m->qpos0;
   keyframe_guess_ = GuessFrom(qpos, estimator_.layout().base_qpos);
   for (const char* why :
        {"sensors_rejected_wrong_model", "sensors_rejected_wrong_size",
-        "sensors_rejected_non_finite", "sensors_rejected_bad_orientation", "sensors_rejected_stale",
+        "sensors_rejected_non_finite", "sensors_rejected_bad_value", "sensors_rejected_stale",
         "estimator_reinitialised", "estimates_published"}) {
     counters_->Increment(why, 0);  // listed from the first heartbeat on
   }
 }
 
-void EstimatorNode::Reinitialise(const std::string& why, const BaseGuess& guess) {
+void EstimatorNode::Reinitialise(const std::string& why, const BaseGuess& guess,
+                                 int64_t physics_step) {
   estimator_.Initialize(reading_, guess);
   initialized_ = true;
+  trusted_from_step_ = physics_step == 0 ? 0 : physics_step + config_.warmup_steps;
   last_reinit_ = why;
   counters_->Increment("estimator_reinitialised");
   counters_->Increment("estimator_reinitialised_" + why);
 }
 
 hbmpc_msgs::robot_state_t* EstimatorNode::Process(const hbmpc_msgs::robot_sensors_t& msg) {
-  const SensorsCheck check = CheckSensors(msg, m_, estimator_.layout(), fingerprint_);
+  const state::SensorsCheck check = state::CheckSensors(msg, m_, sensor_layout_, fingerprint_);
   if (!check.ok()) {
-    last_rejection_ = std::string("sensors_rejected_") + RejectionName(check.rejection);
+    last_rejection_ = std::string("sensors_rejected_") + state::RejectionName(check.rejection);
     last_rejection_detail_ = check.detail;
     counters_->Increment(last_rejection_);
     return nullptr;
@@ -75,13 +79,14 @@ hbmpc_msgs::robot_state_t* EstimatorNode::Process(const hbmpc_msgs::robot_sensor
   }
   ToReading(msg, &reading_);
   if (!initialized_) {
-    Reinitialise("start", keyframe_guess_);
+    Reinitialise("start", keyframe_guess_, msg.physics_step);
   } else if (!same_episode) {
-    Reinitialise("new_episode", keyframe_guess_);
+    Reinitialise("new_episode", keyframe_guess_, msg.physics_step);
   } else if (msg.physics_step - physics_step_ > config_.max_gap_steps) {
     // The same episode: where the robot was is a better guess for x, y and yaw than the keyframe.
     Reinitialise("gap",
-                 GuessFrom(estimator_.estimate().qpos.data(), estimator_.layout().base_qpos));
+                 GuessFrom(estimator_.estimate().qpos.data(), estimator_.layout().base_qpos),
+                 msg.physics_step);
   } else {
     estimator_.Update(reading_,
                       static_cast<double>(msg.physics_step - physics_step_) * m_->opt.timestep);
@@ -107,6 +112,14 @@ void EstimatorNode::FillState(const hbmpc_msgs::robot_sensors_t& msg) {
   // The sensors carry no mjData.time; utime is it rounded to the microsecond.
   s.time = static_cast<double>(msg.utime) * 1e-6;
   s.awaiting_plan = msg.awaiting_plan;
+  s.source = hbmpc_msgs::robot_state_t::SOURCE_ESTIMATE;
+  s.trusted = msg.physics_step >= trusted_from_step_;
+  if (!s.trusted) counters_->Increment("estimates_untrusted");
+  for (int i = 0; i < 3; ++i) {
+    s.base_position_std[i] = e.position_std[i];
+    s.base_orientation_std[i] = e.orientation_std[i];
+    s.base_linear_velocity_std[i] = e.velocity_std[i];
+  }
   // What drove the controls is the sim's to say; the sensors do not.
   s.control_source = hbmpc_msgs::robot_state_t::CONTROL_IDLE;
   s.applied_plan_seq = -1;

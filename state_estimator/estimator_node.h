@@ -13,6 +13,7 @@
 #include "hbmpc_msgs/robot_sensors_t.hpp"
 #include "hbmpc_msgs/robot_state_t.hpp"
 #include "model/model.h"
+#include "sensors/sensors.h"
 #include "state_estimator/estimator.h"
 
 namespace hbmpc::state_estimator {
@@ -22,6 +23,11 @@ struct NodeConfig {
   // A jump in physics_step larger than this (messages lost, the sim paused) starts the filter
   // over: 25 steps is 50 ms, beyond which integrating one IMU reading over the hole is a guess.
   int max_gap_steps = 25;
+  // A start mid-episode (a restarted estimator, a gap) guesses the base's velocity and position:
+  // its estimates are published untrusted (the planner holds, the sim's fallback acts) for this
+  // many physics steps (0.25 s) while the filter converges. A start at an episode's physics step
+  // 0 — the reset state, at rest — is trusted at once (in lockstep the sim waits on its plan).
+  int warmup_steps = 125;
   // Where a new episode's pelvis x, y and yaw come from (no sensor gives them): this keyframe
   // (the model's qpos0 if it has none).
   std::string keyframe = "home";
@@ -50,7 +56,7 @@ class EstimatorNode {
   const std::string& last_rejection_detail() const { return last_rejection_detail_; }
 
  private:
-  void Reinitialise(const std::string& why, const BaseGuess& guess);
+  void Reinitialise(const std::string& why, const BaseGuess& guess, int64_t physics_step);
   void FillState(const hbmpc_msgs::robot_sensors_t& msg);
 
   const mjModel* m_;
@@ -58,12 +64,14 @@ class EstimatorNode {
   bus::Counters* counters_;
   int64_t fingerprint_;
   Estimator estimator_;
+  sensors::SensorLayout sensor_layout_;  // for the messages' check
   model::DataPtr d_;  // the estimate, forwarded for sensordata
   BaseGuess keyframe_guess_;
   SensorReading reading_;
   hbmpc_msgs::robot_state_t state_;
   bool initialized_ = false;
   bool published_step_ = false;  // state_ holds the estimate of physics_step_
+  int64_t trusted_from_step_ = 0;  // the first physics step whose estimate is trusted
   int64_t episode_id_ = 0, physics_step_ = 0;
   std::string last_reinit_, last_rejection_, last_rejection_detail_;
 };

@@ -18,10 +18,3 @@ target_link_libraries(estimator_probe PRIVATE hbmpc_state_estimator hbmpc_model 
                                               nlohmann_json::nlohmann_json CLI11::CLI11)
 target_include_directories(estimator_probe PRIVATE ${PROJECT_SOURCE_DIR})
 hbmpc_strict(estimator_probe)
-
-# Exact robot_sensors_t from the sim's true states, until sim_server publishes them (issue 20).
-add_executable(sensors_from_truth sensors_from_truth.cc)
-target_link_libraries(sensors_from_truth PRIVATE hbmpc_state_estimator hbmpc_state hbmpc_bus
-                                                 hbmpc_model CLI11::CLI11 spdlog::spdlog)
-target_include_directories(sensors_from_truth PRIVATE ${PROJECT_SOURCE_DIR})
-hbmpc_strict(sensors_from_truth)

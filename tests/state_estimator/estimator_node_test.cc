@@ -17,6 +17,7 @@ namespace hbmpc::state_estimator {
 namespace {
 
 using hbmpc_msgs::robot_sensors_t;
+using hbmpc_msgs::robot_state_t;
 
 // The sensors of a Stand episode holding the home pose, one message per physics step; every
 // `state_every` steps the sim "published a state" (state_seq counts them).
@@ -101,7 +102,7 @@ TEST_F(EstimatorNodeTest, RejectsAndCountsBadMessages) {
   EXPECT_EQ(counters_.Get("sensors_rejected_wrong_model"), 1);
   EXPECT_EQ(counters_.Get("sensors_rejected_wrong_size"), 1);
   EXPECT_EQ(counters_.Get("sensors_rejected_non_finite"), 1);
-  EXPECT_EQ(counters_.Get("sensors_rejected_bad_orientation"), 1);
+  EXPECT_EQ(counters_.Get("sensors_rejected_bad_value"), 1);
   EXPECT_NE(node_.last_rejection_detail().find("unit quaternion"), std::string::npos);
   EXPECT_FALSE(node_.initialized());  // nothing bad reached the filter
   EXPECT_NE(node_.Process(good), nullptr);
@@ -150,6 +151,33 @@ TEST_F(EstimatorNodeTest, StartsOverOnANewEpisodeAndAfterAGap) {
   node_.Process(second.Next());
   EXPECT_EQ(counters_.Get("estimator_reinitialised_new_episode"), 1);
   EXPECT_EQ(counters_.Get("estimator_reinitialised"), 3);
+}
+
+TEST_F(EstimatorNodeTest, AStartMidEpisodeIsUntrustedForTheWarmUp) {
+  // From physics step 0 (the reset state, at rest) an estimate is trusted at once.
+  Episode first(m_.get(), 1);
+  const robot_state_t* s = node_.Process(first.Next());
+  ASSERT_NE(s, nullptr);
+  EXPECT_TRUE(s->trusted);
+  EXPECT_EQ(static_cast<int>(s->source), static_cast<int>(robot_state_t::SOURCE_ESTIMATE));
+  EXPECT_GT(s->base_position_std[2], 0.0);
+  // A restarted estimator joins at step 100: its states (every 10th step) are untrusted until
+  // step 100 + 125 and trusted from the first state at or after it (step 230).
+  EstimatorNode restarted(m_.get(), NodeConfig{}, &counters_);
+  for (int i = 1; i < 100; ++i) first.Next();
+  int untrusted = 0;
+  for (int step = 100; step <= 240; ++step) {
+    s = restarted.Process(first.Next());
+    if (s == nullptr) continue;
+    if (step < 225) {
+      EXPECT_FALSE(s->trusted) << "step " << step;
+      ++untrusted;
+    } else {
+      EXPECT_TRUE(s->trusted) << "step " << step;
+    }
+  }
+  EXPECT_EQ(untrusted, 13);  // steps 100, 110, ..., 220
+  EXPECT_EQ(counters_.Get("estimates_untrusted"), 13);
 }
 
 TEST_F(EstimatorNodeTest, TheSameMessagesGiveTheSameStatesBitForBit) {

@@ -76,8 +76,10 @@ TEST(EstimatorScenarioTest, EstimatesSensorsAndCountsWhatItRejects) {
   ASSERT_TRUE(hbmpc::testing::HandleUntil(
       bus,
       [&] {
+        // The heartbeat that has counted every message, not one sent halfway through them.
         return states.size() >= 4 &&
-               hbmpc::testing::Counter(last_heartbeat, "estimates_published") >= 4;
+               hbmpc::testing::Counter(last_heartbeat, "estimates_published") >= 4 &&
+               hbmpc::testing::Counter(last_heartbeat, "sensors_received") >= 41;
       },
       10.0));
   ASSERT_EQ(states.size(), 4u);
@@ -87,6 +89,9 @@ TEST(EstimatorScenarioTest, EstimatesSensorsAndCountsWhatItRejects) {
     EXPECT_TRUE(states[i].awaiting_plan);
     EXPECT_EQ(states[i].episode_id, 3);
     EXPECT_EQ(states[i].nq, m->nq);
+    EXPECT_EQ(static_cast<int>(states[i].source),
+              static_cast<int>(hbmpc_msgs::robot_state_t::SOURCE_ESTIMATE));
+    EXPECT_TRUE(states[i].trusted);  // from the episode's physics step 0: the reset state
   }
   EXPECT_NEAR(states[3].qpos[2], d->qpos[2], 0.01);
   EXPECT_EQ(hbmpc::testing::Counter(last_heartbeat, "sensors_undecodable"), 3);
