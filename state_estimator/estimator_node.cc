@@ -84,8 +84,7 @@ hbmpc_msgs::robot_state_t* EstimatorNode::Process(const hbmpc_msgs::robot_sensor
     Reinitialise("new_episode", keyframe_guess_, msg.physics_step);
   } else if (msg.physics_step - physics_step_ > config_.max_gap_steps) {
     // The same episode: where the robot was is a better guess for x, y and yaw than the keyframe.
-    Reinitialise("gap",
-                 GuessFrom(estimator_.estimate().qpos.data(), estimator_.layout().base_qpos),
+    Reinitialise("gap", GuessFrom(estimator_.estimate().qpos.data(), estimator_.layout().base_qpos),
                  msg.physics_step);
   } else {
     estimator_.Update(reading_,

@@ -65,12 +65,12 @@ class EstimatorNode {
   int64_t fingerprint_;
   Estimator estimator_;
   sensors::SensorLayout sensor_layout_;  // for the messages' check
-  model::DataPtr d_;  // the estimate, forwarded for sensordata
+  model::DataPtr d_;                     // the estimate, forwarded for sensordata
   BaseGuess keyframe_guess_;
   SensorReading reading_;
   hbmpc_msgs::robot_state_t state_;
   bool initialized_ = false;
-  bool published_step_ = false;  // state_ holds the estimate of physics_step_
+  bool published_step_ = false;    // state_ holds the estimate of physics_step_
   int64_t trusted_from_step_ = 0;  // the first physics step whose estimate is trusted
   int64_t episode_id_ = 0, physics_step_ = 0;
   std::string last_reinit_, last_rejection_, last_rejection_detail_;
