@@ -10,6 +10,7 @@ axes:
 per_task:
   walk:
     planner_model: ~
+    cost_parameters.weight.posture: 0.025   # stand.yaml's 0.3 is Stand's; walk.yaml's default
     cost_parameters.weight.walk: 40
     cost_parameters.walk.p: 0.2
     cost_parameters.walk.q: 2
@@ -20,5 +21,6 @@ per_task:
     cost_parameters.weight.control: 1.0
   push:
     planner_model: ~
+    cost_parameters.weight.posture: 0.025   # push.yaml's default
     planner: sampling
     iterations: 5

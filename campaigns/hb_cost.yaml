@@ -10,6 +10,7 @@ axes:
 set:
   cost: hb
   planner_model: ~   # as measured: the planner on the shipped scene (stand.yaml's is conservative)
+  cost_parameters.weight.posture: 0   # the hb variant's own: stand.yaml's 0.3 is the shaped cost's
 per_task:
   push:
     planner: sampling
