@@ -20,6 +20,7 @@
 #include "logger/decoded_log.h"
 #include "logger/report.h"
 #include "model/model.h"
+#include "tests/support/hbmpc_run.h"
 #include "tests/support/process.h"
 
 namespace hbmpc {
@@ -27,29 +28,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using hbmpc_msgs::disturbance_t;
+using testing::RunToEnd;
+using testing::Slurp;
 
 const fs::path& Root() {
-  static const fs::path root =
-      fs::temp_directory_path() / ("hbmpc_disturbance_test_" + std::to_string(getpid()));
+  static const fs::path root = testing::ScratchRoot("disturbance_test");
   return root;
-}
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-nlohmann::json Json(const fs::path& path) { return nlohmann::json::parse(Slurp(path)); }
-
-// Runs `hbmpc run` on yaml to the end; results in DIR/out, its output in DIR/hbmpc.log.
-int RunToEnd(const fs::path& dir, const std::string& yaml) {
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "scenario.yaml") << yaml;
-  testing::Process run({testing::BinPath("hbmpc"), "run", (dir / "scenario.yaml").string(), "--out",
-                        (dir / "out").string(), "--quiet"},
-                       (dir / "hbmpc.log").string());
-  return run.Wait(300).value_or(-1);
 }
 
 std::vector<disturbance_t> LoggedDisturbances(const logger::DecodedLog& log) {
@@ -73,7 +57,7 @@ TEST(DisturbanceScenario, ScheduledPushAndKickArePublishedCountedAndDeterministi
   for (const char* name : {"small_a", "small_b"}) {
     const fs::path dir = Root() / name;
     ASSERT_EQ(RunToEnd(dir, std::string(kStand) + kSmall), 0) << Slurp(dir / "hbmpc.log");
-    summaries.push_back(Json(dir / "out/summary.json"));
+    summaries.push_back(testing::ReadJson(dir / "out/summary.json"));
   }
   const nlohmann::json& a = summaries[0];
   std::printf("Stand 2 s with a 5 N s push and a kick: score %.9f\n", a["score"].get<double>());
@@ -137,7 +121,7 @@ TEST(DisturbanceScenario, ScheduledPushAndKickArePublishedCountedAndDeterministi
   // The logger's report from the log alone counts the same.
   EXPECT_EQ(logger::ReportFromLog(log)["disturbances"], totals);
 
-  const nlohmann::json sim = Json(out / "sim_summary.json");
+  const nlohmann::json sim = testing::ReadJson(out / "sim_summary.json");
   EXPECT_EQ(sim["disturbances"], disturbances::Describe(spec));
   ASSERT_EQ(sim["disturbances_applied"].size(), 2u) << sim.dump();
   EXPECT_EQ(sim["disturbances_applied"][0]["physics_step"], 250);
@@ -174,7 +158,7 @@ TEST(DisturbanceScenario, ABigPushKnocksStandOverWithinThreeSeconds) {
   const std::string yaml = std::string(kStand) + "episode_seconds: 4\n" +
                            "pushes: [{at: 0.5, body: pelvis, force: [500, 0, 0], duration: 0.2}]\n";
   ASSERT_EQ(RunToEnd(dir, yaml), 0) << Slurp(dir / "hbmpc.log");
-  const nlohmann::json s = Json(dir / "out/summary.json");
+  const nlohmann::json s = testing::ReadJson(dir / "out/summary.json");
   std::printf("Stand with 100 N s at 0.5 s: fell %s at %.3f s, score %.3f\n",
               s["fell"].dump().c_str(), s["fall_time"].get<double>(), s["score"].get<double>());
   ASSERT_TRUE(s["fell"].get<bool>()) << s.dump();

@@ -20,6 +20,7 @@
 #include "logger/decoded_log.h"
 #include "model/fingerprint.h"
 #include "model/model.h"
+#include "tests/support/hbmpc_run.h"
 #include "tests/support/heartbeat_counter.h"
 #include "tests/support/process.h"
 
@@ -28,30 +29,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using hbmpc_msgs::heartbeat_t;
+using testing::RunToEnd;
+using testing::Slurp;
 
 const fs::path& Root() {
-  static const fs::path root =
-      fs::temp_directory_path() / ("hbmpc_plant_test_" + std::to_string(getpid()));
+  static const fs::path root = testing::ScratchRoot("plant_test");
   return root;
 }
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// Runs `hbmpc run` on yaml to the end; results in DIR/out, its output in DIR/hbmpc.log.
-int RunToEnd(const fs::path& dir, const std::string& yaml) {
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "scenario.yaml") << yaml;
-  testing::Process run({testing::BinPath("hbmpc"), "run", (dir / "scenario.yaml").string(), "--out",
-                        (dir / "out").string(), "--quiet"},
-                       (dir / "hbmpc.log").string());
-  return run.Wait(300).value_or(-1);
-}
-
-nlohmann::json Json(const fs::path& path) { return nlohmann::json::parse(Slurp(path)); }
 
 // The last heartbeat of each process in the log.
 std::map<std::string, heartbeat_t> LastHeartbeats(const logger::DecodedLog& log) {
@@ -84,7 +68,7 @@ TEST(PlantScenario, StandOnAHeavierSlipperierPlantPlansOnTheShippedSceneAndRepor
     const fs::path dir = Root() / name;
     ASSERT_EQ(RunToEnd(dir, name == std::string("nominal") ? nominal : planted), 0)
         << Slurp(dir / "hbmpc.log");
-    summaries.push_back(Json(dir / "out/summary.json"));
+    summaries.push_back(testing::ReadJson(dir / "out/summary.json"));
   }
   const nlohmann::json& a = summaries[0];
   std::printf("Stand 1 s: score %.6f on the plant, %.6f nominal\n", a["score"].get<double>(),
@@ -99,7 +83,7 @@ TEST(PlantScenario, StandOnAHeavierSlipperierPlantPlansOnTheShippedSceneAndRepor
   EXPECT_NE(summaries[2]["rewards"], a["rewards"]);
 
   const fs::path out = Root() / "plant_a" / "out";
-  const nlohmann::json sim = Json(out / "sim_summary.json");
+  const nlohmann::json sim = testing::ReadJson(out / "sim_summary.json");
   EXPECT_EQ(sim["plant"], expected);
   EXPECT_EQ(sim["plant_seed"], 0);
   EXPECT_GT(sim["plan_steps"].get<int64_t>(), 0);
@@ -142,15 +126,15 @@ TEST(PlantScenario, APlannerModelIsThePlannersOnlyAndRecorded) {
   const fs::path dir = Root() / "planner_model", plain = Root() / "planner_model_nominal";
   ASSERT_EQ(RunToEnd(dir, conservative), 0) << Slurp(dir / "hbmpc.log");
   ASSERT_EQ(RunToEnd(plain, nominal), 0) << Slurp(plain / "hbmpc.log");
-  const nlohmann::json summary = Json(dir / "out/summary.json");
+  const nlohmann::json summary = testing::ReadJson(dir / "out/summary.json");
   ASSERT_TRUE(summary.contains("planner_model")) << summary.dump();
   EXPECT_EQ(summary["planner_model"]["servo_gain_scale"], (nlohmann::json{{"all", 0.9}}));
   EXPECT_FALSE(summary.contains("plant"));
-  EXPECT_FALSE(Json(plain / "out/summary.json").contains("planner_model"));
-  EXPECT_NE(summary["rewards"], Json(plain / "out/summary.json")["rewards"]);
+  EXPECT_FALSE(testing::ReadJson(plain / "out/summary.json").contains("planner_model"));
+  EXPECT_NE(summary["rewards"], testing::ReadJson(plain / "out/summary.json")["rewards"]);
   EXPECT_NE(Slurp(dir / "out/logs/mpc_server.log").find("planning on a changed model"),
             std::string::npos);
-  EXPECT_TRUE(Json(dir / "out/sim_summary.json")["plant"].is_null());
+  EXPECT_TRUE(testing::ReadJson(dir / "out/sim_summary.json")["plant"].is_null());
   const logger::DecodedLog log =
       logger::LoadLog((dir / "out/run.lcmlog").string(), bus::Channels{});
   const auto beats = LastHeartbeats(log);

@@ -26,6 +26,7 @@
 
 #include "logger/decoded_log.h"
 #include "model/model.h"
+#include "tests/support/hbmpc_run.h"
 #include "tests/support/process.h"
 
 namespace hbmpc {
@@ -34,32 +35,13 @@ namespace {
 namespace fs = std::filesystem;
 using hbmpc_msgs::episode_command_t;
 using hbmpc_msgs::robot_state_t;
+using testing::RunToEnd;
+using testing::Slurp;
+using testing::StartRun;
 
 const fs::path& Root() {
-  static const fs::path root =
-      fs::temp_directory_path() / ("hbmpc_system_test_" + std::to_string(getpid()));
+  static const fs::path root = testing::ScratchRoot("system_test");
   return root;
-}
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// Writes DIR/scenario.yaml and starts `hbmpc run` on it (results in DIR/out, output in
-// DIR/hbmpc.log).
-std::unique_ptr<testing::Process> StartRun(const fs::path& dir, const std::string& yaml) {
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "scenario.yaml") << yaml;
-  return std::make_unique<testing::Process>(
-      std::vector<std::string>{testing::BinPath("hbmpc"), "run", (dir / "scenario.yaml").string(),
-                               "--out", (dir / "out").string(), "--quiet"},
-      (dir / "hbmpc.log").string());
-}
-
-int RunToEnd(const fs::path& dir, const std::string& yaml) {
-  return StartRun(dir, yaml)->Wait(300).value_or(-1);
 }
 
 nlohmann::json Summary(const fs::path& dir) {

@@ -22,6 +22,7 @@
 #include "logger/decoded_log.h"
 #include "model/model.h"
 #include "sensors/noise.h"
+#include "tests/support/hbmpc_run.h"
 #include "tests/support/process.h"
 
 namespace hbmpc {
@@ -30,29 +31,12 @@ namespace {
 namespace fs = std::filesystem;
 using hbmpc_msgs::robot_sensors_t;
 using hbmpc_msgs::robot_state_t;
+using testing::RunToEnd;
+using testing::Slurp;
 
 const fs::path& Root() {
-  static const fs::path root =
-      fs::temp_directory_path() / ("hbmpc_sensors_test_" + std::to_string(getpid()));
+  static const fs::path root = testing::ScratchRoot("sensors_test");
   return root;
-}
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-nlohmann::json Json(const fs::path& path) { return nlohmann::json::parse(Slurp(path)); }
-
-// Runs `hbmpc run` on yaml to the end; results in DIR/out, its output in DIR/hbmpc.log.
-int RunToEnd(const fs::path& dir, const std::string& yaml) {
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "scenario.yaml") << yaml;
-  testing::Process run({testing::BinPath("hbmpc"), "run", (dir / "scenario.yaml").string(), "--out",
-                        (dir / "out").string(), "--quiet"},
-                       (dir / "hbmpc.log").string());
-  return run.Wait(300).value_or(-1);
 }
 
 struct Recorded {
@@ -95,11 +79,12 @@ TEST(SensorsScenario, ExactSensorsReadEveryPhysicsStepAndNameTheirState) {
   const fs::path dir = Root() / "off", nominal = Root() / "nominal";
   ASSERT_EQ(RunToEnd(dir, kStand + "sensor_noise: off\n"), 0) << Slurp(dir / "hbmpc.log");
   ASSERT_EQ(RunToEnd(nominal, kStand), 0) << Slurp(nominal / "hbmpc.log");
-  const nlohmann::json summary = Json(dir / "out/summary.json");
+  const nlohmann::json summary = testing::ReadJson(dir / "out/summary.json");
   // Publishing sensors changes nothing the episode does.
-  EXPECT_EQ(summary["score"].dump(), Json(nominal / "out/summary.json")["score"].dump());
-  EXPECT_EQ(summary["rewards"], Json(nominal / "out/summary.json")["rewards"]);
-  EXPECT_FALSE(Json(nominal / "out/sim_summary.json").contains("sensors_published"));
+  EXPECT_EQ(summary["score"].dump(),
+            testing::ReadJson(nominal / "out/summary.json")["score"].dump());
+  EXPECT_EQ(summary["rewards"], testing::ReadJson(nominal / "out/summary.json")["rewards"]);
+  EXPECT_FALSE(testing::ReadJson(nominal / "out/sim_summary.json").contains("sensors_published"));
 
   const Recorded r = Load(dir / "out");
   ASSERT_GE(r.episode_id, 0);
@@ -151,7 +136,7 @@ TEST(SensorsScenario, ExactSensorsReadEveryPhysicsStepAndNameTheirState) {
     EXPECT_TRUE(state_named.count(seq)) << "state " << seq << " (step " << st.physics_step << ")";
   }
   EXPECT_GE(named, 51);  // the lockstep boundaries 0, 10, ..., 500 at least
-  const nlohmann::json sim = Json(dir / "out/sim_summary.json");
+  const nlohmann::json sim = testing::ReadJson(dir / "out/sim_summary.json");
   EXPECT_EQ(sim["sensors_dropped"], 0);
   std::printf("sensors: %zu messages, %d naming a state; sim %.1f us a step on sensors\n",
               r.sensors.size(), named, sim["sensors_us_per_step"].get<double>());
@@ -201,7 +186,7 @@ TEST(SensorsScenario, NoisySensorsRepeatBitForBitAndDropWhatTheSeedSays) {
       ++kept;
     }
   }
-  const nlohmann::json sim = Json(a / "out/sim_summary.json");
+  const nlohmann::json sim = testing::ReadJson(a / "out/sim_summary.json");
   const int64_t sim_dropped = sim["sensors_dropped"].get<int64_t>();
   const int64_t after_last = sim_dropped - predicted - (startup.Drop() ? 1 : 0);
   EXPECT_GE(after_last, 0);
@@ -215,7 +200,7 @@ TEST(SensorsScenario, NoisySensorsRepeatBitForBitAndDropWhatTheSeedSays) {
                         "--out", report.string()},
                        (a / "report.log").string());
   ASSERT_EQ(rep.Wait(60).value_or(-1), 0) << Slurp(a / "report.log");
-  const nlohmann::json sensors = Json(report)["log"]["sensors"];
+  const nlohmann::json sensors = testing::ReadJson(report)["log"]["sensors"];
   EXPECT_EQ(sensors["messages"], ra.sensors.size());
   EXPECT_EQ(sensors["sequence_gaps"], 0);
   EXPECT_EQ(sensors["rejected"], 0);
@@ -225,8 +210,8 @@ TEST(SensorsScenario, NoisySensorsRepeatBitForBitAndDropWhatTheSeedSays) {
   std::printf("noisy sensors: %zu messages, %lld dropped (%lld predicted in the episode)\n",
               ra.sensors.size(), static_cast<long long>(sim_dropped),
               static_cast<long long>(predicted));
-  EXPECT_EQ(Json(a / "out/summary.json")["score"].dump(),
-            Json(b / "out/summary.json")["score"].dump());
+  EXPECT_EQ(testing::ReadJson(a / "out/summary.json")["score"].dump(),
+            testing::ReadJson(b / "out/summary.json")["score"].dump());
   if (!::testing::Test::HasFailure()) {
     std::error_code ignored;
     fs::remove_all(Root(), ignored);
@@ -258,7 +243,7 @@ TEST(SensorsScenario, InRealTimeEveryStepsReadingGoesOutWithItsState) {
     EXPECT_EQ(s.joint_pos[3], state->second.qpos[m->jnt_qposadr[m->actuator_trnid[6]]]);
   }
   // The logger may lose a datagram on a loaded machine; the sim sent every one.
-  const nlohmann::json sim = Json(dir / "out/sim_summary.json");
+  const nlohmann::json sim = testing::ReadJson(dir / "out/sim_summary.json");
   EXPECT_EQ(sim["sensors_dropped"], 0);
   EXPECT_GE(sim["sensors_published"].get<int64_t>(), sim["physics_steps"].get<int64_t>());
   EXPECT_LE(missing, 5) << "of " << r.sensors.size();
