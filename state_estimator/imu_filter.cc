@@ -133,11 +133,15 @@ bool ImuFilter::CorrectFoot(int foot, const Vec3& foot_in_imu) {
 
 void ImuFilter::CorrectFloor(int foot, const Vec3& offset_in_imu, double floor_z) {
   if (!in_contact_[foot]) return;
-  const int k = kFoot + 3 * foot;
-  const double predicted = feet_[foot].z() + (rotation_ * offset_in_imu).z();
+  CorrectHeight(kFoot + 3 * foot, feet_[foot].z(), offset_in_imu, floor_z);
+}
+
+void ImuFilter::CorrectHeight(int anchor, double anchor_z, const Vec3& offset_in_imu,
+                              double floor_z) {
+  const double predicted = anchor_z + (rotation_ * offset_in_imu).z();
   Eigen::Matrix<double, 1, kN> h = Eigen::Matrix<double, 1, kN>::Zero();
   h.block<1, 3>(0, kTheta) = -(rotation_ * Skew(offset_in_imu)).row(2);
-  h(0, k + 2) = 1;
+  h(0, anchor + 2) = 1;
   Eigen::Matrix<double, 1, 1> residual, r;
   residual(0) = floor_z - predicted;
   r(0) = noise_.floor * noise_.floor;
@@ -182,14 +186,7 @@ bool ImuFilter::CorrectStill(const Vec3& point_in_imu, const Vec3& point_velocit
 }
 
 void ImuFilter::CorrectOnFloor(const Vec3& point_in_imu, double floor_z) {
-  const double predicted = position_.z() + (rotation_ * point_in_imu).z();
-  Eigen::Matrix<double, 1, kN> h = Eigen::Matrix<double, 1, kN>::Zero();
-  h.block<1, 3>(0, kTheta) = -(rotation_ * Skew(point_in_imu)).row(2);
-  h(0, kPos + 2) = 1;
-  Eigen::Matrix<double, 1, 1> residual, r;
-  residual(0) = floor_z - predicted;
-  r(0) = noise_.floor * noise_.floor;
-  Update<1>(residual, h, r);
+  CorrectHeight(kPos, position_.z(), point_in_imu, floor_z);
 }
 
 template <int M>

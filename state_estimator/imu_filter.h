@@ -97,6 +97,9 @@ class ImuFilter {
 
  private:
   void PlaceFoot(int foot, const Vec3& foot_in_imu);
+  // The floor's height measured at a point `offset_in_imu` from an anchor the state holds (the
+  // IMU position or a stance foot: its error index and its z).
+  void CorrectHeight(int anchor, double anchor_z, const Vec3& offset_in_imu, double floor_z);
   template <int M>
   void Update(const Eigen::Matrix<double, M, 1>& residual, const Eigen::Matrix<double, M, kN>& h,
               const Eigen::Matrix<double, M, M>& r);
