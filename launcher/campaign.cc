@@ -264,11 +264,12 @@ Campaign LoadCampaign(const std::string& path) {
 
 bool IsPerturbationKey(const std::string& key) {
   for (const char* prefix :
-       {"plant.", "plant_randomization.", "random_pushes.", "velocity_kicks."}) {
+       {"plant.", "plant_randomization.", "random_pushes.", "velocity_kicks.", "sensor_noise."}) {
     if (key.rfind(prefix, 0) == 0) return true;
   }
   return key == "pushes" || key == "plan_delay_steps" || key == "plant" ||
-         key == "plant_randomization" || key == "random_pushes" || key == "velocity_kicks";
+         key == "plant_randomization" || key == "random_pushes" || key == "velocity_kicks" ||
+         key == "sensor_noise";
 }
 
 namespace {

@@ -245,6 +245,8 @@ TEST(Campaign, APlainAxisOverAPerturbationKeyIsAPointToo) {
   EXPECT_EQ(runs[0].points[0].value, "0.5");
   EXPECT_TRUE(IsPerturbationKey("random_pushes.impulse"));
   EXPECT_TRUE(IsPerturbationKey("plan_delay_steps"));
+  EXPECT_TRUE(IsPerturbationKey("sensor_noise.gyro_noise_density"));
+  EXPECT_FALSE(IsPerturbationKey("state_source"));  // a configuration, not a perturbation
   EXPECT_FALSE(IsPerturbationKey("seed"));
   EXPECT_FALSE(IsPerturbationKey("planner_settings.horizon"));
 }
