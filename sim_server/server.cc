@@ -238,8 +238,11 @@ void SimServer::PublishSensors(int64_t state_seq, bool awaiting_plan) {
   msg.state_seq = state_seq;
   msg.awaiting_plan = awaiting_plan;
   sensors_pending_ = false;
-  // One draw per message offered, resends excepted: a lockstep run drops the same messages.
-  if (sensor_noise_->Drop()) {
+  // One draw per message offered, resends excepted: a lockstep run drops the same messages. The
+  // reading that goes with a state awaiting its plan is drawn but never dropped: the lockstep sim
+  // waits for the plan that answers that state, and an estimator can only answer what it
+  // received (such a drop deadlocked lockstep runs on the estimate). Realtime states await none.
+  if (sensor_noise_->Drop() && !awaiting_plan) {
     sensors_resendable_ = false;
     ++summary_.sensors_dropped;
     bus_->counters().Increment("sensors_dropped");

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -170,27 +171,21 @@ TEST(SensorsScenario, NoisySensorsRepeatBitForBitAndDropWhatTheSeedSays) {
   }
   EXPECT_GT(differing, 0);
 
-  // The drops: one draw per message offered from the episode seed's drop stream. The episode's
-  // messages are the draws that came out false, so the drops among them are the trues before the
-  // last false; the sim also offered the message of its start-up state (seed 0's first draw).
-  sensors::NoiseSpec spec;
-  spec.drop_probability = p;
-  sensors::NoiseModel episode(spec, m->opt.timestep), startup(spec, m->opt.timestep);
-  episode.Reset(0);  // the scenario's seed
-  startup.Reset(0);
-  int64_t predicted = 0, kept = 0;
-  while (kept < static_cast<int64_t>(ra.sensors.size())) {
-    if (episode.Drop()) {
-      ++predicted;
-    } else {
-      ++kept;
-    }
+  // The drops: one draw per message offered from the episode seed's drop stream, but a reading
+  // that goes with a state awaiting its plan is never dropped (the lockstep sim waits on it).
+  std::set<int64_t> with_sensors;
+  for (const robot_sensors_t& s : ra.sensors) {
+    if (s.state_seq >= 0) with_sensors.insert(s.state_seq);
   }
+  int awaited = 0;
+  for (const auto& [seq, st] : ra.states_by_seq) {
+    if (!st.awaiting_plan) continue;
+    ++awaited;
+    EXPECT_TRUE(with_sensors.count(seq)) << "the awaited state " << seq << " has no sensors";
+  }
+  EXPECT_GT(awaited, 40);
   const nlohmann::json sim = testing::ReadJson(a / "out/sim_summary.json");
   const int64_t sim_dropped = sim["sensors_dropped"].get<int64_t>();
-  const int64_t after_last = sim_dropped - predicted - (startup.Drop() ? 1 : 0);
-  EXPECT_GE(after_last, 0);
-  EXPECT_LE(after_last, 3) << "drops after the episode's last message: a run of trues";
   // Within statistics: ~1004 messages offered at 5 %, sd sqrt(1004 * 0.05 * 0.95) = 6.9.
   const double offered = static_cast<double>(ra.sensors.size() + static_cast<size_t>(sim_dropped));
   EXPECT_NEAR(static_cast<double>(sim_dropped), p * offered, 4 * std::sqrt(offered * p * (1 - p)));
@@ -204,12 +199,13 @@ TEST(SensorsScenario, NoisySensorsRepeatBitForBitAndDropWhatTheSeedSays) {
   EXPECT_EQ(sensors["messages"], ra.sensors.size());
   EXPECT_EQ(sensors["sequence_gaps"], 0);
   EXPECT_EQ(sensors["rejected"], 0);
-  // A dropped repeat of the reset state's reading leaves no step missing.
-  EXPECT_LE(sensors["physics_steps_missing"].get<int64_t>(), predicted);
-  EXPECT_GE(sensors["physics_steps_missing"].get<int64_t>(), predicted - 1);
-  std::printf("noisy sensors: %zu messages, %lld dropped (%lld predicted in the episode)\n",
-              ra.sensors.size(), static_cast<long long>(sim_dropped),
-              static_cast<long long>(predicted));
+  // Every drop leaves its physics step missing between the episode's messages, but those of the
+  // start-up state's reading, of a repeat of the reset state's and after the episode's last
+  // message (a run of trues: at most 3 at 5 %).
+  EXPECT_LE(sensors["physics_steps_missing"].get<int64_t>(), sim_dropped);
+  EXPECT_GE(sensors["physics_steps_missing"].get<int64_t>(), sim_dropped - 5);
+  std::printf("noisy sensors: %zu messages, %lld dropped\n", ra.sensors.size(),
+              static_cast<long long>(sim_dropped));
   EXPECT_EQ(testing::ReadJson(a / "out/summary.json")["score"].dump(),
             testing::ReadJson(b / "out/summary.json")["score"].dump());
   if (!::testing::Test::HasFailure()) {
